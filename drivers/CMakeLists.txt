@@ -1,5 +1,7 @@
-# pickline::image_io: PNG read/write into caller-owned buffers (libspng), for replay and tools.
-add_library(pickline_image_io STATIC image_io/png.cpp)
-add_library(pickline::image_io ALIAS pickline_image_io)
-pickline_target_defaults(pickline_image_io)
-target_link_libraries(pickline_image_io PUBLIC pickline::core PRIVATE PkgConfig::SPNG)
+# One library per driver. Each folder's own CMakeLists.txt defines pickline::<driver>.
+set(PICKLINE_DRIVER_PARTS image_io replay camera link gpio)
+foreach(part IN LISTS PICKLINE_DRIVER_PARTS)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

@@ -1,18 +1,22 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Every suite: one executable per folder, discovered by ctest (at test time, so that the
-# aarch64 build need not run qemu while building).
+# One test executable per folder, discovered by ctest at test time (so the aarch64 build need not
+# run qemu while building). Tests run from the source root, which PICKLINE_SOURCE_DIR also names.
 function(pickline_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   pickline_target_defaults(${name})
   target_link_libraries(${name} PRIVATE ${T_LIBS} pickline_alloc_guard GTest::gtest GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120
                        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                        PROPERTIES ENVIRONMENT "PICKLINE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 
 add_subdirectory(support)
-add_subdirectory(core)
-add_subdirectory(drivers)
+set(PICKLINE_TEST_PARTS core drivers firmware tools algorithms integration)
+foreach(part IN LISTS PICKLINE_TEST_PARTS)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

@@ -1,0 +1,94 @@
+// The firmware's configuration: one TOML file, read once at start-up. Every field has a default
+// (the papers' parameters where they apply) and a validated range; parsing reports the key and
+// line of anything missing, mistyped, out of range or unknown. Strings are fine here: this is
+// start-up code, never on the per-frame path.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "algorithms/core/error.hpp"
+
+namespace pickline {
+
+enum class CameraSourceKind : std::uint8_t { kReplay, kV4l2, kLibcamera };
+enum class SegmenterKind : std::uint8_t { kTruth, kDnn, kGmm };
+enum class LinkKind : std::uint8_t { kNone, kSerial, kCan };
+enum class TriggerKind : std::uint8_t { kFreeRun, kGpio, kCommand };
+
+struct CameraConfig {
+    CameraSourceKind source = CameraSourceKind::kReplay;
+    std::string replayDir;          // replay: the folder (REPLAY-FORMAT.md)
+    bool paced = false;             // replay: real-time pacing by t_us, else as fast as possible
+    bool loop = false;              // replay: start again after the last frame
+    std::string depthDevice = "/dev/video0";   // v4l2
+    std::string colourDevice = "/dev/video2";  // v4l2
+    int frameTimeout_ms = 1000;     // capture: a frame later than this is a timeout
+};
+
+struct LimitsConfig {
+    int maxColourWidth = 1920;      // largest frames the buffers are sized for
+    int maxColourHeight = 1080;
+    int maxDepthWidth = 1280;
+    int maxDepthHeight = 720;
+    int frameRing = 4;              // frames between capture and pipeline
+    int maxPoints = 50000;          // 3D points one stage may hold
+    int maxClusters = 64;
+    int maxLines = 32;              // picking lines per frame
+    int maxFruits = 256;            // fruit poses per frame
+    std::size_t maxPngBytes = 16u << 20;  // replay: largest PNG file
+};
+
+struct RegistrationConfig {
+    // Working range of the litchi paper (Section II-B-1): outside it is background.
+    double minDepth_mm = 550.0;
+    double maxDepth_mm = 1200.0;
+};
+
+struct PipelineConfig {
+    std::string profile = "litchi_branch";  // litchi_branch, guava_pose, citrus_fruit, bunch_survey, ...
+    SegmenterKind segmenter = SegmenterKind::kTruth;
+    std::string modelPath;          // dnn: the ONNX model; its card is beside it
+};
+
+struct LinkConfig {
+    LinkKind kind = LinkKind::kNone;
+    std::string serialDevice = "/dev/ttyS1";
+    int serialBaud = 115200;
+    std::string canInterface = "can0";
+    std::uint32_t canBaseId = 0x300;  // 11-bit base identifier of pickline's messages
+};
+
+struct GpioConfig {
+    std::string chip;               // empty: no GPIO
+    int triggerLine = -1;           // -1: not wired
+    int readyLine = -1;
+    int faultLine = -1;
+};
+
+struct OutputConfig {
+    std::string targetsOut;         // JSON lines per frame (REPLAY-FORMAT.md), empty: none
+    std::string profileOut;         // per-stage timing summary (JSON), empty: none
+    int reportEvery = 1;            // console line every N frames; 0: only the summary
+};
+
+struct Config {
+    CameraConfig camera;
+    LimitsConfig limits;
+    RegistrationConfig registration;
+    PipelineConfig pipeline;
+    LinkConfig link;
+    GpioConfig gpio;
+    OutputConfig output;
+    TriggerKind trigger = TriggerKind::kFreeRun;
+    std::string sourceName;         // the file it came from, for messages
+};
+
+// Parses TOML text. `sourceName` prefixes every message ("pickline.toml:12: ...").
+Expected<Config> parseConfig(std::string_view text, const char* sourceName);
+// Reads and parses a file; unreadable, empty or binary files are errors too.
+Expected<Config> loadConfig(const char* path);
+
+}  // namespace pickline
