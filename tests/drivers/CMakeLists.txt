@@ -1,3 +1,7 @@
-pickline_test(pickline_driver_tests
-  SOURCES png_test.cpp
-  LIBS pickline::image_io)
+# One folder per part, mirroring drivers/.
+set(PICKLINE_TEST_DRIVERS_PARTS image_io replay camera link gpio)
+foreach(part IN LISTS PICKLINE_TEST_DRIVERS_PARTS)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()
