@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# The test command (README, .ci/run): installs what it needs, then builds and runs every suite in
+# three builds — x86_64 Release, x86_64 with AddressSanitizer + UndefinedBehaviorSanitizer, and
+# aarch64 cross-compiled with the tests under qemu-aarch64.
+#   tools/run-tests.sh [host] [sanitize] [aarch64]     (default: all three)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+builds=("$@")
+[ ${#builds[@]} -eq 0 ] && builds=(host sanitize aarch64)
+
+need_arm=0
+for b in "${builds[@]}"; do
+  case "$b" in
+    host|sanitize) ;;
+    aarch64) need_arm=1 ;;
+    *) echo "run-tests: unknown build '$b' (host, sanitize, aarch64)" >&2; exit 2 ;;
+  esac
+done
+if [ $need_arm = 1 ]; then tools/setup/install-deps.sh host aarch64; else tools/setup/install-deps.sh host; fi
+
+jobs=$(nproc)
+passed=0 failed=0
+declare -A seconds
+for b in "${builds[@]}"; do
+  case "$b" in
+    host) preset=host-release ;;
+    sanitize) preset=sanitize ;;
+    aarch64) preset=aarch64 ;;
+  esac
+  start=$(date +%s)
+  echo "== $b: configure and build ($preset)"
+  cmake --preset "$preset" >/dev/null
+  cmake --build --preset "$preset" -j "$jobs"
+  if [ "$b" = aarch64 ]; then
+    file build/aarch64/firmware/app/pickline 2>/dev/null | grep -q "ARM aarch64" \
+      || { echo "run-tests: build/aarch64/firmware/app/pickline is not an aarch64 executable" >&2; exit 1; }
+  fi
+  echo "== $b: tests"
+  log=build/$preset/ctest.log
+  if ctest --preset "$preset" -j "$jobs" 2>&1 | tee "$log"; then :; fi
+  line=$(grep -E "tests passed, [0-9]+ tests failed out of [0-9]+" "$log" | tail -1 || true)
+  total=$(sed -E 's/.* out of ([0-9]+).*/\1/' <<<"$line")
+  bad=$(sed -E 's/.*passed, ([0-9]+) tests failed.*/\1/' <<<"$line")
+  if [ -z "$line" ]; then
+    echo "run-tests: $b ran no test" >&2; failed=$((failed + 1))
+  else
+    passed=$((passed + total - bad)); failed=$((failed + bad))
+  fi
+  seconds[$b]=$(( $(date +%s) - start ))
+done
+
+echo
+for b in "${builds[@]}"; do echo "$b: ${seconds[$b]} s"; done
+echo "total: $passed passed, $failed failed"
+[ "$failed" -eq 0 ]
