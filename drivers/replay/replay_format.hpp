@@ -6,9 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "algorithms/core/camera_model.hpp"
 #include "algorithms/core/error.hpp"
-#include "algorithms/core/rigid_transform.hpp"
+#include "drivers/camera/calibration.hpp"
 
 namespace pickline {
 
@@ -32,17 +31,17 @@ struct ReplayManifest {
     std::vector<ReplayFrameEntry> frames;
 };
 
-struct Calibration {
-    CameraModel colour;
-    CameraModel depth;              // depthUnit_mm from depth.depth_unit_mm
-    RigidTransform colourFromDepth; // p_colour = R * p_depth + t
-};
+// The format version this pickline reads and writes; a manifest with a newer one is refused.
+inline constexpr int kReplayFormatVersion = 1;
 
 // `dir`/manifest.json. Every required key is checked; an unknown format or a newer version is a
 // clear error; frames must have strictly increasing t_us and distinct indices.
 Expected<ReplayManifest> readManifest(const std::string& dir);
 Expected<Calibration> readCalibration(const std::string& path);
 
+// Writers for tools (scene generator). Deterministic text: fixed key order, round-trip doubles.
+// writeManifest writes `dir`/manifest.json with version kReplayFormatVersion; truth keys of a
+// frame are written only when non-empty. Both check what they write as the readers would.
 Status writeManifest(const std::string& dir, const ReplayManifest& manifest);
 Status writeCalibration(const std::string& path, const Calibration& calibration);
 
