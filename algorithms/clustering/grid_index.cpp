@@ -1,0 +1,302 @@
+#include "algorithms/clustering/grid_index.hpp"
+
+#include <cmath>
+
+namespace pickline::clustering {
+
+namespace {
+
+constexpr double kBinMargin = 1.0 + 1.0 / 1024.0;
+// The k-th distance is certified when it is below the shell bound by this relative margin, which
+// dwarfs float rounding of a squared distance (a few 2^-24).
+constexpr double kCertifyMargin = 1.0 - 1e-5;
+constexpr std::uint32_t kCoordinateOffset = 1u << 20;
+
+std::uint64_t packKey(std::int32_t cx, std::int32_t cy, std::int32_t cz) noexcept {
+    const auto ux = static_cast<std::uint64_t>(static_cast<std::uint32_t>(cx) + kCoordinateOffset);
+    const auto uy = static_cast<std::uint64_t>(static_cast<std::uint32_t>(cy) + kCoordinateOffset);
+    const auto uz = static_cast<std::uint64_t>(static_cast<std::uint32_t>(cz) + kCoordinateOffset);
+    return (ux << 42) | (uy << 21) | uz;
+}
+
+bool inCoordinateRange(std::int32_t c) noexcept {
+    return c >= -GridIndex::kMaxCellCoordinate && c <= GridIndex::kMaxCellCoordinate;
+}
+
+std::int32_t absInt(std::int32_t v) noexcept { return v < 0 ? -v : v; }
+
+std::int32_t maxInt(std::int32_t a, std::int32_t b) noexcept { return a > b ? a : b; }
+
+}  // namespace
+
+// Sorted top-k of squared distances, in caller memory.
+struct GridIndex::TopK {
+    float* d2;
+    std::uint32_t* index;
+    std::size_t k;
+    std::size_t found;
+
+    void offer(float d, std::uint32_t j) noexcept {
+        std::size_t pos;
+        if (found < k) {
+            pos = found++;
+        } else if (d < d2[k - 1]) {
+            pos = k - 1;
+        } else {
+            return;
+        }
+        while (pos > 0 && d2[pos - 1] > d) {
+            d2[pos] = d2[pos - 1];
+            index[pos] = index[pos - 1];
+            --pos;
+        }
+        d2[pos] = d;
+        index[pos] = j;
+    }
+};
+
+Status GridIndex::configure(std::size_t maxPoints, Arena& arena) noexcept {
+    if (maxPoints == 0 || maxPoints >= kNone / 2) {
+        return PICKLINE_FAIL(ErrorCode::kOutOfRange, "grid index: capacity %zu points out of range",
+                             maxPoints);
+    }
+    maxPoints_ = maxPoints;
+    std::size_t slots = 1;
+    while (slots < 2 * maxPoints) slots *= 2;
+    auto sx = arena.allocate<float>(maxPoints, "grid.sortedX");
+    if (!sx) return std::unexpected(sx.error());
+    auto sy = arena.allocate<float>(maxPoints, "grid.sortedY");
+    if (!sy) return std::unexpected(sy.error());
+    auto sz = arena.allocate<float>(maxPoints, "grid.sortedZ");
+    if (!sz) return std::unexpected(sz.error());
+    auto sortedIndex = arena.allocate<std::uint32_t>(maxPoints, "grid.sortedIndex");
+    if (!sortedIndex) return std::unexpected(sortedIndex.error());
+    auto pointCell = arena.allocate<std::uint32_t>(maxPoints, "grid.pointCell");
+    if (!pointCell) return std::unexpected(pointCell.error());
+    auto cellStart = arena.allocate<std::uint32_t>(maxPoints + 1, "grid.cellStart");
+    if (!cellStart) return std::unexpected(cellStart.error());
+    auto cellFill = arena.allocate<std::uint32_t>(maxPoints, "grid.cellFill");
+    if (!cellFill) return std::unexpected(cellFill.error());
+    auto cellX = arena.allocate<std::int32_t>(maxPoints, "grid.cellX");
+    if (!cellX) return std::unexpected(cellX.error());
+    auto cellY = arena.allocate<std::int32_t>(maxPoints, "grid.cellY");
+    if (!cellY) return std::unexpected(cellY.error());
+    auto cellZ = arena.allocate<std::int32_t>(maxPoints, "grid.cellZ");
+    if (!cellZ) return std::unexpected(cellZ.error());
+    auto slotKey = arena.allocate<std::uint64_t>(slots, "grid.slotKey");
+    if (!slotKey) return std::unexpected(slotKey.error());
+    auto slotCell = arena.allocate<std::uint32_t>(slots, "grid.slotCell");
+    if (!slotCell) return std::unexpected(slotCell.error());
+    sx_ = *sx;
+    sy_ = *sy;
+    sz_ = *sz;
+    sortedIndex_ = *sortedIndex;
+    pointCell_ = *pointCell;
+    cellStart_ = *cellStart;
+    cellFill_ = *cellFill;
+    cellX_ = *cellX;
+    cellY_ = *cellY;
+    cellZ_ = *cellZ;
+    slotKey_ = *slotKey;
+    slotCell_ = *slotCell;
+    count_ = 0;
+    cellCount_ = 0;
+    return {};
+}
+
+std::int32_t GridIndex::cellCoordinate(float v) const noexcept {
+    // Double keeps the bin boundaries exact enough for the margin argument in the header;
+    // the range was checked at build, queries far outside simply find no cells.
+    const double c = std::floor(static_cast<double>(v) * invBinSize_);
+    if (c < -static_cast<double>(kMaxCellCoordinate) - 2.0) return -kMaxCellCoordinate - 2;
+    if (c > static_cast<double>(kMaxCellCoordinate) + 2.0) return kMaxCellCoordinate + 2;
+    return static_cast<std::int32_t>(c);
+}
+
+std::size_t GridIndex::slotOf(std::uint64_t key) const noexcept {
+    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> (64u - tableBits_));
+}
+
+std::uint32_t GridIndex::findCell(std::int32_t cx, std::int32_t cy, std::int32_t cz) const noexcept {
+    if (!inCoordinateRange(cx) || !inCoordinateRange(cy) || !inCoordinateRange(cz)) return kNone;
+    const std::uint64_t key = packKey(cx, cy, cz);
+    const std::size_t mask = (std::size_t{1} << tableBits_) - 1;
+    for (std::size_t s = slotOf(key);; s = (s + 1) & mask) {
+        const std::uint32_t cell = slotCell_[s];
+        if (cell == kNone) return kNone;
+        if (slotKey_[s] == key) return cell;
+    }
+}
+
+std::uint32_t GridIndex::findOrInsertCell(std::uint64_t key) noexcept {
+    const std::size_t mask = (std::size_t{1} << tableBits_) - 1;
+    for (std::size_t s = slotOf(key);; s = (s + 1) & mask) {
+        const std::uint32_t cell = slotCell_[s];
+        if (cell == kNone) {
+            const auto created = static_cast<std::uint32_t>(cellCount_++);
+            slotCell_[s] = created;
+            slotKey_[s] = key;
+            cellStart_[created + 1] = 0;
+            return created;
+        }
+        if (slotKey_[s] == key) return cell;
+    }
+}
+
+Status GridIndex::build(const float* x, const float* y, const float* z, std::size_t count,
+                        float cellSize_mm) noexcept {
+    if (count > maxPoints_) {
+        return PICKLINE_FAIL(ErrorCode::kCapacity, "grid index: %zu points, capacity %zu", count,
+                             maxPoints_);
+    }
+    if (!(cellSize_mm >= kMinCellSize_mm) || !std::isfinite(cellSize_mm)) {
+        return PICKLINE_FAIL(ErrorCode::kOutOfRange, "grid index: cell size %g mm below %g mm",
+                             static_cast<double>(cellSize_mm), static_cast<double>(kMinCellSize_mm));
+    }
+    x_ = x;
+    y_ = y;
+    z_ = z;
+    count_ = 0;
+    cellCount_ = 0;
+    cellSize_mm_ = cellSize_mm;
+    binSize_mm_ = static_cast<double>(cellSize_mm) * kBinMargin;
+    invBinSize_ = 1.0 / binSize_mm_;
+    // Table sized for this cloud (at least twice its cells), so small clouds clear little.
+    tableBits_ = 1;
+    while ((std::size_t{1} << tableBits_) < 2 * count && (std::size_t{1} << tableBits_) < slotCell_.size()) {
+        ++tableBits_;
+    }
+    const std::size_t slots = std::size_t{1} << tableBits_;
+    for (std::size_t s = 0; s < slots; ++s) slotCell_[s] = kNone;
+    cellStart_[0] = 0;
+    for (std::size_t i = 0; i < count; ++i) {
+        if (!(std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(z[i]))) {
+            return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "grid index: point %zu is not finite", i);
+        }
+        const std::int32_t cx = cellCoordinate(x[i]);
+        const std::int32_t cy = cellCoordinate(y[i]);
+        const std::int32_t cz = cellCoordinate(z[i]);
+        if (!inCoordinateRange(cx) || !inCoordinateRange(cy) || !inCoordinateRange(cz)) {
+            return PICKLINE_FAIL(ErrorCode::kOutOfRange,
+                                 "grid index: point %zu (%g, %g, %g) mm too far out for %g mm cells",
+                                 i, static_cast<double>(x[i]), static_cast<double>(y[i]),
+                                 static_cast<double>(z[i]), static_cast<double>(cellSize_mm));
+        }
+        const std::size_t before = cellCount_;
+        const std::uint32_t cell = findOrInsertCell(packKey(cx, cy, cz));
+        if (cellCount_ != before) {
+            cellX_[cell] = cx;
+            cellY_[cell] = cy;
+            cellZ_[cell] = cz;
+        }
+        pointCell_[i] = cell;
+        ++cellStart_[cell + 1];
+    }
+    for (std::size_t c = 0; c < cellCount_; ++c) {
+        cellStart_[c + 1] += cellStart_[c];
+        cellFill_[c] = cellStart_[c];
+    }
+    for (std::size_t i = 0; i < count; ++i) {
+        const std::uint32_t s = cellFill_[pointCell_[i]]++;
+        sx_[s] = x[i];
+        sy_[s] = y[i];
+        sz_[s] = z[i];
+        sortedIndex_[s] = static_cast<std::uint32_t>(i);
+    }
+    for (int a = 0; a < 3; ++a) {
+        minCell_[a] = 0;
+        maxCell_[a] = 0;
+    }
+    if (cellCount_ > 0) {
+        minCell_[0] = maxCell_[0] = cellX_[0];
+        minCell_[1] = maxCell_[1] = cellY_[0];
+        minCell_[2] = maxCell_[2] = cellZ_[0];
+        for (std::size_t c = 1; c < cellCount_; ++c) {
+            const std::int32_t v[3] = {cellX_[c], cellY_[c], cellZ_[c]};
+            for (int a = 0; a < 3; ++a) {
+                if (v[a] < minCell_[a]) minCell_[a] = v[a];
+                if (v[a] > maxCell_[a]) maxCell_[a] = v[a];
+            }
+        }
+    }
+    count_ = count;
+    return {};
+}
+
+void GridIndex::visitCell(std::uint32_t cell, std::uint32_t i, TopK& top) const noexcept {
+    const float qx = x_[i];
+    const float qy = y_[i];
+    const float qz = z_[i];
+    for (std::uint32_t s = cellStart_[cell]; s < cellStart_[cell + 1]; ++s) {
+        const std::uint32_t j = sortedIndex_[s];
+        if (j == i) continue;
+        top.offer(squaredDistance(qx, qy, qz, sx_[s], sy_[s], sz_[s]), j);
+    }
+}
+
+void GridIndex::visitShell(std::int32_t cx, std::int32_t cy, std::int32_t cz, std::int32_t s,
+                           std::uint32_t i, TopK& top) const noexcept {
+    if (s == 0) {
+        const std::uint32_t cell = findCell(cx, cy, cz);
+        if (cell != kNone) visitCell(cell, i, top);
+        return;
+    }
+    const std::int64_t side = 2 * static_cast<std::int64_t>(s) + 1;
+    const std::int64_t inner = side - 2;
+    const std::int64_t shellCells = side * side * side - inner * inner * inner;
+    if (shellCells > static_cast<std::int64_t>(cellCount_)) {
+        // Fewer occupied cells than shell cells: scan the occupied ones (in creation order).
+        for (std::size_t c = 0; c < cellCount_; ++c) {
+            const std::int32_t d = maxInt(maxInt(absInt(cellX_[c] - cx), absInt(cellY_[c] - cy)),
+                                          absInt(cellZ_[c] - cz));
+            if (d == s) visitCell(static_cast<std::uint32_t>(c), i, top);
+        }
+        return;
+    }
+    for (std::int32_t dz = -s; dz <= s; ++dz) {
+        for (std::int32_t dy = -s; dy <= s; ++dy) {
+            const bool face = dz == -s || dz == s || dy == -s || dy == s;
+            const std::int32_t step = face ? 1 : 2 * s;
+            for (std::int32_t dx = -s; dx <= s; dx += step) {
+                const std::uint32_t cell = findCell(cx + dx, cy + dy, cz + dz);
+                if (cell != kNone) visitCell(cell, i, top);
+            }
+        }
+    }
+}
+
+bool GridIndex::blockCoversAll(std::int32_t cx, std::int32_t cy, std::int32_t cz,
+                               std::int32_t s) const noexcept {
+    const std::int32_t c[3] = {cx, cy, cz};
+    for (int a = 0; a < 3; ++a) {
+        if (c[a] - s > minCell_[a] || c[a] + s < maxCell_[a]) return false;
+    }
+    return true;
+}
+
+std::size_t GridIndex::nearest(std::uint32_t i, std::size_t k, float* d2,
+                               std::uint32_t* index) const noexcept {
+    if (k == 0 || i >= count_) return 0;
+    TopK top{d2, index, k, 0};
+    const float q[3] = {x_[i], y_[i], z_[i]};
+    const std::int32_t c[3] = {cellCoordinate(q[0]), cellCoordinate(q[1]), cellCoordinate(q[2])};
+    for (std::int32_t s = 0;; ++s) {
+        visitShell(c[0], c[1], c[2], s, i, top);
+        if (blockCoversAll(c[0], c[1], c[2], s)) break;
+        if (top.found < k) continue;
+        // Unseen points lie in cells at Chebyshev distance > s, so at least `gap` away on an axis.
+        double gap = 0.0;
+        for (int a = 0; a < 3; ++a) {
+            const double lo = static_cast<double>(c[a] - s) * binSize_mm_;
+            const double hi = static_cast<double>(c[a] + s + 1) * binSize_mm_;
+            const double v = static_cast<double>(q[a]);
+            const double g = (v - lo < hi - v) ? v - lo : hi - v;
+            if (a == 0 || g < gap) gap = g;
+        }
+        if (gap < 0.0) gap = 0.0;
+        if (static_cast<double>(top.d2[k - 1]) < gap * gap * kCertifyMargin) break;
+    }
+    return top.found;
+}
+
+}  // namespace pickline::clustering

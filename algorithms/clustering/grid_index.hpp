@@ -1,0 +1,128 @@
+// A uniform 3D grid over a point cloud: integer cell coordinates, points counting-sorted into
+// cells (cells in order of first appearance, points within a cell in index order), and an
+// open-addressing hash table from cell coordinates to the cell's run of points. No pointer trees,
+// no allocation per build or query; the sorted coordinates are kept as SoA float arrays.
+//
+// Queries:
+//   - forEachWithin: every point whose squaredDistance to q is <= radius2, visiting the 27 cells
+//     around q; requires sqrt(radius2) <= cellSize_mm. Exact: points are binned with a cell a
+//     little larger than cellSize_mm (1 + 2^-10), so rounding can never put a point within the
+//     radius two cells away.
+//   - nearest: the k nearest other points of point i, expanding cubic shells of cells until no
+//     unseen point can be nearer than the current k-th (a conservative bound), so the k distances
+//     equal a brute-force scan bit for bit.
+//
+// Reused by the litchi adaptive DBSCAN, and by Euclidean clustering and density peaks.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "algorithms/clustering/squared_distance.hpp"
+#include "algorithms/core/arena.hpp"
+#include "algorithms/core/error.hpp"
+#include "algorithms/core/point_cloud.hpp"
+
+namespace pickline::clustering {
+
+class GridIndex {
+public:
+    static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+    // Cell coordinates are packed in 21 bits each: |coordinate / cell| must stay below 2^20.
+    static constexpr std::int32_t kMaxCellCoordinate = (1 << 20) - 1;
+    static constexpr float kMinCellSize_mm = 1e-3f;
+
+    // Carves room for up to `maxPoints` points and as many cells, with a hash table of at least
+    // twice that many slots.
+    Status configure(std::size_t maxPoints, Arena& arena) noexcept;
+
+    // Indexes the first `count` points of x/y/z (mm) with cells of `cellSize_mm`. Fails on more
+    // points than configured, a non-finite coordinate, a cell size below kMinCellSize_mm, or a
+    // cloud too far out for 21-bit cell coordinates. The arrays must outlive the queries.
+    Status build(const float* x, const float* y, const float* z, std::size_t count,
+                 float cellSize_mm) noexcept;
+    Status build(const PointCloud& cloud, float cellSize_mm) noexcept {
+        return build(cloud.x(), cloud.y(), cloud.z(), cloud.size(), cellSize_mm);
+    }
+
+    std::size_t size() const noexcept { return count_; }
+    std::size_t capacity() const noexcept { return maxPoints_; }
+    std::size_t cellCount() const noexcept { return cellCount_; }
+    float cellSize_mm() const noexcept { return cellSize_mm_; }
+    const float* x() const noexcept { return x_; }
+    const float* y() const noexcept { return y_; }
+    const float* z() const noexcept { return z_; }
+
+    // Calls fn(index, d2) for every point (original index) with d2 = squaredDistance(q, p) <=
+    // radius2, the query point itself included when it is in the cloud. Order: cells by
+    // (dz, dy, dx), points within a cell by index. Precondition: sqrt(radius2) <= cellSize_mm().
+    template <typename Fn>
+    void forEachWithin(float qx, float qy, float qz, float radius2, Fn&& fn) const noexcept {
+        const std::int32_t cx = cellCoordinate(qx);
+        const std::int32_t cy = cellCoordinate(qy);
+        const std::int32_t cz = cellCoordinate(qz);
+        for (std::int32_t dz = -1; dz <= 1; ++dz) {
+            for (std::int32_t dy = -1; dy <= 1; ++dy) {
+                for (std::int32_t dx = -1; dx <= 1; ++dx) {
+                    const std::uint32_t cell = findCell(cx + dx, cy + dy, cz + dz);
+                    if (cell == kNone) continue;
+                    for (std::uint32_t s = cellStart_[cell]; s < cellStart_[cell + 1]; ++s) {
+                        const float d2 = squaredDistance(qx, qy, qz, sx_[s], sy_[s], sz_[s]);
+                        if (d2 <= radius2) fn(sortedIndex_[s], d2);
+                    }
+                }
+            }
+        }
+    }
+
+    // Points within the radius (see forEachWithin), the query point included if in the cloud.
+    std::uint32_t countWithin(float qx, float qy, float qz, float radius2) const noexcept {
+        std::uint32_t n = 0;
+        forEachWithin(qx, qy, qz, radius2, [&n](std::uint32_t, float) noexcept { ++n; });
+        return n;
+    }
+
+    // The k nearest points to point i other than i itself: squared distances ascending into
+    // d2[0..), their indices into index[0..) (ties in the order met). Returns how many were
+    // found: k, or size() - 1 when the cloud is smaller. Both arrays must hold k entries.
+    std::size_t nearest(std::uint32_t i, std::size_t k, float* d2, std::uint32_t* index) const noexcept;
+
+    // The cell coordinate of one axis value (same rounding for points and queries).
+    std::int32_t cellCoordinate(float v) const noexcept;
+
+private:
+    struct TopK;
+    std::uint32_t findCell(std::int32_t cx, std::int32_t cy, std::int32_t cz) const noexcept;
+    std::uint32_t findOrInsertCell(std::uint64_t key) noexcept;
+    std::size_t slotOf(std::uint64_t key) const noexcept;
+    void visitCell(std::uint32_t cell, std::uint32_t i, TopK& top) const noexcept;
+    void visitShell(std::int32_t cx, std::int32_t cy, std::int32_t cz, std::int32_t s,
+                    std::uint32_t i, TopK& top) const noexcept;
+    bool blockCoversAll(std::int32_t cx, std::int32_t cy, std::int32_t cz,
+                        std::int32_t s) const noexcept;
+
+    std::size_t maxPoints_ = 0;
+    std::size_t count_ = 0;
+    std::size_t cellCount_ = 0;
+    float cellSize_mm_ = 0.0f;
+    double binSize_mm_ = 0.0;
+    double invBinSize_ = 0.0;
+    const float* x_ = nullptr;
+    const float* y_ = nullptr;
+    const float* z_ = nullptr;
+    std::int32_t minCell_[3] = {0, 0, 0};
+    std::int32_t maxCell_[3] = {0, 0, 0};
+    unsigned tableBits_ = 0;  // slots in use this build: 2^tableBits_ <= slotCell_.size()
+
+    std::span<float> sx_, sy_, sz_;            // coordinates in cell order
+    std::span<std::uint32_t> sortedIndex_;     // original index in cell order
+    std::span<std::uint32_t> pointCell_;       // cell of each original point (build scratch)
+    std::span<std::uint32_t> cellStart_;       // cellCount_ + 1 offsets into the sorted arrays
+    std::span<std::uint32_t> cellFill_;        // build scratch
+    std::span<std::int32_t> cellX_, cellY_, cellZ_;
+    std::span<std::uint64_t> slotKey_;
+    std::span<std::uint32_t> slotCell_;        // kNone = empty slot
+};
+
+}  // namespace pickline::clustering
