@@ -1,0 +1,88 @@
+// Writes a candump log of known messages through the firmware's can-log link, and a JSON file of
+// the physical values each decoded signal must have. check_can_log.py compares the two.
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "firmware/link/controller_link.hpp"
+#include "firmware/protocol/target_encoding.hpp"
+
+using namespace pickline;
+
+int main(int argc, char** argv) {
+    if (argc != 4 || (std::strcmp(argv[1], "classic") != 0 && std::strcmp(argv[1], "fd") != 0)) {
+        std::fprintf(stderr, "usage: pickline_can_log_sample classic|fd LOG JSON\n");
+        return 2;
+    }
+    LinkOptions o;
+    o.backend = LinkBackend::kCanLog;
+    o.canLogPath = argv[2];
+    o.canFd = std::strcmp(argv[1], "fd") == 0;
+    auto link = openControllerLink(o);
+    if (!link) {
+        std::fprintf(stderr, "%s\n", link.error().message());
+        return 1;
+    }
+    std::FILE* json = std::fopen(argv[3], "w");
+    if (json == nullptr) return 1;
+    std::fprintf(json, "[\n");
+    bool first = true;
+    auto expect = [&](const char* message, const std::string& fields) {
+        std::fprintf(json, "%s  {\"message\": \"%s\", \"signals\": {%s}}", first ? "" : ",\n", message, fields.c_str());
+        first = false;
+    };
+    for (int i = 0; i < 3; ++i) {
+        PickingLine line;
+        line.clusterId = i;
+        line.p0_mm = {-120.5f + static_cast<float>(i), 80.25f, 950.0f};
+        line.p1_mm = {-100.0f, 20.0f, 940.0f - static_cast<float>(i)};
+        line.pickingPoint_mm = line.p1_mm;
+        line.direction = (line.p1_mm - line.p0_mm).normalized();
+        line.confidence = 0.7866f;
+        line.support = 140u + static_cast<unsigned>(i);
+        const pl_message m = encodeLine(line, 1000u + static_cast<unsigned>(i), static_cast<std::uint8_t>(i), nullptr);
+        if (!(*link)->send(m)) return 1;
+        const pl_line& l = m.u.line;
+        char buf[1024];
+        std::snprintf(buf, sizeof buf,
+                      "\"p0_x\": %.1f, \"p0_y\": %.1f, \"p0_z\": %.1f, \"p1_x\": %.1f, \"p1_y\": %.1f, \"p1_z\": %.1f, "
+                      "\"pick_x\": %.1f, \"pick_y\": %.1f, \"pick_z\": %.1f, \"dir_x\": %.4f, \"dir_y\": %.4f, \"dir_z\": %.4f, "
+                      "\"frame_id\": %u, \"index\": %u, \"ref\": %u, \"support\": %u, \"confidence\": %.6f, \"cluster\": %u",
+                      l.p0.x * 0.1, l.p0.y * 0.1, l.p0.z * 0.1, l.p1.x * 0.1, l.p1.y * 0.1, l.p1.z * 0.1,
+                      l.pick.x * 0.1, l.pick.y * 0.1, l.pick.z * 0.1, l.direction.x * 1e-4, l.direction.y * 1e-4,
+                      l.direction.z * 1e-4, l.frame_id, l.index, l.ref, l.support, l.confidence / 255.0, l.cluster);
+        expect("LINE", buf);
+    }
+    FruitPose fruit;
+    fruit.centre_mm = {33.3f, -44.4f, 777.7f};
+    fruit.radius_mm = 36.5f;
+    fruit.approach = Eigen::Vector3f(0.6f, 0.0f, -0.8f);
+    fruit.branchId = 2;
+    fruit.confidence = 0.93f;
+    const pl_message fm = encodeFruit(fruit, 2000u, 0, nullptr);
+    if (!(*link)->send(fm)) return 1;
+    {
+        const pl_fruit& f = fm.u.fruit;
+        char buf[1024];
+        std::snprintf(buf, sizeof buf,
+                      "\"centre_x\": %.1f, \"centre_y\": %.1f, \"centre_z\": %.1f, \"approach_x\": %.4f, \"approach_y\": %.4f, "
+                      "\"approach_z\": %.4f, \"frame_id\": %u, \"index\": %u, \"ref\": %u, \"radius\": %.1f, \"branch\": %u, "
+                      "\"confidence\": %.6f, \"flags\": %u",
+                      f.centre.x * 0.1, f.centre.y * 0.1, f.centre.z * 0.1, f.approach.x * 1e-4, f.approach.y * 1e-4,
+                      f.approach.z * 1e-4, f.frame_id, f.index, f.ref, f.radius * 0.1, f.branch, f.confidence / 255.0, f.flags);
+        expect("FRUIT", buf);
+    }
+    pl_message hb{};
+    hb.type = PL_MSG_HEARTBEAT;
+    hb.u.heartbeat = {123456u, PL_STATE_RUNNING, PL_PROFILE_LITCHI_BRANCH, 42u, PL_FAULT_NONE};
+    if (!(*link)->send(hb)) return 1;
+    expect("HEARTBEAT", "\"uptime_ms\": 123456, \"state\": 1, \"profile\": 1, \"frames_processed\": 42, \"active_fault\": 0");
+    pl_message fault{};
+    fault.type = PL_MSG_FAULT;
+    fault.u.fault = {PL_FAULT_CAMERA_TIMEOUT, 1, 2, 3, 77u, 110};
+    if (!(*link)->send(fault)) return 1;
+    expect("FAULT", "\"code\": 1, \"active\": 1, \"severity\": 2, \"count\": 3, \"frame_id\": 77, \"detail\": 110");
+    std::fprintf(json, "\n]\n");
+    std::fclose(json);
+    return 0;
+}
