@@ -1,0 +1,71 @@
+#include "tools/scenegen/ground_truth.hpp"
+
+#include <cmath>
+
+namespace pickline::scenegen {
+
+std::vector<Vec3> resampleCentreline(const std::vector<Vec3>& centreline) {
+    std::vector<Vec3> out;
+    if (centreline.empty()) return out;
+    out.push_back(centreline.front());
+    for (std::size_t i = 0; i + 1 < centreline.size(); ++i) {
+        const Vec3 a = centreline[i];
+        const Vec3 b = centreline[i + 1];
+        const int steps = std::max(1, static_cast<int>(std::ceil(norm(b - a) / kCentrelineSample_mm)));
+        for (int s = 1; s <= steps; ++s) out.push_back(lerp(a, b, static_cast<double>(s) / steps));
+    }
+    return out;
+}
+
+bool colourPixelOf(const CameraModel& colour, const Pose& colourFromDepth, Vec3 p_mm, int& u, int& v) {
+    const Vec3 c = colourFromDepth.apply(p_mm);
+    if (c.z <= 1.0) return false;
+    const Intrinsics& k = colour.intrinsics;
+    const double fu = std::floor(k.fx * c.x / c.z + k.cx + 0.5);
+    const double fv = std::floor(k.fy * c.y / c.z + k.cy + 0.5);
+    if (fu < 0.0 || fv < 0.0 || fu >= k.width || fv >= k.height) return false;
+    u = static_cast<int>(fu);
+    v = static_cast<int>(fv);
+    return true;
+}
+
+FrameTruth computeTruth(int frame, const Scene& scene, const CameraModel& colour, const Pose& colourFromDepth,
+                        const std::vector<std::uint16_t>& instances) {
+    FrameTruth truth;
+    truth.frame = frame;
+    std::vector<std::int64_t> pixels(scene.objects.size() + 1, 0);
+    for (std::uint16_t id : instances) {
+        if (id > 0 && id <= scene.objects.size()) ++pixels[id];
+    }
+    const int width = colour.intrinsics.width;
+    for (const SceneObject& o : scene.objects) {
+        ObjectTruth t;
+        t.id = o.id;
+        t.kind = o.kind;
+        t.visiblePx = pixels[static_cast<std::size_t>(o.id)];
+        if (o.kind == ObjectKind::kFruit) {
+            t.centre_mm = o.centre_mm;
+            t.radius_mm = o.fruitRadius_mm;
+            t.branch = o.branch;
+            t.pose = o.pose;
+        } else {
+            t.fruitBearing = o.fruitBearing;
+            t.pickingPoint_mm = o.pickingPoint_mm;
+            t.fruits = o.fruits;
+            const std::vector<Vec3> samples = resampleCentreline(o.centreline);
+            for (const Vec3& p : samples) {
+                int u = 0, v = 0;
+                if (!colourPixelOf(colour, colourFromDepth, p, u, v)) continue;
+                const std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(width) +
+                                      static_cast<std::size_t>(u);
+                if (instances[i] == o.id) t.visibleCentreline.push_back(p);
+            }
+            // A hidden branch keeps the line of its whole centreline, so every branch has one.
+            t.line = pcaLine(t.visibleCentreline.empty() ? samples : t.visibleCentreline);
+        }
+        truth.objects.push_back(std::move(t));
+    }
+    return truth;
+}
+
+}  // namespace pickline::scenegen

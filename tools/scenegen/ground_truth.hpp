@@ -1,0 +1,56 @@
+// Ground truth of one rendered frame (REPLAY-FORMAT.md, truth.json), measured on the rendered
+// colour image the way the papers measured it: a branch's line is the PCA line of the centreline
+// points whose colour pixel shows that branch, clipped to their extent; visible_px counts the
+// object's colour pixels.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "algorithms/core/camera_model.hpp"
+#include "tools/scenegen/pca_line.hpp"
+#include "tools/scenegen/scene.hpp"
+#include "tools/scenegen/vec3.hpp"
+
+namespace pickline::scenegen {
+
+struct ObjectTruth {
+    int id = 0;
+    ObjectKind kind = ObjectKind::kBranch;
+    std::int64_t visiblePx = 0;
+    // Branches.
+    bool fruitBearing = false;
+    Line3 line;
+    Vec3 pickingPoint_mm;
+    std::vector<int> fruits;
+    std::vector<Vec3> visibleCentreline;  // depth-frame samples whose colour pixel shows the branch
+    // Fruits.
+    Vec3 centre_mm;
+    double radius_mm = 0.0;
+    int branch = 0;
+    Vec3 pose;
+};
+
+struct FrameTruth {
+    int frame = 0;
+    std::vector<ObjectTruth> objects;  // in id order
+};
+
+// Spacing of the centreline samples tested for visibility.
+inline constexpr double kCentrelineSample_mm = 1.0;
+
+// Centreline of a branch resampled every kCentrelineSample_mm (depth frame).
+std::vector<Vec3> resampleCentreline(const std::vector<Vec3>& centreline);
+
+// The colour pixel (rounded) that a depth-frame point falls on; false when outside the image.
+bool colourPixelOf(const CameraModel& colour, const Pose& colourFromDepth, Vec3 p_mm, int& u, int& v);
+
+// `instances` is the colour camera's instance map; `colourFromDepth` the pose it was rendered with.
+FrameTruth computeTruth(int frame, const Scene& scene, const CameraModel& colour, const Pose& colourFromDepth,
+                        const std::vector<std::uint16_t>& instances);
+
+// truth.json text: keys as REPLAY-FORMAT.md, millimetres rounded to 0.01, poses to 1e-4.
+std::string truthJson(const FrameTruth& truth);
+
+}  // namespace pickline::scenegen
