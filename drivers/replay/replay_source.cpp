@@ -127,9 +127,12 @@ GrabResult ReplaySource::grab(RgbdFrame& frame, int timeout_ms) noexcept {
         return GrabResult::failed(Error::make(ErrorCode::kInternal, "replay: grab() before configure()"));
     }
     // Sizes were fixed by configure(); a mismatch is a bug in the caller, not a bad file.
+    const auto colourSized = [&](const auto& view) {
+        return view.empty() || (view.width() == format_.colourWidth && view.height() == format_.colourHeight);
+    };
     if (frame.colour.width() != format_.colourWidth || frame.colour.height() != format_.colourHeight ||
         frame.depth.width() != format_.depthWidth || frame.depth.height() != format_.depthHeight ||
-        (format_.labels && frame.labels.empty()) || (format_.instances && frame.instances.empty())) {
+        !colourSized(frame.labels) || !colourSized(frame.instances)) {
         return GrabResult::failed(Error::make(
             ErrorCode::kInternal, "replay: frame buffers do not match the configured format"));
     }
@@ -149,8 +152,9 @@ GrabResult ReplaySource::grab(RgbdFrame& frame, int timeout_ms) noexcept {
     frame.sequence = sequence_++;
     frame.colourTimestamp_us = entry.t_us + loopOffset_us_;
     frame.depthTimestamp_us = frame.colourTimestamp_us;  // replayed pairs are registered in time
-    frame.hasLabels = !paths.labels.empty();
-    frame.hasInstances = !paths.instances.empty();
+    // Truth is decoded only into the buffers the caller gave: no buffer, no decoding time.
+    frame.hasLabels = !paths.labels.empty() && !frame.labels.empty();
+    frame.hasInstances = !paths.instances.empty() && !frame.instances.empty();
     frame.status = FrameStatus::kError;
     auto decoded = decode(paths, frame);
     if (!decoded) {

@@ -3,7 +3,8 @@
 // buffers without touching the heap. Paced mode sleeps until each frame's t_us (absolute
 // CLOCK_MONOTONIC time, so lateness does not accumulate); fast mode delivers frames at once.
 // A missing, corrupt, truncated or wrong-size file fails that frame only, naming the frame and
-// the file; the next grab() moves on to the next frame.
+// the file; the next grab() moves on to the next frame. Truth labels and instances are decoded
+// only when the frame has them and the caller's RgbdFrame has a buffer (a non-empty view) for them.
 #pragma once
 
 #include <cstddef>

@@ -3,6 +3,7 @@
 #include <time.h>
 
 #include <cstdio>
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -114,6 +115,18 @@ TEST_F(ReplaySourceTest, FolderWithoutTruthHasNoLabelBuffers) {
     ASSERT_EQ(grab().outcome(), GrabOutcome::kFrame);
     EXPECT_FALSE(storage_->frame.hasLabels);
     EXPECT_TRUE(storage_->frame.labels.empty());
+}
+
+TEST_F(ReplaySourceTest, TruthIsDecodedOnlyIntoBuffersTheCallerGives) {
+    write();
+    openSource();
+    storage_->frame.labels = LabelView();
+    std::fill(storage_->instances.begin(), storage_->instances.end(), std::uint16_t{0xbeef});
+    storage_->frame.instances = InstanceView();
+    ASSERT_EQ(grab().outcome(), GrabOutcome::kFrame);
+    EXPECT_FALSE(storage_->frame.hasLabels);
+    EXPECT_FALSE(storage_->frame.hasInstances);
+    EXPECT_EQ(storage_->instances[0], 0xbeef);
 }
 
 TEST_F(ReplaySourceTest, LoopWrapsWithRisingTimestamps) {

@@ -1,0 +1,23 @@
+# pickline::app: the frame loop, profiles and start-up; the `pickline` executable on top.
+# Profiles are one file each in profiles/ (picked up here) plus one line in profile_list.inc;
+# a profile that uses an algorithm library adds it to target_link_libraries below.
+find_package(Threads REQUIRED)
+file(GLOB PICKLINE_APP_PROFILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/profiles/*.cpp)
+add_library(pickline_app STATIC
+  command_line.cpp
+  frame_loop.cpp
+  frame_ring.cpp
+  pickline_app.cpp
+  profile_registry.cpp
+  stage_profiler.cpp
+  targets_json.cpp
+  text_buffer.cpp
+  ${PICKLINE_APP_PROFILES})
+add_library(pickline::app ALIAS pickline_app)
+pickline_target_defaults(pickline_app)
+target_link_libraries(pickline_app PUBLIC pickline::replay pickline::camera pickline::config pickline::core
+                      Threads::Threads)
+
+add_executable(pickline main.cpp)
+pickline_target_defaults(pickline)
+target_link_libraries(pickline PRIVATE pickline::app)

@@ -1,0 +1,225 @@
+#include "firmware/app/frame_loop.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include "firmware/app/monotonic_clock.hpp"
+#include "firmware/app/targets_json.hpp"
+#include "firmware/app/text_buffer.hpp"
+
+namespace pickline {
+
+namespace {
+
+// Room for one targets line: the fixed keys and every stage, an escaped error message, and
+// each list entry at its longest (every number printed with its full width).
+std::size_t lineBytesFor(const FrameLoopOptions& o) noexcept {
+    return 1024 + 64 * StageTimer::kMaxStages + 6 * Error::kMaxMessage +
+           512 * static_cast<std::size_t>(o.maxLines) + 384 * static_cast<std::size_t>(o.maxFruits) +
+           384 * static_cast<std::size_t>(o.maxBunches);
+}
+
+const char* const kNoLabels =
+    "no label map for this frame: the profile needs one (--segmenter truth needs labels.png)";
+
+}  // namespace
+
+Status FrameLoop::configure(const Config& config, const FrameLoopOptions& options, CameraSource& source,
+                            Profile& profile, Arena& arena) {
+    options_ = options;
+    source_ = &source;
+    profile_ = &profile;
+    auto format = source.configure(arena);
+    if (!format) return std::unexpected(format.error());
+    format_ = *format;
+    if (format_.colourWidth > config.limits.maxColourWidth || format_.colourHeight > config.limits.maxColourHeight ||
+        format_.depthWidth > config.limits.maxDepthWidth || format_.depthHeight > config.limits.maxDepthHeight) {
+        return PICKLINE_FAIL(ErrorCode::kCapacity,
+                             "%s: colour %dx%d / depth %dx%d exceed limits max_colour %dx%d / max_depth %dx%d",
+                             source.description(), format_.colourWidth, format_.colourHeight,
+                             format_.depthWidth, format_.depthHeight, config.limits.maxColourWidth,
+                             config.limits.maxColourHeight, config.limits.maxDepthWidth,
+                             config.limits.maxDepthHeight);
+    }
+    FrameRingOptions ring;
+    ring.slots = options.ringSlots;
+    // Truth labels are decoded only when they are the label map the profile gets.
+    ring.labels = options.segmenter == SegmenterKind::kTruth && format_.labels;
+    ring.instances = false;  // no profile reads truth instances
+    PICKLINE_TRY(ring_.configure(ring, format_, arena));
+    PICKLINE_TRY(profile.configure(config, format_.calibration, arena));
+    PICKLINE_TRY(targets_.lines.configure(static_cast<std::size_t>(options.maxLines), arena, "targets.lines"));
+    PICKLINE_TRY(targets_.fruits.configure(static_cast<std::size_t>(options.maxFruits), arena, "targets.fruits"));
+    PICKLINE_TRY(targets_.bunches.configure(static_cast<std::size_t>(options.maxBunches), arena, "targets.bunches"));
+    auto line = arena.allocate<char>(lineBytesFor(options), "targets.line_buffer");
+    if (!line) return std::unexpected(line.error());
+    lineBuffer_ = *line;
+    lastLineBytes_ = 0;
+    PICKLINE_TRY(profiler_.configure(arena));
+    pending_ = false;
+    handedOver_ = 0;
+    captured_ = dropped_ = timeouts_ = processed_ = errors_ = 0;
+    writeFailures_ = 0;
+    if (!arena.isSizing() && !ring_.empty().pop(current_)) {
+        return PICKLINE_FAIL(ErrorCode::kInternal, "frame ring: no empty slot at start");
+    }
+    return {};
+}
+
+CaptureStep FrameLoop::captureStep(int timeout_ms) noexcept {
+    if (!pending_) {
+        if (options_.maxFrames != 0 && handedOver_ >= options_.maxFrames) return CaptureStep::kEndOfStream;
+        FrameSlot& slot = ring_.slot(current_);
+        const std::int64_t start = monotonicNs();
+        const GrabResult r = source_->grab(slot.frame, timeout_ms);
+        slot.grab_us = (monotonicNs() - start + 500) / 1000;
+        switch (r.outcome()) {
+            case GrabOutcome::kTimeout:
+                timeouts_.fetch_add(1, std::memory_order_relaxed);
+                return CaptureStep::kTimeout;
+            case GrabOutcome::kEndOfStream:
+                return CaptureStep::kEndOfStream;
+            case GrabOutcome::kFrame:
+                slot.error.reset();
+                break;
+            case GrabOutcome::kError:
+                slot.error = *r.error();
+                break;
+        }
+        slot.outcome = r.outcome();
+        pending_ = true;
+        captured_.fetch_add(1, std::memory_order_relaxed);
+    }
+    std::uint32_t next = 0;
+    if (ring_.empty().pop(next)) {
+        // Cannot fail: there are as many cells as slots, and this slot is in neither queue.
+        ring_.filled().push(current_);
+        current_ = next;
+        pending_ = false;
+        ++handedOver_;
+        return CaptureStep::kHandedOver;
+    }
+    if (options_.dropWhenFull) {
+        pending_ = false;
+        dropped_.fetch_add(1, std::memory_order_relaxed);
+        return CaptureStep::kDropped;
+    }
+    return CaptureStep::kWaitingForSlot;
+}
+
+void FrameLoop::abandonPending() noexcept {
+    if (!pending_) return;
+    pending_ = false;
+    dropped_.fetch_add(1, std::memory_order_relaxed);
+}
+
+bool FrameLoop::processStep() noexcept {
+    std::uint32_t index = 0;
+    if (!ring_.filled().pop(index)) return false;
+    FrameSlot& slot = ring_.slot(index);
+    const std::int64_t start = monotonicNs();
+    timer_.reset();
+    targets_.clear();
+    timer_.record("capture", slot.grab_us);
+
+    const char* error = nullptr;
+    Status status;
+    if (slot.outcome == GrabOutcome::kError) {
+        error = slot.error ? slot.error->message() : "capture failed";
+    } else {
+        ConstLabelView labels;
+        if (options_.segmenter == SegmenterKind::kTruth && slot.frame.hasLabels) labels = slot.frame.labels;
+        if (profile_->needsLabels() && labels.empty()) {
+            error = kNoLabels;
+        } else {
+            status = profile_->process(slot.frame, labels, targets_, timer_);
+            if (!status) error = status.error().message();
+        }
+    }
+    if (error != nullptr) targets_.clear();  // no half-made targets from a failed frame
+    timer_.record("total", slot.grab_us + (monotonicNs() - start + 500) / 1000);
+
+    const std::int64_t outputStart = monotonicNs();
+    writeLines(slot, error);
+    profiler_.add(timer_);
+    profiler_.add("output", (monotonicNs() - outputStart + 500) / 1000);
+    if (error != nullptr) errors_.fetch_add(1, std::memory_order_relaxed);
+    processed_.fetch_add(1, std::memory_order_relaxed);
+    ring_.empty().push(index);  // last: the slot's error message was in use until here
+    return true;
+}
+
+void FrameLoop::writeLines(const FrameSlot& slot, const char* error) noexcept {
+    TextBuffer line(lineBuffer_.data(), lineBuffer_.size());
+    TargetsLine t;
+    t.frameId = slot.frame.frameId;
+    t.t_us = slot.frame.colourTimestamp_us;
+    t.profile = profile_->name();
+    t.error = error;
+    t.targets = &targets_;
+    t.outputs = profile_->outputs();
+    t.stages = &timer_;
+    if (!formatTargetsLine(line, t)) {
+        line.clear();
+        t.error = "targets line does not fit its buffer (limits too small for this frame)";
+        t.targets = nullptr;
+        formatTargetsLine(line, t);
+    }
+    lastLineBytes_ = line.size() > 0 ? line.size() - 1 : 0;
+    if (options_.targetsFd >= 0) writeAll(options_.targetsFd, line.data(), line.size());
+    const std::uint64_t n = processed_.load(std::memory_order_relaxed);
+    if (options_.consoleFd >= 0 && options_.reportEvery > 0 &&
+        n % static_cast<std::uint64_t>(options_.reportEvery) == 0) {
+        writeConsole(slot, error);
+    }
+}
+
+void FrameLoop::writeConsole(const FrameSlot& slot, const char* error) noexcept {
+    TextBuffer out(console_, sizeof console_);
+    out.append("frame %lld ", static_cast<long long>(slot.frame.frameId));
+    if (error != nullptr) {
+        out.append("error: %s", error);
+    } else {
+        out.append("ok: %s", targets_.summary[0] != '\0' ? targets_.summary : "-");
+        if (profile_->outputs() & kTargetLines) out.append(", %zu lines", targets_.lines.size());
+        if (profile_->outputs() & kTargetFruits) out.append(", %zu fruits", targets_.fruits.size());
+        if (profile_->outputs() & kTargetBunches) out.append(", %zu bunches", targets_.bunches.size());
+    }
+    out.append(" |");
+    for (int i = 0; i < timer_.count(); ++i) {
+        out.append(" %s %.2f ms", timer_.name(i), static_cast<double>(timer_.us(i)) / 1000.0);
+    }
+    std::size_t n = out.size();  // on overflow: what fitted, always < sizeof console_
+    if (out.overflow() && n + 4 <= sizeof console_) {
+        std::memcpy(console_ + n, "...", 3);
+        n += 3;
+    }
+    console_[n++] = '\n';
+    writeAll(options_.consoleFd, console_, n);
+}
+
+void FrameLoop::writeAll(int fd, const char* data, std::size_t size) noexcept {
+    while (size > 0) {
+        const ssize_t n = ::write(fd, data, size);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            ++writeFailures_;
+            return;
+        }
+        data += n;
+        size -= static_cast<std::size_t>(n);
+    }
+}
+
+FrameCounts FrameLoop::counts() const noexcept {
+    FrameCounts c;
+    c.captured = captured_.load(std::memory_order_relaxed);
+    c.processed = processed_.load(std::memory_order_relaxed);
+    c.errors = errors_.load(std::memory_order_relaxed);
+    c.dropped = dropped_.load(std::memory_order_relaxed);
+    return c;
+}
+
+}  // namespace pickline

@@ -1,0 +1,3 @@
+#include "firmware/app/pickline_app.hpp"
+
+int main(int argc, char** argv) { return pickline::runPickline(argc, argv); }

@@ -1,0 +1,299 @@
+#include "firmware/app/pickline_app.hpp"
+
+#include <fcntl.h>
+#include <pthread.h>
+#include <signal.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "drivers/replay/replay_source.hpp"
+#include "firmware/app/command_line.hpp"
+#include "firmware/app/frame_loop.hpp"
+#include "firmware/app/profile_registry.hpp"
+
+namespace pickline {
+
+namespace {
+
+std::atomic<bool> gStop{false};
+std::atomic<int> gSignal{0};
+static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free,
+              "set from a signal handler");
+
+void onSignal(int signal) {
+    gSignal.store(signal);
+    gStop.store(true);
+}
+
+// Both threads poll their queue this often when it is empty or full: short against a frame
+// (33 ms at 30 Hz), long against a syscall.
+constexpr long kPollNs = 100 * 1000;
+
+void pollPause() noexcept {
+    const timespec ts{0, kPollNs};
+    nanosleep(&ts, nullptr);
+}
+
+int startupError(const Error& e) {
+    std::fprintf(stderr, "pickline: %s\n", e.message());
+    return kExitStartupError;
+}
+
+const char* linkName(LinkKind kind) {
+    switch (kind) {
+        case LinkKind::kNone: return "none";
+        case LinkKind::kSerial: return "serial";
+        case LinkKind::kCan: return "can";
+    }
+    return "unknown";
+}
+
+struct Program {
+    Config config;
+    CommandLine line;
+    const ProfileEntry* profileEntry = nullptr;
+    std::unique_ptr<ReplaySource> source;
+    std::unique_ptr<Profile> profile;
+    FrameLoopOptions options;
+    std::unique_ptr<FrameLoop> loop;
+    std::unique_ptr<Arena> arena;
+    int targetsFd = -1;
+};
+
+Status chooseSourceAndProfile(Program& p) {
+    const Config& c = p.config;
+    if (c.camera.source != CameraSourceKind::kReplay) {
+        return PICKLINE_FAIL(ErrorCode::kInvalidArgument,
+                             "%s: camera source %s is not built into this pickline yet; use --replay DIR",
+                             c.sourceName.c_str(), c.camera.source == CameraSourceKind::kV4l2 ? "v4l2" : "libcamera");
+    }
+    if (c.camera.replayDir.empty()) {
+        return PICKLINE_FAIL(ErrorCode::kInvalidArgument,
+                             "%s: no replay folder: set camera.replay_dir or pass --replay DIR", c.sourceName.c_str());
+    }
+    p.profileEntry = findProfile(c.pipeline.profile);
+    if (p.profileEntry == nullptr) {
+        std::string known;
+        for (const ProfileEntry& e : profileRegistry()) known += (known.empty() ? "" : ", ") + std::string(e.name);
+        return PICKLINE_FAIL(ErrorCode::kNotFound, "unknown profile '%s'; this pickline has: %s",
+                             c.pipeline.profile.c_str(), known.c_str());
+    }
+    p.profile = p.profileEntry->make();
+    if (c.pipeline.segmenter != SegmenterKind::kTruth && p.profile->needsLabels()) {
+        return PICKLINE_FAIL(ErrorCode::kInvalidArgument,
+                             "profile %s needs a label map and segmenter %s is not wired into the frame "
+                             "loop yet; use --segmenter truth on a replay with labels",
+                             p.profile->name(), segmenterName(c.pipeline.segmenter));
+    }
+    ReplayOptions replay;
+    replay.paced = c.camera.paced;
+    replay.loop = c.camera.loop;
+    replay.maxPngBytes = c.limits.maxPngBytes;
+    auto source = ReplaySource::open(c.camera.replayDir, replay);
+    if (!source) return std::unexpected(source.error());
+    p.source = std::move(*source);
+    return {};
+}
+
+void fillLoopOptions(Program& p) {
+    const Config& c = p.config;
+    FrameLoopOptions& o = p.options;
+    o.segmenter = c.pipeline.segmenter;
+    // Paced replay behaves like a camera that keeps its rate; fast replay scores every frame.
+    o.dropWhenFull = c.camera.paced;
+    o.ringSlots = c.limits.frameRing;
+    o.maxLines = c.limits.maxLines;
+    o.maxFruits = c.limits.maxFruits;
+    o.maxBunches = c.limits.maxClusters;
+    o.reportEvery = c.output.reportEvery;
+    o.consoleFd = STDOUT_FILENO;
+    o.maxFrames = p.line.frames;
+}
+
+// The sizing pass learns the exact size; then the one allocation, and the real configuration.
+Status configureWithOneArena(Program& p) {
+    p.loop = std::make_unique<FrameLoop>();
+    Arena sizing = Arena::sizing();
+    PICKLINE_TRY(p.loop->configure(p.config, p.options, *p.source, *p.profile, sizing));
+    auto arena = Arena::create(sizing.used());
+    if (!arena) return std::unexpected(arena.error());
+    p.arena = std::make_unique<Arena>(std::move(*arena));
+    PICKLINE_TRY(p.loop->configure(p.config, p.options, *p.source, *p.profile, *p.arena));
+    if (p.arena->used() != sizing.used()) {
+        return PICKLINE_FAIL(ErrorCode::kInternal, "arena: sizing pass counted %zu bytes, configuration used %zu",
+                             sizing.used(), p.arena->used());
+    }
+    p.arena->freeze();
+    return {};
+}
+
+void printStartup(const Program& p) {
+    const Config& c = p.config;
+    const double mib = 1.0 / (1024.0 * 1024.0);
+    std::printf("pickline: configuration %s\n", c.sourceName.c_str());
+    std::printf("  profile %s, segmenter %s, working range %.0f-%.0f mm\n", p.profile->name(),
+                segmenterName(c.pipeline.segmenter), c.registration.minDepth_mm, c.registration.maxDepth_mm);
+    std::printf("  limits: colour %dx%d, depth %dx%d, ring %d slots, %d lines, %d fruits, %d clusters\n",
+                c.limits.maxColourWidth, c.limits.maxColourHeight, c.limits.maxDepthWidth,
+                c.limits.maxDepthHeight, c.limits.frameRing, c.limits.maxLines, c.limits.maxFruits,
+                c.limits.maxClusters);
+    std::printf("  targets-out %s, profile-out %s, console every %d frames, link %s\n",
+                c.output.targetsOut.empty() ? "none" : c.output.targetsOut.c_str(),
+                c.output.profileOut.empty() ? "none" : c.output.profileOut.c_str(), c.output.reportEvery,
+                linkName(c.link.kind));
+    if (p.line.frames != 0) std::printf("  stop after %llu frames\n", static_cast<unsigned long long>(p.line.frames));
+    if (c.pipeline.segmenter != SegmenterKind::kTruth) {
+        std::printf("  note: segmenter %s is not wired into the frame loop yet; profiles get no label map\n",
+                    segmenterName(c.pipeline.segmenter));
+    } else if (!p.loop->format().labels) {
+        std::printf("  note: the replay has no labels.png; profiles get no label map\n");
+    }
+    if (c.link.kind != LinkKind::kNone) {
+        std::printf("  note: link %s is not wired into the frame loop yet; targets go to --targets-out only\n",
+                    linkName(c.link.kind));
+    }
+    std::printf("source: %s\n", p.source->description());
+    std::printf("arena: %.1f MiB (%zu bytes) in one allocation; %u frame slots of %.1f MiB\n",
+                static_cast<double>(p.arena->capacity()) * mib, p.arena->capacity(), p.loop->ring().slotCount(),
+                static_cast<double>(p.loop->ring().slotBytes()) * mib);
+    std::fflush(stdout);
+}
+
+void installSignals() {
+    struct sigaction sa {};
+    sa.sa_handler = onSignal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+}
+
+// Capture on its own thread (created here, at start-up); the pipeline on this one.
+void runThreads(FrameLoop& loop, int timeout_ms) {
+    std::atomic<bool> captureDone{false};
+    // The capture thread never takes the signals: they reach this thread, which stops both.
+    sigset_t block;
+    sigset_t previous;
+    sigemptyset(&block);
+    sigaddset(&block, SIGINT);
+    sigaddset(&block, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &block, &previous);
+    std::thread capture([&] {
+        while (!gStop.load(std::memory_order_relaxed)) {
+            const CaptureStep step = loop.captureStep(timeout_ms);
+            if (step == CaptureStep::kEndOfStream) break;
+            if (step == CaptureStep::kWaitingForSlot) pollPause();
+        }
+        loop.abandonPending();
+        captureDone.store(true, std::memory_order_release);
+    });
+    pthread_sigmask(SIG_SETMASK, &previous, nullptr);
+
+    while (true) {
+        if (loop.processStep()) continue;
+        if (captureDone.load(std::memory_order_acquire)) {
+            while (loop.processStep()) {
+            }
+            break;
+        }
+        pollPause();
+    }
+    capture.join();
+}
+
+void printSummary(const FrameLoop& loop) {
+    const FrameCounts n = loop.counts();
+    if (gSignal.load() != 0) std::printf("pickline: stopped by %s\n", gSignal.load() == SIGINT ? "SIGINT" : "SIGTERM");
+    std::printf("pickline: %llu frames captured, %llu processed, %llu errors, %llu dropped (ring full), "
+                "%llu timeouts\n",
+                static_cast<unsigned long long>(n.captured), static_cast<unsigned long long>(n.processed),
+                static_cast<unsigned long long>(n.errors), static_cast<unsigned long long>(n.dropped),
+                static_cast<unsigned long long>(loop.timeouts()));
+    if (loop.writeFailures() != 0) {
+        std::printf("pickline: %llu writes of targets or console lines failed\n",
+                    static_cast<unsigned long long>(loop.writeFailures()));
+    }
+    const StageProfiler& prof = loop.profiler();
+    std::printf("%-20s %8s %10s %10s %10s %10s\n", "stage", "count", "min_us", "median_us", "p99_us", "max_us");
+    for (int i = 0; i < prof.stageCount(); ++i) {
+        const StageStats s = prof.stats(i);
+        std::printf("%-20s %8llu %10lld %10lld %10lld %10lld\n", s.name, static_cast<unsigned long long>(s.count),
+                    static_cast<long long>(s.min_us), static_cast<long long>(s.median_us),
+                    static_cast<long long>(s.p99_us), static_cast<long long>(s.max_us));
+    }
+    std::fflush(stdout);
+}
+
+Status writeProfile(const FrameLoop& loop, const std::string& path) {
+    std::vector<char> text(1024 + 256 * static_cast<std::size_t>(StageProfiler::kMaxStages));
+    const std::size_t n = loop.profiler().formatJson(text.data(), text.size(), loop.counts());
+    if (n == 0) return PICKLINE_FAIL(ErrorCode::kInternal, "%s: profile does not fit its buffer", path.c_str());
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    if (f == nullptr) return std::unexpected(Error::fromErrno(ErrorCode::kIo, errno, "%s", path.c_str()));
+    const std::size_t wrote = std::fwrite(text.data(), 1, n, f);
+    if (std::fclose(f) != 0 || wrote != n) {
+        return std::unexpected(Error::fromErrno(ErrorCode::kIo, errno, "%s: write failed", path.c_str()));
+    }
+    return {};
+}
+
+}  // namespace
+
+int runPickline(int argc, const char* const* argv) {
+    auto line = parseCommandLine(argc, argv);
+    if (!line) {
+        std::fprintf(stderr, "pickline: %s\n(pickline --help lists the options)\n", line.error().message());
+        return kExitUsage;
+    }
+    if (line->help) {
+        std::fputs(usageText().c_str(), stdout);
+        return kExitOk;
+    }
+    Program p;
+    p.line = *line;
+    auto config = loadConfig(p.line.configPath.c_str());
+    if (!config) return startupError(config.error());
+    p.config = std::move(*config);
+    if (auto s = applyCommandLine(p.line, p.config); !s) return startupError(s.error());
+    if (auto s = validateConfig(p.config); !s) return startupError(s.error());
+    if (auto s = chooseSourceAndProfile(p); !s) return startupError(s.error());
+    fillLoopOptions(p);
+    if (!p.config.output.targetsOut.empty()) {
+        // Opened before configuring so that the loop writes to it; --check leaves it untouched.
+        if (!p.line.check) {
+            p.targetsFd = ::open(p.config.output.targetsOut.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+            if (p.targetsFd < 0) {
+                return startupError(Error::fromErrno(ErrorCode::kIo, errno, "--targets-out %s",
+                                                     p.config.output.targetsOut.c_str()));
+            }
+        }
+        p.options.targetsFd = p.targetsFd;
+    }
+    if (auto s = configureWithOneArena(p); !s) return startupError(s.error());
+    printStartup(p);
+    if (p.line.check) {
+        std::printf("effective configuration:\n%s", describeConfig(p.config).c_str());
+        std::printf("pickline: configuration OK\n");
+        return kExitOk;
+    }
+    installSignals();
+    runThreads(*p.loop, p.config.camera.frameTimeout_ms);
+    printSummary(*p.loop);
+    if (p.targetsFd >= 0 && ::close(p.targetsFd) != 0) {
+        return startupError(Error::fromErrno(ErrorCode::kIo, errno, "--targets-out %s",
+                                             p.config.output.targetsOut.c_str()));
+    }
+    if (!p.config.output.profileOut.empty()) {
+        if (auto s = writeProfile(*p.loop, p.config.output.profileOut); !s) return startupError(s.error());
+    }
+    return kExitOk;
+}
+
+}  // namespace pickline

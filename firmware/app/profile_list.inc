@@ -1,0 +1,4 @@
+// The built-in profiles: PICKLINE_PROFILE(name, factory, summary). One line per profile; the
+// factory is defined in the profile's own file under firmware/app/profiles/.
+PICKLINE_PROFILE("inspect", makeInspectProfile,
+                 "valid depth, depth min/median/max in the working range, label histogram")
