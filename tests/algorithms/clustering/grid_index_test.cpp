@@ -1,0 +1,148 @@
+#include "algorithms/clustering/grid_index.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tests/algorithms/clustering/brute_force.hpp"
+#include "tests/algorithms/clustering/skeleton_cloud.hpp"
+#include "tests/support/alloc_guard.hpp"
+
+namespace pickline::clustering {
+namespace {
+
+struct Fixture {
+    Arena arena = std::move(*Arena::create(32u << 20));
+    PointCloud cloud;
+    GridIndex grid;
+    explicit Fixture(std::size_t capacity) {
+        cloud = *PointCloud::create(arena, capacity, "cloud");
+        EXPECT_TRUE(grid.configure(capacity, arena));
+    }
+};
+
+std::vector<std::uint32_t> gridWithin(const GridIndex& g, float qx, float qy, float qz, float r2) {
+    std::vector<std::uint32_t> out;
+    g.forEachWithin(qx, qy, qz, r2, [&](std::uint32_t j, float) { out.push_back(j); });
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+TEST(GridIndex, RadiusQueriesEqualBruteForceIncludingLatticeTies) {
+    Fixture f(3000);
+    struct Case { double grid; float cell; float radius; std::uint64_t seed; };
+    // Lattice clouds put points exactly on cell boundaries and exactly at the radius.
+    for (const Case c : {Case{0.0, 10.0f, 10.0f, 1}, Case{0.0, 25.0f, 7.5f, 2},
+                         Case{2.5, 10.0f, 10.0f, 3}, Case{5.0, 5.0f, 5.0f, 4}}) {
+        test::makeBoxCloud(2000, 200.0, c.grid, c.seed, f.cloud);
+        ASSERT_TRUE(f.grid.build(f.cloud, c.cell));
+        const float r2 = c.radius * c.radius;
+        for (std::size_t i = 0; i < f.cloud.size(); i += 7) {
+            const float qx = f.cloud.x()[i], qy = f.cloud.y()[i], qz = f.cloud.z()[i];
+            EXPECT_EQ(gridWithin(f.grid, qx, qy, qz, r2), test::bruteWithin(f.cloud, qx, qy, qz, r2))
+                << "point " << i << " cell " << c.cell;
+        }
+    }
+}
+
+TEST(GridIndex, KnnDistancesAreBitIdenticalToBruteForce) {
+    Fixture f(3000);
+    for (std::uint64_t seed : {11u, 12u}) {
+        for (double lattice : {0.0, 3.0}) {
+            test::makeBoxCloud(1200, 150.0, lattice, seed, f.cloud);
+            const auto rows = test::bruteSortedDistances(f.cloud);
+            for (float cell : {4.0f, 15.0f, 60.0f}) {
+                ASSERT_TRUE(f.grid.build(f.cloud, cell));
+                const std::size_t k = 40;
+                std::vector<float> d2(k);
+                std::vector<std::uint32_t> idx(k);
+                for (std::size_t i = 0; i < f.cloud.size(); ++i) {
+                    ASSERT_EQ(f.grid.nearest(static_cast<std::uint32_t>(i), k, d2.data(), idx.data()), k);
+                    for (std::size_t j = 0; j < k; ++j) {
+                        ASSERT_EQ(d2[j], rows[i][j]) << "point " << i << " rank " << j << " cell " << cell;
+                        ASSERT_NE(idx[j], i);
+                        ASSERT_EQ(test::bruteD2(f.cloud, i, idx[j]), d2[j]);
+                    }
+                }
+            }
+        }
+    }
+}
+
+TEST(GridIndex, KnnOnSkeletonCloudAndSmallClouds) {
+    Fixture f(2000);
+    test::makeSkeletonCloud({.points = 800, .seed = 5}, f.cloud);
+    const auto rows = test::bruteSortedDistances(f.cloud);
+    ASSERT_TRUE(f.grid.build(f.cloud, 40.0f));
+    std::vector<float> d2(100);
+    std::vector<std::uint32_t> idx(100);
+    for (std::size_t i = 0; i < f.cloud.size(); ++i) {
+        ASSERT_EQ(f.grid.nearest(static_cast<std::uint32_t>(i), 100, d2.data(), idx.data()), 100u);
+        for (std::size_t j = 0; j < 100; ++j) ASSERT_EQ(d2[j], rows[i][j]);
+    }
+    // Fewer points than k: every other point, ascending; far-apart points need many shells.
+    f.cloud.clear();
+    f.cloud.push(0, 0, 900, 0);
+    f.cloud.push(0, 0, 900, 1);  // duplicate: distance 0
+    f.cloud.push(500, 0, 900, 2);
+    f.cloud.push(-3, 4, 900, 3);
+    ASSERT_TRUE(f.grid.build(f.cloud, 1.0f));
+    ASSERT_EQ(f.grid.nearest(0, 10, d2.data(), idx.data()), 3u);
+    EXPECT_EQ(d2[0], 0.0f);
+    EXPECT_EQ(idx[0], 1u);
+    EXPECT_EQ(d2[1], 25.0f);
+    EXPECT_EQ(d2[2], 250000.0f);
+}
+
+TEST(GridIndex, RejectsBadInputWithClearErrors) {
+    Fixture f(4);
+    f.cloud.push(0, 0, 900, 0);
+    EXPECT_FALSE(f.grid.build(f.cloud, 0.0f));
+    f.cloud.push(std::numeric_limits<float>::quiet_NaN(), 0, 900, 1);
+    auto bad = f.grid.build(f.cloud, 10.0f);
+    ASSERT_FALSE(bad);
+    EXPECT_NE(std::string(bad.error().message()).find("not finite"), std::string::npos);
+    f.cloud.clear();
+    f.cloud.push(1e7f, 0, 0, 0);
+    EXPECT_FALSE(f.grid.build(f.cloud, 1.0f));  // beyond 21-bit cell coordinates
+    std::vector<float> many(5, 0.0f);
+    auto over = f.grid.build(many.data(), many.data(), many.data(), 5, 10.0f);
+    ASSERT_FALSE(over);
+    EXPECT_EQ(over.error().code(), ErrorCode::kCapacity);
+}
+
+TEST(GridIndex, SizingPassMatchesRealConfigure) {
+    Arena sizing = Arena::sizing();
+    GridIndex g;
+    ASSERT_TRUE(g.configure(5000, sizing));
+    auto arena = Arena::create(sizing.used());
+    ASSERT_TRUE(arena);
+    GridIndex real;
+    EXPECT_TRUE(real.configure(5000, *arena));
+    EXPECT_EQ(arena->used(), sizing.used());
+}
+
+TEST(GridIndex, BuildAndQueriesDoNotAllocate) {
+    Fixture f(6000);
+    test::makeSkeletonCloud({.points = 5000, .seed = 9}, f.cloud);
+    std::vector<float> d2(64);
+    std::vector<std::uint32_t> idx(64);
+    ASSERT_TRUE(f.grid.build(f.cloud, 20.0f));  // warm-up
+    test::AllocationGuard guard;
+    std::uint64_t total = 0;
+    for (int frame = 0; frame < 20; ++frame) {
+        ASSERT_TRUE(f.grid.build(f.cloud, 20.0f));
+        for (std::uint32_t i = 0; i < f.cloud.size(); i += 50) {
+            total += f.grid.countWithin(f.cloud.x()[i], f.cloud.y()[i], f.cloud.z()[i], 400.0f);
+            total += f.grid.nearest(i, 64, d2.data(), idx.data());
+        }
+    }
+    EXPECT_EQ(guard.total(), 0u);
+    EXPECT_GT(total, 0u);
+}
+
+}  // namespace
+}  // namespace pickline::clustering

@@ -1,0 +1,3 @@
+pickline_test(pickline_fitting_tests
+  SOURCES jacobi_eigen_test.cpp pca_line_test.cpp
+  LIBS pickline::fitting)

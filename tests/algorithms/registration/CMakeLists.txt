@@ -1,0 +1,3 @@
+pickline_test(pickline_registration_tests
+  SOURCES depth_registration_test.cpp mask_points_test.cpp
+  LIBS pickline::registration)
