@@ -20,7 +20,8 @@ host_pkgs=(cmake ninja-build g++ pkg-config file
   libeigen3-dev libopencv-core-dev libopencv-imgproc-dev libopencv-dnn-dev
   libgpiod-dev libcamera-dev libtomlplusplus-dev nlohmann-json3-dev libspng-dev
   libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
-  python3-can python3-canmatrix)
+  python3-can python3-canmatrix
+  python3-sklearn)
 arm_pkgs=(g++-aarch64-linux-gnu crossbuild-essential-arm64 qemu-user
   libopencv-core-dev:arm64 libopencv-imgproc-dev:arm64 libopencv-dnn-dev:arm64
   libgpiod-dev:arm64 libtomlplusplus-dev:arm64 libspng-dev:arm64
