@@ -1,0 +1,1 @@
+pickline_test(pickline_pipelines_tests SOURCES litchi_branch_pipeline_test.cpp LIBS pickline::litchi_branch)
