@@ -113,11 +113,6 @@ TEST(LitchiBranchPipeline, FindsOneLinePerFruitBearingTwig) {
     ASSERT_TRUE(report) << report.error().message();
     EXPECT_EQ(report->twigRegions, 4u);
     EXPECT_EQ(report->twigRegionsKept, 3u);
-    for (std::uint32_t k = 0; k < report->clustering.evaluatedK; ++k) {
-        const auto& e = report->clustering.table[k];
-        std::printf("K=%u eps=%.2f minPts=%u clusters=%u core=%u\n", k + 1, e.eps_mm, e.minPts, e.clusterCount, e.corePoints);
-    }
-    std::printf("points %u skeleton %u chosen K %u\n", report->points.added, report->skeletonPixels, report->clustering.chosenK);
     ASSERT_EQ(report->lines.fitted, 3u) << "clusters " << report->clustering.clusterCount;
     for (const Twig& t : twigs) {
         const Eigen::Vector3d upper = point(t.u0, t.v0, t.z0);
