@@ -6,8 +6,10 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "algorithms/core/error.hpp"
 
@@ -74,6 +76,13 @@ struct OutputConfig {
     int reportEvery = 1;            // console line every N frames; 0: only the summary
 };
 
+// Where one key's value came from: "pickline.toml:12" for a line of the file, the flag ("--replay")
+// for a command-line override. Keys left at their default have no entry.
+struct ConfigOrigin {
+    std::string key;                // "camera.replay_dir"; a section alone ("camera") for its header
+    std::string where;
+};
+
 struct Config {
     CameraConfig camera;
     LimitsConfig limits;
@@ -84,11 +93,49 @@ struct Config {
     OutputConfig output;
     TriggerKind trigger = TriggerKind::kFreeRun;
     std::string sourceName;         // the file it came from, for messages
+    std::vector<ConfigOrigin> origins;  // file line or flag of every key that was set
 };
 
-// Parses TOML text. `sourceName` prefixes every message ("pickline.toml:12: ...").
+struct SectionBinding;  // config_schema.hpp: a caller's params struct bound to a [section]
+
+struct ParseOptions {
+    // Relative path keys (replay_dir, model_path, targets_out, profile_out) resolve against this
+    // folder; empty keeps them as written. loadConfig passes the file's own folder.
+    std::string_view baseDir;
+    // Further sections (a crop pipeline's params), filled in place; the caller owns the objects.
+    // On failure their contents are unspecified.
+    std::span<const SectionBinding> sections;
+};
+
+// Parses TOML text. `sourceName` prefixes every message ("pickline.toml:12: ..."). Checks every key
+// on its own (type, unit, range, allowed names, unknown keys and sections); checks between keys are
+// left to validateConfig so that command-line overrides can be applied first.
 Expected<Config> parseConfig(std::string_view text, const char* sourceName);
-// Reads and parses a file; unreadable, empty or binary files are errors too.
+Expected<Config> parseConfig(std::string_view text, const char* sourceName,
+                             const ParseOptions& options);
+// Reads and parses a file; unreadable, empty or binary files are errors too. Relative path keys
+// resolve against the file's folder.
 Expected<Config> loadConfig(const char* path);
+Expected<Config> loadConfig(const char* path, std::span<const SectionBinding> sections);
+
+// Sets one key from command-line text ("camera.replay_dir", "scenes/x", "--replay") with the same
+// checks as the file, and records the flag as its origin. Paths are taken as given (relative to the
+// working directory). Built-in sections only.
+Status applyOverride(Config& config, std::string_view dottedKey, std::string_view text,
+                     const char* flag);
+
+// The checks between keys (docs/configuration.md, "Checks between keys"): e.g. camera.replay_dir
+// is required when camera.source = "replay". Call after applying command-line overrides and before
+// start-up; a configuration that fails it must not run.
+Status validateConfig(const Config& config);
+
+// The effective configuration, one `section.key = value` line per key, built-in sections first,
+// then `sections` in order (for `pickline --config FILE --check`). Start-up only.
+std::string describeConfig(const Config& config);
+std::string describeConfig(const Config& config, std::span<const SectionBinding> sections);
+
+// Where a key's value came from ("pickline.toml:12", "--replay"), or nullptr when it kept its
+// default.
+const char* originOf(const Config& config, std::string_view dottedKey);
 
 }  // namespace pickline

@@ -1,0 +1,183 @@
+// The schema of Config's own sections. Defaults are the member initialisers in config.hpp (read
+// back through the accessors, so they are written once); this table adds names, ranges, units,
+// meaning and where each default comes from.
+#include <array>
+
+#include "firmware/config/config_schema.hpp"
+
+namespace pickline {
+
+namespace {
+
+constexpr EnumName kSourceNames[] = {
+    {"replay", static_cast<int>(CameraSourceKind::kReplay)},
+    {"v4l2", static_cast<int>(CameraSourceKind::kV4l2)},
+    {"libcamera", static_cast<int>(CameraSourceKind::kLibcamera)},
+};
+
+constexpr EnumName kSegmenterNames[] = {
+    {"truth", static_cast<int>(SegmenterKind::kTruth)},
+    {"dnn", static_cast<int>(SegmenterKind::kDnn)},
+    {"gmm", static_cast<int>(SegmenterKind::kGmm)},
+};
+
+constexpr EnumName kLinkNames[] = {
+    {"none", static_cast<int>(LinkKind::kNone)},
+    {"serial", static_cast<int>(LinkKind::kSerial)},
+    {"can", static_cast<int>(LinkKind::kCan)},
+};
+
+constexpr EnumName kTriggerNames[] = {
+    {"free_run", static_cast<int>(TriggerKind::kFreeRun)},
+    {"gpio", static_cast<int>(TriggerKind::kGpio)},
+    {"command", static_cast<int>(TriggerKind::kCommand)},
+};
+
+constexpr const char* kDesign = "DESIGN.md";
+constexpr const char* kReplayFormat = "REPLAY-FORMAT.md";
+constexpr const char* kLitchiRange = "litchi paper Sec. II-B-1 (working range 550-1200 mm)";
+constexpr const char* kSensors = "Kinect v2 1920x1080 colour, 512x424 depth; D435i 1280x720 depth";
+constexpr const char* kBudget = "arena budget of one ARM board";
+constexpr const char* kBoard = "board wiring; -1: not wired";
+
+using C = CameraConfig;
+constexpr KeySpec kCameraKeys[] = {
+    enumKey<&C::source>("source", kSourceNames, "where frames come from", kDesign),
+    pathKey<&C::replayDir>("replay_dir",
+                           "replay folder; required when source = \"replay\" unless --replay DIR",
+                           kReplayFormat),
+    boolKey<&C::paced>("paced", "replay: pace frames by their t_us, else as fast as possible",
+                       kReplayFormat),
+    boolKey<&C::loop>("loop", "replay: start again after the last frame", kReplayFormat),
+    stringKey<&C::depthDevice>("depth_device", 255, "v4l2: depth video device", "V4L2 default"),
+    stringKey<&C::colourDevice>("colour_device", 255, "v4l2: colour video device",
+                                "V4L2 default"),
+    numberKey<&C::frameTimeout_ms>("frame_timeout_ms", 10, 60000, "ms",
+                                   "a frame later than this is a capture timeout",
+                                   "30 frames at 30 fps"),
+};
+
+using L = LimitsConfig;
+constexpr KeySpec kLimitsKeys[] = {
+    numberKey<&L::maxColourWidth>("max_colour_width", 16, 8192, "px",
+                                  "widest colour frame the buffers hold", kSensors),
+    numberKey<&L::maxColourHeight>("max_colour_height", 16, 8192, "px",
+                                   "tallest colour frame the buffers hold", kSensors),
+    numberKey<&L::maxDepthWidth>("max_depth_width", 16, 4096, "px",
+                                 "widest depth frame the buffers hold", kSensors),
+    numberKey<&L::maxDepthHeight>("max_depth_height", 16, 4096, "px",
+                                  "tallest depth frame the buffers hold", kSensors),
+    numberKey<&L::frameRing>("frame_ring", 2, 64, "frames",
+                             "frames in the ring between capture and pipeline", kDesign),
+    numberKey<&L::maxPoints>("max_points", 16, 4000000, "points",
+                             "3D points one stage may hold", kBudget),
+    numberKey<&L::maxClusters>("max_clusters", 1, 4096, "clusters",
+                               "clusters one frame may give", kBudget),
+    numberKey<&L::maxLines>("max_lines", 1, 1024, "lines", "picking lines per frame", kBudget),
+    numberKey<&L::maxFruits>("max_fruits", 1, 4096, "fruits", "fruit poses per frame", kBudget),
+    numberKey<&L::maxPngBytes>("max_png_bytes", 4096, 268435456, "bytes",
+                               "replay: largest PNG file read", "1920x1080 RGB uncompressed x2.7"),
+};
+
+using R = RegistrationConfig;
+constexpr KeySpec kRegistrationKeys[] = {
+    numberKey<&R::minDepth_mm>("min_depth_mm", 50, 20000, "mm",
+                               "nearer depth is background; must be below max_depth_mm",
+                               kLitchiRange),
+    numberKey<&R::maxDepth_mm>("max_depth_mm", 50, 20000, "mm", "farther depth is background",
+                               kLitchiRange),
+};
+
+using P = PipelineConfig;
+constexpr KeySpec kPipelineKeys[] = {
+    nameKey<&P::profile>("profile",
+                         "crop pipeline: litchi_branch, guava_pose, citrus_fruit, bunch_survey, ...",
+                         "litchi paper (first in DESIGN.md)"),
+    enumKey<&P::segmenter>("segmenter", kSegmenterNames,
+                           "label map source; truth takes the replay folder's labels",
+                           "truth: scores a pipeline apart from segmentation"),
+    pathKey<&P::modelPath>("model_path", "dnn: the ONNX model (its card beside it)", kDesign),
+};
+
+using K = LinkConfig;
+constexpr KeySpec kLinkKeys[] = {
+    enumKey<&K::kind>("kind", kLinkNames, "how targets reach the end-effector controller", kDesign),
+    stringKey<&K::serialDevice>("serial_device", 255, "serial: the tty", "board UART 1"),
+    numberKey<&K::serialBaud>("serial_baud", 1200, 4000000, "baud", "serial: line rate",
+                              "common UART rate"),
+    stringKey<&K::canInterface>("can_interface", 15,
+                                "can: SocketCAN interface (at most 15 characters, IFNAMSIZ)",
+                                "first SocketCAN interface"),
+    numberKey<&K::canBaseId>("can_base_id", 0, 2047, "CAN id",
+                             "can: 11-bit base identifier of pickline's messages (0x300)",
+                             "free block in the robot's DBC"),
+};
+
+using G = GpioConfig;
+constexpr KeySpec kGpioKeys[] = {
+    stringKey<&G::chip>("chip", 63, "GPIO chip (gpiochip0 or /dev/gpiochip0); empty: no GPIO",
+                        "no GPIO unless a board says so"),
+    numberKey<&G::triggerLine>("trigger_line", -1, 1023, "line", "trigger input line", kBoard),
+    numberKey<&G::readyLine>("ready_line", -1, 1023, "line", "busy/ready output line", kBoard),
+    numberKey<&G::faultLine>("fault_line", -1, 1023, "line", "fault output line", kBoard),
+};
+
+using O = OutputConfig;
+constexpr KeySpec kOutputKeys[] = {
+    pathKey<&O::targetsOut>("targets_out", "JSON lines of every frame's targets; empty: none",
+                            kReplayFormat),
+    pathKey<&O::profileOut>("profile_out", "per-stage timing summary (JSON); empty: none",
+                            kDesign),
+    numberKey<&O::reportEvery>("report_every", 0, 1000000, "frames",
+                               "console line every N frames; 0: only the summary",
+                               "every frame while developing"),
+};
+
+constexpr KeySpec kTriggerKeys[] = {
+    enumKey<&Config::trigger>("mode", kTriggerNames,
+                              "what starts a frame: free_run, the GPIO trigger line, or a "
+                              "command on the link",
+                              "free_run: camera rate"),
+};
+
+constexpr SectionSpec kSections[] = {
+    sectionOf<CameraConfig>("camera", "Where frames come from", kCameraKeys),
+    sectionOf<LimitsConfig>("limits", "Largest sizes the fixed buffers are made for",
+                            kLimitsKeys),
+    sectionOf<RegistrationConfig>("registration", "Depth-to-colour registration",
+                                  kRegistrationKeys),
+    sectionOf<PipelineConfig>("pipeline", "Which crop pipeline runs, on which labels",
+                              kPipelineKeys),
+    sectionOf<LinkConfig>("link", "Link to the end-effector controller", kLinkKeys),
+    sectionOf<GpioConfig>("gpio", "Trigger, ready and fault lines (libgpiod)", kGpioKeys),
+    sectionOf<OutputConfig>("output", "Files and console reports", kOutputKeys),
+    sectionOf<Config>("trigger", "What starts a frame", kTriggerKeys),
+};
+
+}  // namespace
+
+std::span<const SectionSpec> builtinSections() { return kSections; }
+
+std::size_t bindBuiltinSections(Config& config, std::span<SectionBinding> out) {
+    static_assert(std::size(kSections) == kBuiltinSectionCount);
+    const std::array<SectionBinding, kBuiltinSectionCount> all = {
+        bindSection(kSections[0], config.camera),  bindSection(kSections[1], config.limits),
+        bindSection(kSections[2], config.registration), bindSection(kSections[3], config.pipeline),
+        bindSection(kSections[4], config.link),    bindSection(kSections[5], config.gpio),
+        bindSection(kSections[6], config.output),  bindSection(kSections[7], config),
+    };
+    if (out.size() < all.size()) {
+        return 0;
+    }
+    for (std::size_t i = 0; i < all.size(); ++i) {
+        out[i] = all[i];
+    }
+    return all.size();
+}
+
+std::array<const void*, kBuiltinSectionCount> builtinSectionObjects(const Config& config) {
+    return {&config.camera, &config.limits, &config.registration, &config.pipeline,
+            &config.link,   &config.gpio,   &config.output,       &config};
+}
+
+}  // namespace pickline

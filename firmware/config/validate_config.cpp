@@ -1,0 +1,147 @@
+// validateConfig: the checks between keys, run after command-line overrides. Each message points
+// at the key that makes the requirement ("camera.source at line 3 says replay, so ...") or at the
+// flag that set it; a key left at its default points at the file.
+#include <cstdarg>
+#include <cstdio>
+#include <string>
+
+#include "firmware/config/config.hpp"
+
+namespace pickline {
+
+namespace {
+
+std::string where(const Config& config, std::string_view key) {
+    const char* origin = originOf(config, key);
+    if (origin != nullptr) {
+        return origin;
+    }
+    const std::string section(key.substr(0, key.find('.')));
+    origin = originOf(config, section);
+    if (origin != nullptr) {
+        return origin;
+    }
+    return config.sourceName.empty() ? std::string("configuration") : config.sourceName;
+}
+
+std::unexpected<Error> fail(ErrorCode code, const Config& config, std::string_view key,
+                            const char* format, ...) __attribute__((format(printf, 4, 5)));
+
+std::unexpected<Error> fail(ErrorCode code, const Config& config, std::string_view key,
+                            const char* format, ...) {
+    char problem[Error::kMaxMessage];
+    va_list args;
+    va_start(args, format);
+    std::vsnprintf(problem, sizeof problem, format, args);
+    va_end(args);
+    return std::unexpected(Error::make(code, "%s: %s", where(config, key).c_str(), problem));
+}
+
+Status checkCamera(const Config& c) {
+    if (c.camera.source == CameraSourceKind::kReplay && c.camera.replayDir.empty()) {
+        return fail(ErrorCode::kNotFound, c, "camera.source",
+                    "missing required key camera.replay_dir (camera.source = \"replay\"); "
+                    "set replay_dir in [camera] or pass --replay DIR");
+    }
+    if (c.camera.source == CameraSourceKind::kV4l2 &&
+        (c.camera.depthDevice.empty() || c.camera.colourDevice.empty())) {
+        return fail(ErrorCode::kNotFound, c, "camera.source",
+                    "camera.source = \"v4l2\" needs camera.depth_device and camera.colour_device");
+    }
+    return {};
+}
+
+Status checkRegistration(const Config& c) {
+    const RegistrationConfig& r = c.registration;
+    if (r.minDepth_mm >= r.maxDepth_mm) {
+        const std::string maxAt = where(c, "registration.max_depth_mm");
+        return fail(ErrorCode::kOutOfRange, c, "registration.min_depth_mm",
+                    "registration.min_depth_mm (%g mm) must be less than "
+                    "registration.max_depth_mm (%g mm, %s)",
+                    r.minDepth_mm, r.maxDepth_mm, maxAt.c_str());
+    }
+    return {};
+}
+
+Status checkPipeline(const Config& c) {
+    if (c.pipeline.segmenter == SegmenterKind::kDnn && c.pipeline.modelPath.empty()) {
+        return fail(ErrorCode::kNotFound, c, "pipeline.segmenter",
+                    "missing required key pipeline.model_path (pipeline.segmenter = \"dnn\"); "
+                    "name the ONNX model or choose gmm");
+    }
+    if (c.pipeline.segmenter == SegmenterKind::kTruth &&
+        c.camera.source != CameraSourceKind::kReplay) {
+        return fail(ErrorCode::kInvalidArgument, c, "pipeline.segmenter",
+                    "pipeline.segmenter = \"truth\" reads a replay folder's label maps; it needs "
+                    "camera.source = \"replay\" (or --segmenter dnn|gmm)");
+    }
+    return {};
+}
+
+Status checkLink(const Config& c) {
+    if (c.link.kind == LinkKind::kSerial && c.link.serialDevice.empty()) {
+        return fail(ErrorCode::kNotFound, c, "link.kind",
+                    "missing required key link.serial_device (link.kind = \"serial\")");
+    }
+    if (c.link.kind == LinkKind::kCan && c.link.canInterface.empty()) {
+        return fail(ErrorCode::kNotFound, c, "link.kind",
+                    "missing required key link.can_interface (link.kind = \"can\")");
+    }
+    return {};
+}
+
+struct WiredLine {
+    const char* key;
+    int line;
+};
+
+Status checkGpio(const Config& c) {
+    const GpioConfig& g = c.gpio;
+    const WiredLine lines[] = {{"gpio.trigger_line", g.triggerLine},
+                               {"gpio.ready_line", g.readyLine},
+                               {"gpio.fault_line", g.faultLine}};
+    for (std::size_t i = 0; i < std::size(lines); ++i) {
+        if (lines[i].line < 0) {
+            continue;
+        }
+        if (g.chip.empty()) {
+            return fail(ErrorCode::kNotFound, c, lines[i].key,
+                        "%s = %d needs gpio.chip (the GPIO chip, e.g. \"gpiochip0\")",
+                        lines[i].key, lines[i].line);
+        }
+        for (std::size_t j = 0; j < i; ++j) {
+            if (lines[j].line == lines[i].line) {
+                return fail(ErrorCode::kInvalidArgument, c, lines[i].key,
+                            "%s and %s are both line %d; each signal needs its own line",
+                            lines[j].key, lines[i].key, lines[i].line);
+            }
+        }
+    }
+    return {};
+}
+
+Status checkTrigger(const Config& c) {
+    if (c.trigger == TriggerKind::kGpio && (c.gpio.chip.empty() || c.gpio.triggerLine < 0)) {
+        return fail(ErrorCode::kNotFound, c, "trigger.mode",
+                    "trigger.mode = \"gpio\" needs gpio.chip and gpio.trigger_line");
+    }
+    if (c.trigger == TriggerKind::kCommand && c.link.kind == LinkKind::kNone) {
+        return fail(ErrorCode::kInvalidArgument, c, "trigger.mode",
+                    "trigger.mode = \"command\" needs a link (link.kind = \"serial\" or \"can\")");
+    }
+    return {};
+}
+
+}  // namespace
+
+Status validateConfig(const Config& config) {
+    PICKLINE_TRY(checkCamera(config));
+    PICKLINE_TRY(checkRegistration(config));
+    PICKLINE_TRY(checkPipeline(config));
+    PICKLINE_TRY(checkLink(config));
+    PICKLINE_TRY(checkGpio(config));
+    PICKLINE_TRY(checkTrigger(config));
+    return {};
+}
+
+}  // namespace pickline
