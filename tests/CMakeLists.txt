@@ -14,7 +14,7 @@ function(pickline_test name)
 endfunction()
 
 add_subdirectory(support)
-set(PICKLINE_TEST_PARTS core drivers firmware tools algorithms integration)
+set(PICKLINE_TEST_PARTS core drivers firmware tools algorithms integration board)
 foreach(part IN LISTS PICKLINE_TEST_PARTS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})

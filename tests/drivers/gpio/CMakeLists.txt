@@ -1,0 +1,1 @@
+pickline_test(pickline_gpio_tests SOURCES gpio_lines_test.cpp LIBS pickline::gpio)
