@@ -37,3 +37,5 @@ if(PICKLINE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+include(PicklinePackaging)

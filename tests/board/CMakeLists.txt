@@ -8,3 +8,8 @@ if(NOT CMAKE_CROSSCOMPILING)
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   endif()
 endif()
+
+# The deploy command in dry-run: every step it would take, with the package and host in place.
+add_test(NAME Board.DeployDryRun
+         COMMAND sh -c "d=$(mktemp -d) && touch \"$d/pickline_0.1.0_arm64.deb\" && out=$(board/deploy.sh --dry-run --user crew board-7 \"$d/pickline_0.1.0_arm64.deb\") && rm -rf \"$d\" && echo \"$out\" && echo \"$out\" | grep -q 'scp -P 22 -o BatchMode=yes .*pickline_0.1.0_arm64.deb crew@board-7:/tmp/pickline_0.1.0_arm64.deb' && echo \"$out\" | grep -q 'dpkg -i /tmp/pickline_0.1.0_arm64.deb' && echo \"$out\" | grep -q 'is-active' && ! board/deploy.sh --dry-run 2>/dev/null"
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
