@@ -20,6 +20,7 @@ host_pkgs=(cmake ninja-build g++ pkg-config file
   libeigen3-dev libopencv-core-dev libopencv-imgproc-dev libopencv-dnn-dev
   libgpiod-dev libcamera-dev libtomlplusplus-dev nlohmann-json3-dev libspng-dev
   libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
+  libopencv-contrib-dev
   python3-can python3-canmatrix
   python3-sklearn)
 arm_pkgs=(g++-aarch64-linux-gnu crossbuild-essential-arm64 qemu-user
