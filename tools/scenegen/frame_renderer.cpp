@@ -67,6 +67,7 @@ void shadeColour(const SceneParams& params, const SensorRig& rig, RenderedFrame&
     f.colour.assign(n, Rgb8{0, 0, 0});
     f.labels.assign(n, 0);
     f.instances = s.object;
+    f.colourZ_mm.assign(s.z_mm.begin(), s.z_mm.end());
     for (int v = 0; v < s.height; ++v) {
         for (int u = 0; u < s.width; ++u) {
             const std::size_t i = s.index(u, v);

@@ -22,6 +22,7 @@ struct RenderedFrame {
     std::vector<Rgb8> colour;
     std::vector<std::uint8_t> labels;      // labels.png classes
     std::vector<std::uint16_t> instances;  // object id, 0 = none
+    std::vector<float> colourZ_mm;         // z of the surface each colour pixel shows (sky: 1e30)
     // Depth camera resolution.
     std::vector<std::uint16_t> depth_mm;   // what the sensor reports, 0 = none
     std::vector<std::uint8_t> depthFault;  // DepthFault per pixel: why a pixel is 0 or flying

@@ -1,0 +1,9 @@
+pickline_test(pickline_scenegen_tests
+  SOURCES
+    determinism_test.cpp
+    fixed_trig_test.cpp
+    replay_output_test.cpp
+    scene_file_test.cpp
+    sensor_rig_test.cpp
+    truth_vs_pixels_test.cpp
+  LIBS pickline::scenegen pickline::replay GTest::gmock)
