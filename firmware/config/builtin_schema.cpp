@@ -50,8 +50,7 @@ constexpr KeySpec kCameraKeys[] = {
                        kReplayFormat),
     boolKey<&C::loop>("loop", "replay: start again after the last frame", kReplayFormat),
     stringKey<&C::depthDevice>("depth_device", 255, "v4l2: depth video device", "V4L2 default"),
-    stringKey<&C::colourDevice>("colour_device", 255, "v4l2: colour video device",
-                                "V4L2 default"),
+    stringKey<&C::colourDevice>("colour_device", 255, "v4l2: colour video device", "V4L2 default"),
     numberKey<&C::frameTimeout_ms>("frame_timeout_ms", 10, 60000, "ms",
                                    "a frame later than this is a capture timeout",
                                    "30 frames at 30 fps"),
@@ -69,10 +68,10 @@ constexpr KeySpec kLimitsKeys[] = {
                                   "tallest depth frame the buffers hold", kSensors),
     numberKey<&L::frameRing>("frame_ring", 2, 64, "frames",
                              "frames in the ring between capture and pipeline", kDesign),
-    numberKey<&L::maxPoints>("max_points", 16, 4000000, "points",
-                             "3D points one stage may hold", kBudget),
-    numberKey<&L::maxClusters>("max_clusters", 1, 4096, "clusters",
-                               "clusters one frame may give", kBudget),
+    numberKey<&L::maxPoints>("max_points", 16, 4000000, "points", "3D points one stage may hold",
+                             kBudget),
+    numberKey<&L::maxClusters>("max_clusters", 1, 4096, "clusters", "clusters one frame may give",
+                               kBudget),
     numberKey<&L::maxLines>("max_lines", 1, 1024, "lines", "picking lines per frame", kBudget),
     numberKey<&L::maxFruits>("max_fruits", 1, 4096, "fruits", "fruit poses per frame", kBudget),
     numberKey<&L::maxPngBytes>("max_png_bytes", 4096, 268435456, "bytes",
@@ -90,9 +89,9 @@ constexpr KeySpec kRegistrationKeys[] = {
 
 using P = PipelineConfig;
 constexpr KeySpec kPipelineKeys[] = {
-    nameKey<&P::profile>("profile",
-                         "crop pipeline: litchi_branch, guava_pose, citrus_fruit, bunch_survey, ...",
-                         "litchi paper (first in DESIGN.md)"),
+    nameKey<&P::profile>(
+        "profile", "crop pipeline: litchi_branch, guava_pose, citrus_fruit, bunch_survey, ...",
+        "litchi paper (first in DESIGN.md)"),
     enumKey<&P::segmenter>("segmenter", kSegmenterNames,
                            "label map source; truth takes the replay folder's labels",
                            "truth: scores a pipeline apart from segmentation"),
@@ -126,8 +125,7 @@ using O = OutputConfig;
 constexpr KeySpec kOutputKeys[] = {
     pathKey<&O::targetsOut>("targets_out", "JSON lines of every frame's targets; empty: none",
                             kReplayFormat),
-    pathKey<&O::profileOut>("profile_out", "per-stage timing summary (JSON); empty: none",
-                            kDesign),
+    pathKey<&O::profileOut>("profile_out", "per-stage timing summary (JSON); empty: none", kDesign),
     numberKey<&O::reportEvery>("report_every", 0, 1000000, "frames",
                                "console line every N frames; 0: only the summary",
                                "every frame while developing"),
@@ -142,8 +140,7 @@ constexpr KeySpec kTriggerKeys[] = {
 
 constexpr SectionSpec kSections[] = {
     sectionOf<CameraConfig>("camera", "Where frames come from", kCameraKeys),
-    sectionOf<LimitsConfig>("limits", "Largest sizes the fixed buffers are made for",
-                            kLimitsKeys),
+    sectionOf<LimitsConfig>("limits", "Largest sizes the fixed buffers are made for", kLimitsKeys),
     sectionOf<RegistrationConfig>("registration", "Depth-to-colour registration",
                                   kRegistrationKeys),
     sectionOf<PipelineConfig>("pipeline", "Which crop pipeline runs, on which labels",
@@ -156,15 +153,17 @@ constexpr SectionSpec kSections[] = {
 
 }  // namespace
 
-std::span<const SectionSpec> builtinSections() { return kSections; }
+std::span<const SectionSpec> builtinSections() {
+    return kSections;
+}
 
 std::size_t bindBuiltinSections(Config& config, std::span<SectionBinding> out) {
     static_assert(std::size(kSections) == kBuiltinSectionCount);
     const std::array<SectionBinding, kBuiltinSectionCount> all = {
-        bindSection(kSections[0], config.camera),  bindSection(kSections[1], config.limits),
+        bindSection(kSections[0], config.camera),       bindSection(kSections[1], config.limits),
         bindSection(kSections[2], config.registration), bindSection(kSections[3], config.pipeline),
-        bindSection(kSections[4], config.link),    bindSection(kSections[5], config.gpio),
-        bindSection(kSections[6], config.output),  bindSection(kSections[7], config),
+        bindSection(kSections[4], config.link),         bindSection(kSections[5], config.gpio),
+        bindSection(kSections[6], config.output),       bindSection(kSections[7], config),
     };
     if (out.size() < all.size()) {
         return 0;

@@ -4,7 +4,8 @@
 //
 //     constexpr KeySpec kLitchiKeys[] = {
 //         numberKey<&LitchiParams::minPoints>("min_points", 1, 1000, "points",
-//                                             "DBSCAN core-point threshold", "litchi paper Sec. II-C"),
+//                                             "DBSCAN core-point threshold", "litchi paper Sec.
+//                                             II-C"),
 //     };
 //     constexpr SectionSpec kLitchiSection =
 //         sectionOf<LitchiParams>("litchi_branch", "Fruit-bearing branch pipeline", kLitchiKeys);
@@ -55,9 +56,9 @@ struct FieldValue {
 };
 
 struct KeySpec {
-    const char* key;                  // snake_case, with the unit as suffix where there is one
+    const char* key;  // snake_case, with the unit as suffix where there is one
     ValueKind kind;
-    double min;                       // numbers: inclusive range; strings, names: length range
+    double min;  // numbers: inclusive range; strings, names: length range
     double max;
     std::span<const EnumName> names;  // kEnum only
     const char* unit;                 // "mm", "ms", "px", "bytes", ...; "" when none
@@ -69,18 +70,18 @@ struct KeySpec {
 };
 
 struct SectionSpec {
-    const char* name;                 // the TOML table: [name]
+    const char* name;  // the TOML table: [name]
     const char* doc;
     std::span<const KeySpec> keys;
     const void* ownerTag;
-    const void* (*defaults)();        // a default-constructed owner, for the reference
+    const void* (*defaults)();  // a default-constructed owner, for the reference
 };
 
 // A section's schema together with the object its keys fill.
 struct SectionBinding {
     const SectionSpec* spec;
     void* object;
-    const void* ownerTag;             // must equal spec->ownerTag
+    const void* ownerTag;  // must equal spec->ownerTag
 };
 
 namespace schema_detail {
@@ -139,8 +140,9 @@ template <auto M>
 constexpr KeySpec makeKey(const char* key, ValueKind kind, double min, double max,
                           std::span<const EnumName> names, const char* unit, const char* doc,
                           const char* source) {
-    return KeySpec{key,  kind, min,    max, names, unit, doc,
-                   source, &kTypeTag<Owner<M>>, &readField<M>, &writeField<M>};
+    return KeySpec{
+        key,           kind,          min, max, names, unit, doc, source, &kTypeTag<Owner<M>>,
+        &readField<M>, &writeField<M>};
 }
 
 }  // namespace schema_detail
@@ -193,8 +195,7 @@ constexpr KeySpec enumKey(const char* key, std::span<const EnumName> names, cons
 
 template <typename T>
 constexpr SectionSpec sectionOf(const char* name, const char* doc, std::span<const KeySpec> keys) {
-    return SectionSpec{name, doc, keys, &schema_detail::kTypeTag<T>,
-                       &schema_detail::defaultsOf<T>};
+    return SectionSpec{name, doc, keys, &schema_detail::kTypeTag<T>, &schema_detail::defaultsOf<T>};
 }
 
 template <typename T>

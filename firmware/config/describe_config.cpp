@@ -64,13 +64,18 @@ std::string formatKeyValue(const KeySpec& spec, const void* object) {
     FieldValue v;
     spec.read(object, v);
     switch (spec.kind) {
-        case ValueKind::kBool: return v.flag ? "true" : "false";
-        case ValueKind::kInteger: return std::to_string(v.integer);
-        case ValueKind::kReal: return tomlReal(v.real);
+        case ValueKind::kBool:
+            return v.flag ? "true" : "false";
+        case ValueKind::kInteger:
+            return std::to_string(v.integer);
+        case ValueKind::kReal:
+            return tomlReal(v.real);
         case ValueKind::kString:
         case ValueKind::kName:
-        case ValueKind::kPath: return tomlString(v.text);
-        case ValueKind::kEnum: return enumName(spec, v.integer);
+        case ValueKind::kPath:
+            return tomlString(v.text);
+        case ValueKind::kEnum:
+            return enumName(spec, v.integer);
     }
     return "?";
 }
@@ -90,6 +95,8 @@ std::string describeConfig(const Config& config, std::span<const SectionBinding>
     return out;
 }
 
-std::string describeConfig(const Config& config) { return describeConfig(config, {}); }
+std::string describeConfig(const Config& config) {
+    return describeConfig(config, {});
+}
 
 }  // namespace pickline

@@ -19,8 +19,8 @@ struct UnitSpelling {
 };
 
 constexpr UnitSpelling kSpellings[] = {
-    {"mm", "m", 1000.0},      {"mm", "cm", 10.0},     {"mm", "mm", 1.0},
-    {"ms", "s", 1000.0},      {"ms", "ms", 1.0},      {"bytes", "B", 1.0},
+    {"mm", "m", 1000.0},      {"mm", "cm", 10.0},          {"mm", "mm", 1.0},
+    {"ms", "s", 1000.0},      {"ms", "ms", 1.0},           {"bytes", "B", 1.0},
     {"bytes", "KiB", 1024.0}, {"bytes", "MiB", 1048576.0}, {"bytes", "kB", 1000.0},
     {"bytes", "MB", 1e6},     {"px", "px", 1.0},
 };
@@ -69,13 +69,21 @@ std::string unitSuffix(const KeySpec& spec) {
     return spec.unit[0] != '\0' ? concat({" ", spec.unit}) : std::string();
 }
 
+std::string unitInParentheses(const KeySpec& spec) {
+    return spec.unit[0] != '\0' ? concat({" (", spec.unit, ")"}) : std::string();
+}
+
 std::string rangeText(const KeySpec& spec) {
     return concat({"[", formatReal(spec.min), ", ", formatReal(spec.max), "]", unitSuffix(spec)});
 }
 
-bool inRange(const KeySpec& spec, double v) { return v >= spec.min && v <= spec.max; }
+bool inRange(const KeySpec& spec, double v) {
+    return v >= spec.min && v <= spec.max;
+}
 
-bool isWhole(double v) { return std::isfinite(v) && std::floor(v) == v; }
+bool isWhole(double v) {
+    return std::isfinite(v) && std::floor(v) == v;
+}
 
 // A number a person can write back: whole numbers without a fraction.
 std::string suggestion(const KeySpec& spec, double v) {
@@ -144,7 +152,8 @@ std::string numberFromString(const KeySpec& spec, const std::string& text) {
 
 Expected<double> readNumber(const KeySpec& spec, const KeyPlace& place, const RawValue& raw) {
     switch (raw.type) {
-        case RawValue::Type::kInteger: return static_cast<double>(raw.integer);
+        case RawValue::Type::kInteger:
+            return static_cast<double>(raw.integer);
         case RawValue::Type::kReal:
             if (!std::isfinite(raw.real)) {
                 return fail(ErrorCode::kOutOfRange, spec, place, "must be a finite number");
@@ -152,11 +161,13 @@ Expected<double> readNumber(const KeySpec& spec, const KeyPlace& place, const Ra
             return raw.real;
         case RawValue::Type::kString:
             return fail(ErrorCode::kFormat, spec, place, numberFromString(spec, raw.text));
-        default: break;
+        default:
+            break;
     }
     const char* wanted = spec.kind == ValueKind::kInteger ? "an integer" : "a number";
-    return fail(ErrorCode::kFormat, spec, place,
-                concat({"must be ", wanted, unitSuffix(spec), ", got ", rawTypeName(raw.type)}));
+    return fail(
+        ErrorCode::kFormat, spec, place,
+        concat({"must be ", wanted, unitInParentheses(spec), ", got ", rawTypeName(raw.type)}));
 }
 
 Status applyNumber(const KeySpec& spec, const KeyPlace& place, const RawValue& raw,
@@ -171,21 +182,21 @@ Status applyNumber(const KeySpec& spec, const KeyPlace& place, const RawValue& r
         return fail(ErrorCode::kOutOfRange, spec, place, concat({"= ", formatReal(v), " ", hint}));
     }
     if (spec.kind == ValueKind::kInteger && raw.type != RawValue::Type::kInteger) {
-        return fail(ErrorCode::kFormat, spec, place,
-                    concat({"must be a whole number", unitSuffix(spec), ", got ", formatReal(v)}));
+        return fail(
+            ErrorCode::kFormat, spec, place,
+            concat({"must be a whole number", unitInParentheses(spec), ", got ", formatReal(v)}));
     }
     if (!inRange(spec, v)) {
-        return fail(ErrorCode::kOutOfRange, spec, place,
-                    concat({"= ", formatReal(v), unitSuffix(spec), " is out of range ",
-                            rangeText(spec)}));
+        return fail(
+            ErrorCode::kOutOfRange, spec, place,
+            concat({"= ", formatReal(v), unitSuffix(spec), " is out of range ", rangeText(spec)}));
     }
     out.integer = raw.type == RawValue::Type::kInteger ? raw.integer : 0;
     out.real = v;
     return {};
 }
 
-Status applyBool(const KeySpec& spec, const KeyPlace& place, const RawValue& raw,
-                 FieldValue& out) {
+Status applyBool(const KeySpec& spec, const KeyPlace& place, const RawValue& raw, FieldValue& out) {
     if (raw.type == RawValue::Type::kBool) {
         out.flag = raw.flag;
         return {};
@@ -232,8 +243,7 @@ bool isSnakeName(std::string_view text) {
     return true;
 }
 
-Status applyText(const KeySpec& spec, const KeyPlace& place, const RawValue& raw,
-                 FieldValue& out) {
+Status applyText(const KeySpec& spec, const KeyPlace& place, const RawValue& raw, FieldValue& out) {
     PICKLINE_TRY(needString(spec, place, raw));
     if (spec.kind == ValueKind::kName && !isSnakeName(raw.text)) {
         return fail(ErrorCode::kFormat, spec, place,
@@ -250,8 +260,7 @@ Status applyText(const KeySpec& spec, const KeyPlace& place, const RawValue& raw
     return {};
 }
 
-Status applyEnum(const KeySpec& spec, const KeyPlace& place, const RawValue& raw,
-                 FieldValue& out) {
+Status applyEnum(const KeySpec& spec, const KeyPlace& place, const RawValue& raw, FieldValue& out) {
     PICKLINE_TRY(needString(spec, place, raw));
     std::vector<std::string_view> names;
     for (const EnumName& n : spec.names) {
@@ -278,13 +287,20 @@ Status applyEnum(const KeySpec& spec, const KeyPlace& place, const RawValue& raw
 
 const char* rawTypeName(RawValue::Type type) {
     switch (type) {
-        case RawValue::Type::kBool: return "a boolean";
-        case RawValue::Type::kInteger: return "an integer";
-        case RawValue::Type::kReal: return "a floating-point number";
-        case RawValue::Type::kString: return "a string";
-        case RawValue::Type::kArray: return "an array";
-        case RawValue::Type::kTable: return "a table";
-        case RawValue::Type::kDateTime: return "a date/time";
+        case RawValue::Type::kBool:
+            return "a boolean";
+        case RawValue::Type::kInteger:
+            return "an integer";
+        case RawValue::Type::kReal:
+            return "a floating-point number";
+        case RawValue::Type::kString:
+            return "a string";
+        case RawValue::Type::kArray:
+            return "an array";
+        case RawValue::Type::kTable:
+            return "a table";
+        case RawValue::Type::kDateTime:
+            return "a date/time";
     }
     return "an unknown value";
 }
@@ -293,13 +309,21 @@ Status applyRawValue(const KeySpec& spec, const KeyPlace& place, const RawValue&
                      void* object) {
     FieldValue value;
     switch (spec.kind) {
-        case ValueKind::kBool: PICKLINE_TRY(applyBool(spec, place, raw, value)); break;
+        case ValueKind::kBool:
+            PICKLINE_TRY(applyBool(spec, place, raw, value));
+            break;
         case ValueKind::kInteger:
-        case ValueKind::kReal: PICKLINE_TRY(applyNumber(spec, place, raw, value)); break;
+        case ValueKind::kReal:
+            PICKLINE_TRY(applyNumber(spec, place, raw, value));
+            break;
         case ValueKind::kString:
         case ValueKind::kName:
-        case ValueKind::kPath: PICKLINE_TRY(applyText(spec, place, raw, value)); break;
-        case ValueKind::kEnum: PICKLINE_TRY(applyEnum(spec, place, raw, value)); break;
+        case ValueKind::kPath:
+            PICKLINE_TRY(applyText(spec, place, raw, value));
+            break;
+        case ValueKind::kEnum:
+            PICKLINE_TRY(applyEnum(spec, place, raw, value));
+            break;
     }
     spec.write(object, value);
     return {};

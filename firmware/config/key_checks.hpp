@@ -34,8 +34,7 @@ const char* rawTypeName(RawValue::Type type);
 
 // Checks `raw` against `spec` and writes it into `object` (the struct the spec is bound to).
 // Errors read "<where>: <section>.<key> <problem>".
-Status applyRawValue(const KeySpec& spec, const KeyPlace& place, const RawValue& raw,
-                     void* object);
+Status applyRawValue(const KeySpec& spec, const KeyPlace& place, const RawValue& raw, void* object);
 
 // The parts joined, for messages (GCC 12 warns falsely on `"literal" + std::string` chains).
 std::string concat(std::initializer_list<std::string_view> parts);

@@ -51,7 +51,8 @@ Expected<std::string> readWhole(int fd, const char* path, off_t size) {
             continue;
         }
         if (n < 0) {
-            return std::unexpected(Error::fromErrno(ErrorCode::kIo, errno, "%s: cannot read", path));
+            return std::unexpected(
+                Error::fromErrno(ErrorCode::kIo, errno, "%s: cannot read", path));
         }
         if (n == 0) {
             break;  // shrank while reading: parse what is there
@@ -105,6 +106,8 @@ Expected<Config> loadConfig(const char* path, std::span<const SectionBinding> se
     return parseConfig(*text, path, options);
 }
 
-Expected<Config> loadConfig(const char* path) { return loadConfig(path, {}); }
+Expected<Config> loadConfig(const char* path) {
+    return loadConfig(path, {});
+}
 
 }  // namespace pickline

@@ -94,17 +94,104 @@ Status checkText(std::string_view text, const char* sourceName) {
     return {};
 }
 
+std::string_view trimmed(std::string_view s) {
+    const std::size_t first = s.find_first_not_of(" \t\r");
+    if (first == std::string_view::npos) {
+        return {};
+    }
+    const std::size_t last = s.find_last_not_of(" \t\r");
+    return s.substr(first, last - first + 1);
+}
+
+// "camera" for a line "[camera]", "" for anything else (arrays of tables included).
+std::string_view headerName(std::string_view line) {
+    const std::string_view t = trimmed(line.substr(0, line.find('#')));
+    if (t.size() < 3 || t.front() != '[' || t.back() != ']' || t[1] == '[') {
+        return {};
+    }
+    return trimmed(t.substr(1, t.size() - 2));
+}
+
+bool definesKey(std::string_view line, std::string_view key) {
+    const std::string_view t = trimmed(line);
+    return t.starts_with(key) && trimmed(t.substr(key.size())).starts_with("=");
+}
+
+// Where toml++'s "redefined" name was first written: the section in effect at `line` and the line
+// of the first definition (0 when not found, e.g. for quoted or dotted keys).
+struct FirstDefinition {
+    std::string section;
+    std::uint32_t line = 0;
+};
+
+FirstDefinition firstDefinition(std::string_view text, std::uint32_t line, std::string_view name,
+                                bool table) {
+    std::vector<std::string_view> lines;
+    for (std::size_t start = 0; start <= text.size();) {
+        const std::size_t end = std::min(text.find('\n', start), text.size());
+        lines.push_back(text.substr(start, end - start));
+        start = end + 1;
+    }
+    FirstDefinition found;
+    for (std::size_t i = 0; i + 1 < line && i < lines.size(); ++i) {
+        if (!headerName(lines[i]).empty()) {
+            found.section = headerName(lines[i]);
+        }
+    }
+    std::string section;
+    for (std::size_t i = 0; i + 1 < line && i < lines.size(); ++i) {
+        const std::string_view header = headerName(lines[i]);
+        if (!header.empty()) {
+            section = header;
+        }
+        const bool match =
+            table ? header == name
+                  : section == found.section && header.empty() && definesKey(lines[i], name);
+        if (match) {
+            found.line = static_cast<std::uint32_t>(i + 1);
+            return found;
+        }
+    }
+    return found;
+}
+
+// "duplicate key camera.source (first set at line 2)" from toml++'s "cannot redefine existing
+// string 'source'".
+std::string duplicateMessage(std::string_view what, std::string_view text, std::uint32_t line) {
+    const std::size_t open = what.find('\'');
+    const std::size_t close = what.rfind('\'');
+    if (open == std::string_view::npos || close <= open) {
+        return concat({"duplicate key or table: ", what});
+    }
+    const std::string_view name = what.substr(open + 1, close - open - 1);
+    const bool table = what.starts_with("table header");
+    const FirstDefinition first = firstDefinition(text, line, name, table);
+    std::string message;
+    if (table) {
+        message = concat({"duplicate section [", name, "]"});
+    } else {
+        message = concat({"duplicate key ", first.section, first.section.empty() ? "" : ".", name});
+    }
+    if (first.line != 0) {
+        message += concat({" (first at line ", std::to_string(first.line), ")"});
+    }
+    return message + (table ? "; each section may appear once" : "; each key may appear once");
+}
+
 // toml++'s words, with a hint at the usual cause.
-Error syntaxError(const toml::parse_error& e, const char* sourceName) {
+Error syntaxError(const toml::parse_error& e, std::string_view text, const char* sourceName) {
     std::string what(e.description());
     const std::string_view noise = "Error while parsing ";
     if (what.starts_with(noise)) {
         what.erase(0, noise.size());
     }
-    std::string hint;
+    const std::uint32_t line = e.source().begin.line;
     if (what.find("cannot redefine existing") != std::string::npos) {
-        hint = " (duplicate key or table: each may appear once)";
-    } else if (what.find("end-of-file") != std::string::npos) {
+        return Error::make(ErrorCode::kParse, "%s:%u: %s", sourceName, line,
+                           duplicateMessage(what, text, line).c_str());
+    }
+    std::string hint;
+    if (what.find("end-of-file") != std::string::npos) {
         hint = " (file ends early: truncated?)";
     } else if (what.starts_with("string") || what.find("unterminated") != std::string::npos) {
         hint = " (unterminated string?)";
@@ -114,8 +201,7 @@ Error syntaxError(const toml::parse_error& e, const char* sourceName) {
         hint = " (not UTF-8 text: binary data?)";
     }
     return Error::make(ErrorCode::kParse, "%s:%u: malformed TOML at column %u: %s%s", sourceName,
-                       e.source().begin.line, e.source().begin.column, what.c_str(),
-                       hint.c_str());
+                       line, e.source().begin.column, what.c_str(), hint.c_str());
 }
 
 RawValue rawValue(const toml::node& node) {
@@ -137,9 +223,15 @@ RawValue rawValue(const toml::node& node) {
             raw.type = RawValue::Type::kString;
             raw.text = node.as_string()->get();
             break;
-        case toml::node_type::array: raw.type = RawValue::Type::kArray; break;
-        case toml::node_type::table: raw.type = RawValue::Type::kTable; break;
-        default: raw.type = RawValue::Type::kDateTime; break;
+        case toml::node_type::array:
+            raw.type = RawValue::Type::kArray;
+            break;
+        case toml::node_type::table:
+            raw.type = RawValue::Type::kTable;
+            break;
+        default:
+            raw.type = RawValue::Type::kDateTime;
+            break;
     }
     return raw;
 }
@@ -195,11 +287,18 @@ void readKey(Reader& r, const SectionBinding& section, const toml::key& key,
     const std::uint32_t column = key.source().begin.column;
     const std::string where = r.where(line);
     const KeySpec* spec = findKey(*section.spec, key.str());
+    if (spec == nullptr && node.is_table()) {
+        r.first.offer(
+            line, column,
+            Error::make(ErrorCode::kInvalidArgument,
+                        "%s: unknown table %s.%s; [%s] holds plain keys only", where.c_str(),
+                        section.spec->name, std::string(key.str()).c_str(), section.spec->name));
+        return;
+    }
     if (spec == nullptr) {
         r.first.offer(line, column,
                       Error::make(ErrorCode::kInvalidArgument, "%s: unknown key %s.%s%s",
-                                  where.c_str(), section.spec->name,
-                                  std::string(key.str()).c_str(),
+                                  where.c_str(), section.spec->name, std::string(key.str()).c_str(),
                                   keyHint(r, *section.spec, key.str()).c_str()));
         return;
     }
@@ -233,12 +332,13 @@ void readSection(Reader& r, const toml::key& key, const toml::node& node) {
     }
     const toml::table* table = node.as_table();
     if (table == nullptr) {
-        const std::string problem = node.is_array() ? concat({"an array ([[", name, "]] or a list)"})
-                                                    : std::string(rawTypeName(rawValue(node).type));
-        r.first.offer(line, column,
-                      Error::make(ErrorCode::kFormat, "%s: %s must be a [%s] table, not %s",
-                                  r.where(line).c_str(), name.c_str(), name.c_str(),
-                                  problem.c_str()));
+        const std::string problem = node.is_array()
+                                        ? concat({"an array ([[", name, "]] or a list)"})
+                                        : std::string(rawTypeName(rawValue(node).type));
+        r.first.offer(
+            line, column,
+            Error::make(ErrorCode::kFormat, "%s: %s must be a [%s] table, not %s",
+                        r.where(line).c_str(), name.c_str(), name.c_str(), problem.c_str()));
         return;
     }
     r.config->origins.push_back({name, r.where(line)});
@@ -260,10 +360,10 @@ void readTopLevelKey(Reader& r, const toml::key& key) {
     if (home.empty()) {
         home = concat({"; every key belongs in a section: ", sectionList(r)});
     }
-    r.first.offer(line, key.source().begin.column,
-                  Error::make(ErrorCode::kInvalidArgument,
-                              "%s: unknown key %s outside any section%s", r.where(line).c_str(),
-                              std::string(key.str()).c_str(), home.c_str()));
+    r.first.offer(
+        line, key.source().begin.column,
+        Error::make(ErrorCode::kInvalidArgument, "%s: unknown key %s outside any section%s",
+                    r.where(line).c_str(), std::string(key.str()).c_str(), home.c_str()));
 }
 
 Status checkBindings(const std::vector<SectionBinding>& bindings) {
@@ -271,8 +371,7 @@ Status checkBindings(const std::vector<SectionBinding>& bindings) {
         const SectionBinding& b = bindings[i];
         if (b.spec == nullptr || b.object == nullptr || b.ownerTag != b.spec->ownerTag) {
             return PICKLINE_FAIL(ErrorCode::kInternal,
-                                 "configuration section %zu bound to an object of another type",
-                                 i);
+                                 "configuration section %zu bound to an object of another type", i);
         }
         PICKLINE_TRY(checkSection(*b.spec));
         for (std::size_t j = 0; j < i; ++j) {
@@ -292,7 +391,7 @@ Expected<Config> parseConfig(std::string_view text, const char* sourceName,
     PICKLINE_TRY(checkText(text, sourceName));
     toml::parse_result parsed = toml::parse(text, std::string_view(sourceName));
     if (!parsed) {
-        return std::unexpected(syntaxError(parsed.error(), sourceName));
+        return std::unexpected(syntaxError(parsed.error(), text, sourceName));
     }
     const toml::table& root = parsed.table();
     if (root.empty()) {

@@ -11,26 +11,39 @@ namespace {
 
 const char* typeName(ValueKind kind) {
     switch (kind) {
-        case ValueKind::kBool: return "bool";
-        case ValueKind::kInteger: return "integer";
-        case ValueKind::kReal: return "number";
-        case ValueKind::kString: return "string";
-        case ValueKind::kName: return "name";
-        case ValueKind::kPath: return "path";
-        case ValueKind::kEnum: return "one of";
+        case ValueKind::kBool:
+            return "bool";
+        case ValueKind::kInteger:
+            return "integer";
+        case ValueKind::kReal:
+            return "number";
+        case ValueKind::kString:
+            return "string";
+        case ValueKind::kName:
+            return "name";
+        case ValueKind::kPath:
+            return "path";
+        case ValueKind::kEnum:
+            return "one of";
     }
     return "?";
 }
 
 std::string allowedText(const KeySpec& spec) {
     switch (spec.kind) {
-        case ValueKind::kBool: return "true, false";
+        case ValueKind::kBool:
+            return "true, false";
         case ValueKind::kInteger:
-        case ValueKind::kReal: return concat({formatReal(spec.min), " to ", formatReal(spec.max)});
-        case ValueKind::kString: return concat({"at most ", formatReal(spec.max), " characters"});
-        case ValueKind::kName: return "snake_case";
-        case ValueKind::kPath: return "relative to this file; empty: none";
-        case ValueKind::kEnum: return joinNames(spec.names);
+        case ValueKind::kReal:
+            return concat({formatReal(spec.min), " to ", formatReal(spec.max)});
+        case ValueKind::kString:
+            return concat({"at most ", formatReal(spec.max), " characters"});
+        case ValueKind::kName:
+            return "snake_case";
+        case ValueKind::kPath:
+            return "relative to this file; empty: none";
+        case ValueKind::kEnum:
+            return joinNames(spec.names);
     }
     return "?";
 }
@@ -81,10 +94,13 @@ bool defaultAllowed(const KeySpec& spec, const void* defaults) {
             const auto d = static_cast<double>(v.integer);
             return d >= spec.min && d <= spec.max;
         }
-        case ValueKind::kReal: return v.real >= spec.min && v.real <= spec.max;
+        case ValueKind::kReal:
+            return v.real >= spec.min && v.real <= spec.max;
         case ValueKind::kString:
-        case ValueKind::kPath: return static_cast<double>(v.text.size()) <= spec.max;
-        case ValueKind::kName: return isSnakeKey(v.text);
+        case ValueKind::kPath:
+            return static_cast<double>(v.text.size()) <= spec.max;
+        case ValueKind::kName:
+            return isSnakeKey(v.text);
         case ValueKind::kEnum:
             for (const EnumName& n : spec.names) {
                 if (n.value == v.integer) {
@@ -92,7 +108,8 @@ bool defaultAllowed(const KeySpec& spec, const void* defaults) {
                 }
             }
             return false;
-        case ValueKind::kBool: return true;
+        case ValueKind::kBool:
+            return true;
     }
     return false;
 }
@@ -120,8 +137,8 @@ Status checkSection(const SectionSpec& spec) {
         }
         for (std::size_t j = 0; j < i; ++j) {
             if (std::string_view(k.key) == spec.keys[j].key) {
-                return PICKLINE_FAIL(ErrorCode::kInternal, "configuration key %s.%s is declared twice",
-                                     spec.name, k.key);
+                return PICKLINE_FAIL(ErrorCode::kInternal,
+                                     "configuration key %s.%s is declared twice", spec.name, k.key);
             }
         }
     }

@@ -106,8 +106,8 @@ Status checkGpio(const Config& c) {
         }
         if (g.chip.empty()) {
             return fail(ErrorCode::kNotFound, c, lines[i].key,
-                        "%s = %d needs gpio.chip (the GPIO chip, e.g. \"gpiochip0\")",
-                        lines[i].key, lines[i].line);
+                        "%s = %d needs gpio.chip (the GPIO chip, e.g. \"gpiochip0\")", lines[i].key,
+                        lines[i].line);
         }
         for (std::size_t j = 0; j < i; ++j) {
             if (lines[j].line == lines[i].line) {

@@ -8,8 +8,8 @@
 namespace pickline {
 namespace {
 
-using ::testing::HasSubstr;
 using test::parseOk;
+using ::testing::HasSubstr;
 
 std::size_t keyCount() {
     std::size_t n = 0;
@@ -40,8 +40,9 @@ TEST(DescribeConfig, DefaultsOneLinePerKey) {
 }
 
 TEST(DescribeConfig, ShowsParsedValues) {
-    const Config c = parseOk("[camera]\nsource = \"v4l2\"\n[registration]\nmax_depth_mm = 1234.5\n"
-                             "[pipeline]\nmodel_path = 'C:\\models\\a \"b\".onnx'\n");
+    const Config c = parseOk(
+        "[camera]\nsource = \"v4l2\"\n[registration]\nmax_depth_mm = 1234.5\n"
+        "[pipeline]\nmodel_path = 'C:\\models\\a \"b\".onnx'\n");
     const std::string text = describeConfig(c);
     EXPECT_THAT(text, HasSubstr("camera.source = \"v4l2\"\n"));
     EXPECT_THAT(text, HasSubstr("registration.max_depth_mm = 1234.5\n"));
@@ -49,10 +50,11 @@ TEST(DescribeConfig, ShowsParsedValues) {
 }
 
 TEST(DescribeConfig, ReadsBackAsTheSameConfiguration) {
-    const Config c = parseOk("[camera]\nsource = \"libcamera\"\nframe_timeout_ms = 90\n"
-                             "[gpio]\nchip = \"gpiochip4\"\nready_line = 3\n"
-                             "[registration]\nmin_depth_mm = 600.25\n"
-                             "[trigger]\nmode = \"gpio\"\n");
+    const Config c = parseOk(
+        "[camera]\nsource = \"libcamera\"\nframe_timeout_ms = 90\n"
+        "[gpio]\nchip = \"gpiochip4\"\nready_line = 3\n"
+        "[registration]\nmin_depth_mm = 600.25\n"
+        "[trigger]\nmode = \"gpio\"\n");
     const std::string once = describeConfig(c);
     const auto again = parseConfig(once, "described");
     ASSERT_TRUE(again.has_value()) << again.error().message();

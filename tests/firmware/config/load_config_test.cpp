@@ -22,8 +22,8 @@ class LoadConfig : public ::testing::Test {
 protected:
     void SetUp() override {
         const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir_ = fs::path(::testing::TempDir()) / (std::string("pickline_config_") + info->name() +
-                                                  "_" + std::to_string(::getpid()));
+        dir_ = fs::path(::testing::TempDir()) /
+               (std::string("pickline_config_") + info->name() + "_" + std::to_string(::getpid()));
         fs::remove_all(dir_);
         fs::create_directories(dir_);
     }

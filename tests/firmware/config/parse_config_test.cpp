@@ -23,24 +23,25 @@ TEST(ParseConfig, OneKeyKeepsEveryOtherDefault) {
 }
 
 TEST(ParseConfig, ReadsEveryKind) {
-    const Config c = parseOk("[camera]\n"
-                             "source = \"libcamera\"\n"
-                             "paced = true\n"
-                             "frame_timeout_ms = 250\n"
-                             "[limits]\n"
-                             "max_png_bytes = 33_554_432\n"
-                             "[registration]\n"
-                             "min_depth_mm = 400\n"        // integer for a real key
-                             "max_depth_mm = 1.5e3\n"
-                             "[pipeline]\n"
-                             "profile = 'citrus_fruit'\n"  // literal string
-                             "segmenter = \"gmm\"\n"
-                             "[link]\n"
-                             "kind = \"serial\"\n"
-                             "serial_baud = 921600\n"
-                             "can_base_id = 0x7ff\n"
-                             "[trigger]\n"
-                             "mode = \"command\"\n");
+    const Config c = parseOk(
+        "[camera]\n"
+        "source = \"libcamera\"\n"
+        "paced = true\n"
+        "frame_timeout_ms = 250\n"
+        "[limits]\n"
+        "max_png_bytes = 33_554_432\n"
+        "[registration]\n"
+        "min_depth_mm = 400\n"  // integer for a real key
+        "max_depth_mm = 1.5e3\n"
+        "[pipeline]\n"
+        "profile = 'citrus_fruit'\n"  // literal string
+        "segmenter = \"gmm\"\n"
+        "[link]\n"
+        "kind = \"serial\"\n"
+        "serial_baud = 921600\n"
+        "can_base_id = 0x7ff\n"
+        "[trigger]\n"
+        "mode = \"command\"\n");
     EXPECT_EQ(c.camera.source, CameraSourceKind::kLibcamera);
     EXPECT_TRUE(c.camera.paced);
     EXPECT_EQ(c.camera.frameTimeout_ms, 250);
@@ -56,16 +57,18 @@ TEST(ParseConfig, ReadsEveryKind) {
 }
 
 TEST(ParseConfig, InlineAndDottedTables) {
-    const Config c = parseOk("camera = { source = \"v4l2\", loop = true }\n"
-                             "gpio.chip = \"gpiochip1\"\n");
+    const Config c = parseOk(
+        "camera = { source = \"v4l2\", loop = true }\n"
+        "gpio.chip = \"gpiochip1\"\n");
     EXPECT_EQ(c.camera.source, CameraSourceKind::kV4l2);
     EXPECT_TRUE(c.camera.loop);
     EXPECT_EQ(c.gpio.chip, "gpiochip1");
 }
 
 TEST(ParseConfig, RangeEndsAreAllowed) {
-    const Config c = parseOk("[limits]\nframe_ring = 2\nmax_lines = 1024\n"
-                             "[gpio]\ntrigger_line = -1\n");
+    const Config c = parseOk(
+        "[limits]\nframe_ring = 2\nmax_lines = 1024\n"
+        "[gpio]\ntrigger_line = -1\n");
     EXPECT_EQ(c.limits.frameRing, 2);
     EXPECT_EQ(c.limits.maxLines, 1024);
     EXPECT_EQ(c.gpio.triggerLine, -1);

@@ -10,14 +10,15 @@
 namespace pickline {
 namespace {
 
-using ::testing::HasSubstr;
 using test::parseFailure;
+using ::testing::HasSubstr;
 
 TEST(ConfigParseErrors, WrongTypeStringForInteger) {
-    const std::string m = parseFailure("[camera]\n"
-                                       "source = \"replay\"\n"
-                                       "frame_timeout_ms = \"fast\"\n",
-                                       ErrorCode::kFormat);
+    const std::string m = parseFailure(
+        "[camera]\n"
+        "source = \"replay\"\n"
+        "frame_timeout_ms = \"fast\"\n",
+        ErrorCode::kFormat);
     EXPECT_THAT(m, HasSubstr("pickline.toml:3: camera.frame_timeout_ms"));
     EXPECT_THAT(m, HasSubstr("must be a plain number of ms, not the string \"fast\""));
 }
@@ -29,8 +30,9 @@ TEST(ConfigParseErrors, WrongTypeStringForBool) {
 
 TEST(ConfigParseErrors, WrongTypeArrayForNumber) {
     const std::string m = parseFailure("[limits]\n\nframe_ring = [4, 8]\n", ErrorCode::kFormat);
-    EXPECT_THAT(m, HasSubstr("pickline.toml:3: limits.frame_ring must be an integer frames, got an "
-                             "array"));
+    EXPECT_THAT(m,
+                HasSubstr("pickline.toml:3: limits.frame_ring must be an integer (frames), got an "
+                          "array"));
 }
 
 TEST(ConfigParseErrors, WrongTypeNumberForEnum) {
@@ -41,7 +43,7 @@ TEST(ConfigParseErrors, WrongTypeNumberForEnum) {
 
 TEST(ConfigParseErrors, FractionForWholeNumber) {
     const std::string m = parseFailure("[limits]\nmax_points = 2500.5\n", ErrorCode::kFormat);
-    EXPECT_THAT(m, HasSubstr("pickline.toml:2: limits.max_points must be a whole number points, "
+    EXPECT_THAT(m, HasSubstr("pickline.toml:2: limits.max_points must be a whole number (points), "
                              "got 2500.5"));
 }
 
@@ -58,24 +60,25 @@ TEST(ConfigParseErrors, OutOfRange) {
 }
 
 TEST(ConfigParseErrors, OutOfRangeNegative) {
-    const std::string m = parseFailure("[gpio]\nchip = \"gpiochip0\"\nready_line = -5\n",
-                                       ErrorCode::kOutOfRange);
+    const std::string m =
+        parseFailure("[gpio]\nchip = \"gpiochip0\"\nready_line = -5\n", ErrorCode::kOutOfRange);
     EXPECT_THAT(m, HasSubstr("pickline.toml:3: gpio.ready_line = -5 line is out of range "
                              "[-1, 1023]"));
 }
 
 TEST(ConfigParseErrors, StringTooLong) {
-    const std::string m = parseFailure("[link]\ncan_interface = \"a-very-long-can-name\"\n",
-                                       ErrorCode::kOutOfRange);
+    const std::string m =
+        parseFailure("[link]\ncan_interface = \"a-very-long-can-name\"\n", ErrorCode::kOutOfRange);
     EXPECT_THAT(m, HasSubstr("pickline.toml:2: link.can_interface is 20 characters long; at most "
                              "15"));
 }
 
 TEST(ConfigParseErrors, UnknownKeySuggestsNearest) {
-    const std::string m = parseFailure("[registration]\n"
-                                       "min_depth_mm = 550\n"
-                                       "max_depth = 1200\n",
-                                       ErrorCode::kInvalidArgument);
+    const std::string m = parseFailure(
+        "[registration]\n"
+        "min_depth_mm = 550\n"
+        "max_depth = 1200\n",
+        ErrorCode::kInvalidArgument);
     EXPECT_THAT(m, HasSubstr("pickline.toml:3: unknown key registration.max_depth; did you mean "
                              "max_depth_mm?"));
 }
@@ -86,23 +89,24 @@ TEST(ConfigParseErrors, UnknownKeyTypo) {
 }
 
 TEST(ConfigParseErrors, KeyInWrongSection) {
-    const std::string m = parseFailure("[camera]\nmax_depth_mm = 1200\n",
-                                       ErrorCode::kInvalidArgument);
+    const std::string m =
+        parseFailure("[camera]\nmax_depth_mm = 1200\n", ErrorCode::kInvalidArgument);
     EXPECT_THAT(m, HasSubstr("pickline.toml:2: unknown key camera.max_depth_mm; max_depth_mm "
                              "belongs in [registration]"));
 }
 
 TEST(ConfigParseErrors, KeyOutsideAnySection) {
-    const std::string m = parseFailure("source = \"replay\"\n[camera]\n",
-                                       ErrorCode::kInvalidArgument);
+    const std::string m =
+        parseFailure("source = \"replay\"\n[camera]\n", ErrorCode::kInvalidArgument);
     EXPECT_THAT(m, HasSubstr("pickline.toml:1: unknown key source outside any section; it belongs "
                              "in [camera]"));
 }
 
 TEST(ConfigParseErrors, UnknownSectionSuggestsNearest) {
-    const std::string m = parseFailure("[camera]\nsource = \"replay\"\n\n[registraton]\n"
-                                       "min_depth_mm = 550\n",
-                                       ErrorCode::kInvalidArgument);
+    const std::string m = parseFailure(
+        "[camera]\nsource = \"replay\"\n\n[registraton]\n"
+        "min_depth_mm = 550\n",
+        ErrorCode::kInvalidArgument);
     EXPECT_THAT(m, HasSubstr("pickline.toml:4: unknown section [registraton]; did you mean "
                              "[registration]?"));
 }
@@ -116,7 +120,8 @@ TEST(ConfigParseErrors, UnknownSectionListsKnownOnes) {
 TEST(ConfigParseErrors, NestedTableInSection) {
     const std::string m = parseFailure("[camera]\nsource = \"replay\"\n[camera.extra]\nx = 1\n",
                                        ErrorCode::kInvalidArgument);
-    EXPECT_THAT(m, HasSubstr("pickline.toml:3: unknown key camera.extra"));
+    EXPECT_THAT(m, HasSubstr("pickline.toml:3: unknown table camera.extra; [camera] holds plain "
+                             "keys only"));
 }
 
 TEST(ConfigParseErrors, SectionThatIsNotATable) {
@@ -139,7 +144,10 @@ TEST(ConfigParseErrors, OnlyComments) {
 }
 
 TEST(ConfigParseErrors, BinaryGarbage) {
-    const std::string garbage("[camera]\nsource = \"replay\"\n\x7f" "ELF\x02\x01\x01\0\0\0", 37);
+    const std::string garbage(
+        "[camera]\nsource = \"replay\"\n\x7f"
+        "ELF\x02\x01\x01\0\0\0",
+        37);
     const std::string m = parseFailure(garbage, ErrorCode::kParse);
     EXPECT_THAT(m, HasSubstr("pickline.toml:3: binary data (byte 0x7f at offset 27); not a TOML "
                              "text file"));
@@ -157,15 +165,15 @@ TEST(ConfigParseErrors, InvalidUtf8) {
 }
 
 TEST(ConfigParseErrors, TruncatedString) {
-    const std::string m = parseFailure("[camera]\nsource = \"replay\"\nreplay_dir = \"scenes/lit",
-                                       ErrorCode::kParse);
+    const std::string m =
+        parseFailure("[camera]\nsource = \"replay\"\nreplay_dir = \"scenes/lit", ErrorCode::kParse);
     EXPECT_THAT(m, HasSubstr("pickline.toml:3: malformed TOML at column"));
     EXPECT_THAT(m, HasSubstr("truncated?"));
 }
 
 TEST(ConfigParseErrors, UnterminatedStringMidFile) {
-    const std::string m = parseFailure("[camera]\nreplay_dir = \"scenes\nloop = true\n",
-                                       ErrorCode::kParse);
+    const std::string m =
+        parseFailure("[camera]\nreplay_dir = \"scenes\nloop = true\n", ErrorCode::kParse);
     EXPECT_THAT(m, HasSubstr("pickline.toml:2: malformed TOML"));
     EXPECT_THAT(m, HasSubstr("unterminated string?"));
 }
@@ -180,34 +188,42 @@ TEST(ConfigParseErrors, TruncatedTableHeader) {
 }
 
 TEST(ConfigParseErrors, DuplicateKey) {
-    const std::string m = parseFailure("[camera]\n"
-                                       "source = \"replay\"\n"
-                                       "loop = true\n"
-                                       "source = \"v4l2\"\n",
-                                       ErrorCode::kParse);
-    EXPECT_THAT(m, HasSubstr("pickline.toml:4: malformed TOML"));
-    EXPECT_THAT(m, HasSubstr("'source'"));
-    EXPECT_THAT(m, HasSubstr("duplicate key or table"));
+    const std::string m = parseFailure(
+        "[camera]\n"
+        "source = \"replay\"\n"
+        "loop = true\n"
+        "source = \"v4l2\"\n",
+        ErrorCode::kParse);
+    EXPECT_THAT(m, HasSubstr("pickline.toml:4: duplicate key camera.source (first at line 2); each "
+                             "key may appear once"));
 }
 
 TEST(ConfigParseErrors, DuplicateSection) {
-    const std::string m = parseFailure("[link]\nkind = \"can\"\n[link]\nkind = \"none\"\n",
-                                       ErrorCode::kParse);
-    EXPECT_THAT(m, HasSubstr("pickline.toml:3: malformed TOML"));
-    EXPECT_THAT(m, HasSubstr("duplicate key or table"));
+    const std::string m =
+        parseFailure("[link]\nkind = \"can\"\n[link]\nkind = \"none\"\n", ErrorCode::kParse);
+    EXPECT_THAT(m, HasSubstr("pickline.toml:3: duplicate section [link] (first at line 1); each "
+                             "section may appear once"));
+}
+
+TEST(ConfigParseErrors, DuplicateKeyWithCommentsAndSpacing) {
+    const std::string m = parseFailure(
+        "[link]\nkind = \"can\"\n[gpio]  # wiring\n"
+        "  chip=\"gpiochip0\"\nchip = \"gpiochip1\"\n",
+        ErrorCode::kParse);
+    EXPECT_THAT(m, HasSubstr("pickline.toml:5: duplicate key gpio.chip (first at line 4)"));
 }
 
 TEST(ConfigParseErrors, UnitWrittenInString) {
-    const std::string m = parseFailure("[registration]\nmax_depth_mm = \"1.2 m\"\n",
-                                       ErrorCode::kFormat);
+    const std::string m =
+        parseFailure("[registration]\nmax_depth_mm = \"1.2 m\"\n", ErrorCode::kFormat);
     EXPECT_THAT(m, HasSubstr("pickline.toml:2: registration.max_depth_mm must be a plain number of "
                              "mm, not the string \"1.2 m\"; the unit is in the key's name: write "
                              "max_depth_mm = 1200"));
 }
 
 TEST(ConfigParseErrors, UnknownUnitInString) {
-    const std::string m = parseFailure("[registration]\nmax_depth_mm = \"4 ft\"\n",
-                                       ErrorCode::kFormat);
+    const std::string m =
+        parseFailure("[registration]\nmax_depth_mm = \"4 ft\"\n", ErrorCode::kFormat);
     EXPECT_THAT(m, HasSubstr("the unit is in the key's name (mm)"));
 }
 
@@ -217,8 +233,8 @@ TEST(ConfigParseErrors, MetresForMillimetres) {
     // The first in the file is reported.
     EXPECT_THAT(m, HasSubstr("pickline.toml:2: registration.min_depth_mm = 0.55 looks like metres; "
                              "write 550 (mm)"));
-    const std::string second = parseFailure("[registration]\nmin_depth_mm = 1.2\n",
-                                            ErrorCode::kOutOfRange);
+    const std::string second =
+        parseFailure("[registration]\nmin_depth_mm = 1.2\n", ErrorCode::kOutOfRange);
     EXPECT_THAT(second, HasSubstr("min_depth_mm = 1.2 looks like metres; write 1200 (mm)"));
 }
 
@@ -243,21 +259,21 @@ TEST(ConfigParseErrors, EnumValueNearMiss) {
 }
 
 TEST(ConfigParseErrors, ProfileNotASnakeName) {
-    const std::string m = parseFailure("[pipeline]\nprofile = \"Litchi Branch\"\n",
-                                       ErrorCode::kFormat);
+    const std::string m =
+        parseFailure("[pipeline]\nprofile = \"Litchi Branch\"\n", ErrorCode::kFormat);
     EXPECT_THAT(m, HasSubstr("pickline.toml:2: pipeline.profile = \"Litchi Branch\" must be a "
                              "snake_case name"));
 }
 
 TEST(ConfigParseErrors, ControlCharacterInString) {
-    const std::string m = parseFailure("[camera]\ndepth_device = \"/dev/vid\\u0000eo0\"\n",
-                                       ErrorCode::kFormat);
+    const std::string m =
+        parseFailure("[camera]\ndepth_device = \"/dev/vid\\u0000eo0\"\n", ErrorCode::kFormat);
     EXPECT_THAT(m, HasSubstr("pickline.toml:2: camera.depth_device contains a control character"));
 }
 
 TEST(ConfigParseErrors, NotANumber) {
-    const std::string m = parseFailure("[registration]\nmax_depth_mm = nan\n",
-                                       ErrorCode::kOutOfRange);
+    const std::string m =
+        parseFailure("[registration]\nmax_depth_mm = nan\n", ErrorCode::kOutOfRange);
     EXPECT_THAT(m, HasSubstr("pickline.toml:2: registration.max_depth_mm must be a finite number"));
 }
 
@@ -269,9 +285,10 @@ TEST(ConfigParseErrors, TooLarge) {
 
 TEST(ConfigParseErrors, FirstErrorInFileOrderWins) {
     // Tables iterate alphabetically inside toml++; the report follows the file instead.
-    const std::string m = parseFailure("[trigger]\nmode = \"sometimes\"\n"
-                                       "[camera]\nsource = \"usb\"\n",
-                                       ErrorCode::kOutOfRange);
+    const std::string m = parseFailure(
+        "[trigger]\nmode = \"sometimes\"\n"
+        "[camera]\nsource = \"usb\"\n",
+        ErrorCode::kOutOfRange);
     EXPECT_THAT(m, HasSubstr("pickline.toml:2: trigger.mode"));
 }
 

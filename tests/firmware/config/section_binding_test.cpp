@@ -22,8 +22,7 @@ struct OtherParams {
 };
 
 constexpr KeySpec kBranchKeys[] = {
-    numberKey<&BranchParams::epsScale>("eps_scale", 0.1, 10.0, "", "DBSCAN radius scale",
-                                       "test"),
+    numberKey<&BranchParams::epsScale>("eps_scale", 0.1, 10.0, "", "DBSCAN radius scale", "test"),
     numberKey<&BranchParams::minPoints>("min_points", 1, 1000, "points", "DBSCAN core points",
                                         "test"),
     boolKey<&BranchParams::pruneBurrs>("prune_burrs", "remove skeleton burrs", "test"),
@@ -41,10 +40,11 @@ Expected<Config> parseWith(std::string_view text, std::span<const SectionBinding
 TEST(SectionBinding, FillsTheBoundStruct) {
     BranchParams params;
     const SectionBinding extra[] = {bindSection(kBranchSection, params)};
-    const auto c = parseWith("[camera]\nsource = \"v4l2\"\n"
-                             "[litchi_branch]\neps_scale = 2.25\nmin_points = 12\n"
-                             "prune_burrs = false\n",
-                             extra);
+    const auto c = parseWith(
+        "[camera]\nsource = \"v4l2\"\n"
+        "[litchi_branch]\neps_scale = 2.25\nmin_points = 12\n"
+        "prune_burrs = false\n",
+        extra);
     ASSERT_TRUE(c.has_value()) << c.error().message();
     EXPECT_EQ(params.epsScale, 2.25);
     EXPECT_EQ(params.minPoints, 12);
@@ -75,8 +75,8 @@ TEST(SectionBinding, UnboundSectionIsUnknown) {
 
 TEST(SectionBinding, WrongObjectTypeIsRefused) {
     OtherParams other;
-    const SectionBinding extra[] = {{&kBranchSection, &other,
-                                     bindSection(kBranchSection, other).ownerTag}};
+    const SectionBinding extra[] = {
+        {&kBranchSection, &other, bindSection(kBranchSection, other).ownerTag}};
     const auto c = parseWith("[camera]\n", extra);
     ASSERT_FALSE(c.has_value());
     EXPECT_EQ(c.error().code(), ErrorCode::kInternal);

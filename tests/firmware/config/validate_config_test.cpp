@@ -6,8 +6,8 @@
 namespace pickline {
 namespace {
 
-using ::testing::HasSubstr;
 using test::parseOk;
+using ::testing::HasSubstr;
 
 std::string validationFailure(const Config& config, ErrorCode code) {
     const Status s = validateConfig(config);
@@ -20,10 +20,11 @@ std::string validationFailure(const Config& config, ErrorCode code) {
 }
 
 TEST(ValidateConfig, MissingReplayDirNamesTheKeyAndTheFlag) {
-    const Config c = parseOk("[camera]\n"
-                             "loop = true\n"
-                             "source = \"replay\"\n"
-                             "[pipeline]\nsegmenter = \"truth\"\n");
+    const Config c = parseOk(
+        "[camera]\n"
+        "loop = true\n"
+        "source = \"replay\"\n"
+        "[pipeline]\nsegmenter = \"truth\"\n");
     const std::string m = validationFailure(c, ErrorCode::kNotFound);
     EXPECT_THAT(m, HasSubstr("pickline.toml:3: missing required key camera.replay_dir "
                              "(camera.source = \"replay\"); set replay_dir in [camera] or pass "
@@ -52,18 +53,20 @@ TEST(ValidateConfig, AssigningTheFieldDirectlyAlsoSatisfiesIt) {
 }
 
 TEST(ValidateConfig, MinDepthNotBelowMaxDepth) {
-    const Config c = parseOk("[camera]\nreplay_dir = \"s\"\n"
-                             "[registration]\n"
-                             "max_depth_mm = 1200\n"
-                             "min_depth_mm = 1300\n");
+    const Config c = parseOk(
+        "[camera]\nreplay_dir = \"s\"\n"
+        "[registration]\n"
+        "max_depth_mm = 1200\n"
+        "min_depth_mm = 1300\n");
     const std::string m = validationFailure(c, ErrorCode::kOutOfRange);
     EXPECT_THAT(m, HasSubstr("pickline.toml:5: registration.min_depth_mm (1300 mm) must be less "
                              "than registration.max_depth_mm (1200 mm, pickline.toml:4)"));
 }
 
 TEST(ValidateConfig, MinDepthEqualToMaxDepth) {
-    const Config c = parseOk("[camera]\nreplay_dir = \"s\"\n"
-                             "[registration]\nmin_depth_mm = 800\nmax_depth_mm = 800.0\n");
+    const Config c = parseOk(
+        "[camera]\nreplay_dir = \"s\"\n"
+        "[registration]\nmin_depth_mm = 800\nmax_depth_mm = 800.0\n");
     EXPECT_THAT(validationFailure(c, ErrorCode::kOutOfRange),
                 HasSubstr("registration.min_depth_mm (800 mm) must be less than"));
 }
@@ -82,20 +85,23 @@ TEST(ValidateConfig, TruthSegmenterNeedsReplay) {
 }
 
 TEST(ValidateConfig, V4l2NeedsDevices) {
-    const Config c = parseOk("[camera]\nsource = \"v4l2\"\ncolour_device = \"\"\n"
-                             "[pipeline]\nsegmenter = \"gmm\"\n");
+    const Config c = parseOk(
+        "[camera]\nsource = \"v4l2\"\ncolour_device = \"\"\n"
+        "[pipeline]\nsegmenter = \"gmm\"\n");
     EXPECT_THAT(validationFailure(c, ErrorCode::kNotFound),
                 HasSubstr("pickline.toml:2: camera.source = \"v4l2\" needs camera.depth_device and "
                           "camera.colour_device"));
 }
 
 TEST(ValidateConfig, LinkNeedsItsDevice) {
-    const Config serial = parseOk("[camera]\nreplay_dir = \"s\"\n"
-                                  "[link]\nkind = \"serial\"\nserial_device = \"\"\n");
+    const Config serial = parseOk(
+        "[camera]\nreplay_dir = \"s\"\n"
+        "[link]\nkind = \"serial\"\nserial_device = \"\"\n");
     EXPECT_THAT(validationFailure(serial, ErrorCode::kNotFound),
                 HasSubstr("pickline.toml:4: missing required key link.serial_device"));
-    const Config can = parseOk("[camera]\nreplay_dir = \"s\"\n"
-                               "[link]\nkind = \"can\"\ncan_interface = \"\"\n");
+    const Config can = parseOk(
+        "[camera]\nreplay_dir = \"s\"\n"
+        "[link]\nkind = \"can\"\ncan_interface = \"\"\n");
     EXPECT_THAT(validationFailure(can, ErrorCode::kNotFound),
                 HasSubstr("missing required key link.can_interface"));
 }
@@ -107,15 +113,18 @@ TEST(ValidateConfig, GpioLineNeedsAChip) {
 }
 
 TEST(ValidateConfig, GpioLinesMustDiffer) {
-    const Config c = parseOk("[camera]\nreplay_dir = \"s\"\n"
-                             "[gpio]\nchip = \"gpiochip0\"\ntrigger_line = 5\nready_line = 5\n");
-    EXPECT_THAT(validationFailure(c, ErrorCode::kInvalidArgument),
-                HasSubstr("pickline.toml:6: gpio.trigger_line and gpio.ready_line are both line 5"));
+    const Config c = parseOk(
+        "[camera]\nreplay_dir = \"s\"\n"
+        "[gpio]\nchip = \"gpiochip0\"\ntrigger_line = 5\nready_line = 5\n");
+    EXPECT_THAT(
+        validationFailure(c, ErrorCode::kInvalidArgument),
+        HasSubstr("pickline.toml:6: gpio.trigger_line and gpio.ready_line are both line 5"));
 }
 
 TEST(ValidateConfig, GpioTriggerNeedsTheLine) {
-    const Config c = parseOk("[camera]\nreplay_dir = \"s\"\n"
-                             "[gpio]\nchip = \"gpiochip0\"\n[trigger]\nmode = \"gpio\"\n");
+    const Config c = parseOk(
+        "[camera]\nreplay_dir = \"s\"\n"
+        "[gpio]\nchip = \"gpiochip0\"\n[trigger]\nmode = \"gpio\"\n");
     EXPECT_THAT(validationFailure(c, ErrorCode::kNotFound),
                 HasSubstr("pickline.toml:6: trigger.mode = \"gpio\" needs gpio.chip and "
                           "gpio.trigger_line"));
