@@ -11,11 +11,13 @@ constexpr double kStalkRadius_mm = 2.0;
 
 void addMotherBranch(SceneBuilder& b, int barkMaterial) {
     const SceneParams& p = b.params();
-    const Vec3 start = b.randomPointInView(0.0, Range{p.distance_mm.lo, p.distance_mm.hi});
-    // Mother branches run roughly sideways, rising or falling, seldom along the view axis.
-    const Vec3 direction{b.random().below(2) == 0 ? 1.0 : -1.0, b.random().uniform(-0.7, 0.7),
-                         b.random().uniform(-0.5, 0.5)};
+    // Mother branches run roughly sideways, rising or falling, seldom along the view axis; the
+    // middle of each is in view, where its fruits hang.
+    const Vec3 middle = b.randomPointInView(0.25, Range{p.distance_mm.lo, p.distance_mm.hi});
+    const Vec3 direction = normalised(Vec3{b.random().below(2) == 0 ? 1.0 : -1.0, b.random().uniform(-0.7, 0.7),
+                                           b.random().uniform(-0.5, 0.5)});
     const double length = drawIn(b.random(), p.twigLength_mm);
+    const Vec3 start = middle - direction * (0.5 * length) - Vec3{0.0, 60.0, 0.0};  // fruit hangs below
     std::vector<Vec3> line = b.wanderingCurve(start, direction, length, p.twigCurl, Vec3{}, 8.0);
     const double r = drawIn(b.random(), p.twigRadius_mm);
     const int id = b.addBranch(std::move(line), r, r * 0.75, true, barkMaterial);
@@ -23,7 +25,8 @@ void addMotherBranch(SceneBuilder& b, int barkMaterial) {
     const int fruits = drawIn(b.random(), p.fruitsPerCluster);
     const std::vector<Vec3> c = b.object(id).centreline;
     for (int f = 0, attempt = 0; f < fruits && attempt < 30; ++attempt) {
-        const std::size_t i = 2 + b.random().below(static_cast<std::uint32_t>(c.size() - 4));
+        // Along the middle 70% of the branch.
+        const std::size_t i = c.size() * 15 / 100 + b.random().below(static_cast<std::uint32_t>(c.size() * 70 / 100));
         const double radius = drawIn(b.random(), p.fruitRadius_mm);
         const double stalk = b.random().uniform(8.0, 25.0);
         // Below the branch, swinging a little sideways and in depth.

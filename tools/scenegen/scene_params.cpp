@@ -83,7 +83,7 @@ void applyGuava(SceneParams& p) {
     // green-yellow, hanging from mother branches.
     p.distance_mm = {550.0, 1000.0};
     p.clusters = {2, 4};
-    p.fruitsPerCluster = {1, 3};
+    p.fruitsPerCluster = {1, 4};
     p.fruitRadius_mm = {30.0, 45.0};
     p.twigRadius_mm = {4.0, 8.0};
     p.twigLength_mm = {260.0, 460.0};
