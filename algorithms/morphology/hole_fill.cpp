@@ -30,11 +30,11 @@ Status HoleFill::configure(const HoleFillParams& params, int maxWidth, int maxHe
         seen[label] = true;
         levelOf[label] = static_cast<std::uint8_t>(i);
     }
-    const std::size_t pixels =
-        static_cast<std::size_t>(maxWidth) * static_cast<std::size_t>(maxHeight);
-    auto next = arena.allocate<std::uint32_t>(pixels, "hole-fill.next");
+    const std::size_t padded =
+        static_cast<std::size_t>(maxWidth + 2) * static_cast<std::size_t>(maxHeight + 2);
+    auto next = arena.allocate<std::uint32_t>(padded, "hole-fill.next");
     if (!next) return std::unexpected(next.error());
-    auto level = arena.allocate<std::uint8_t>(pixels, "hole-fill.level");
+    auto level = arena.allocate<std::uint8_t>(padded, "hole-fill.level");
     if (!level) return std::unexpected(level.error());
     params_ = params;
     levelOf_ = levelOf;
@@ -45,8 +45,23 @@ Status HoleFill::configure(const HoleFillParams& params, int maxWidth, int maxHe
     return {};
 }
 
+void HoleFill::load(ConstLabelView labels) noexcept {
+    stride_ = width_ + 2;
+    std::uint8_t* level = level_.data();
+    const auto stride = static_cast<std::size_t>(stride_);
+    std::fill_n(level, stride, kVisited);
+    std::fill_n(level + stride * static_cast<std::size_t>(height_ + 1), stride, kVisited);
+    for (int y = 0; y < height_; ++y) {
+        const std::uint8_t* in = labels.row(y);
+        std::uint8_t* out = level + index(0, y);
+        out[-1] = kVisited;
+        out[width_] = kVisited;
+        for (int x = 0; x < width_; ++x) out[x] = levelOf_[in[x]];
+    }
+}
+
 void HoleFill::push(std::uint32_t pixel, std::uint8_t level) noexcept {
-    level_[pixel] = level;
+    level_[pixel] = static_cast<std::uint8_t>(level | kVisited);
     next_[pixel] = kNone;
     if (head_[level] == kNone) {
         head_[level] = pixel;
@@ -56,11 +71,10 @@ void HoleFill::push(std::uint32_t pixel, std::uint8_t level) noexcept {
     tail_[level] = pixel;
 }
 
-void HoleFill::seedBorder(ConstLabelView labels) noexcept {
-    const auto w = static_cast<std::uint32_t>(width_);
+void HoleFill::seedBorder() noexcept {
     auto seed = [&](int x, int y) {
-        const std::uint32_t i = static_cast<std::uint32_t>(y) * w + static_cast<std::uint32_t>(x);
-        if (level_[i] == kUnvisited) push(i, levelOf_[labels.at(x, y)]);
+        const std::uint32_t i = index(x, y);
+        if ((level_[i] & kVisited) == 0) push(i, level_[i]);
     };
     for (int x = 0; x < width_; ++x) {
         seed(x, 0);
@@ -72,26 +86,23 @@ void HoleFill::seedBorder(ConstLabelView labels) noexcept {
     }
 }
 
-void HoleFill::flood(ConstLabelView labels) noexcept {
-    const auto w = static_cast<std::uint32_t>(width_);
-    constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
-    constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+void HoleFill::flood() noexcept {
+    const std::ptrdiff_t s = stride_;
+    // 4-neighbours first, then the diagonals for 8-connectivity.
+    const std::ptrdiff_t offsets[8] = {1, -1, s, -s, s + 1, s - 1, -s + 1, -s - 1};
     const int directions = params_.connectivity;
+    std::uint8_t* level = level_.data();
     // Pushes go to the popped level or above, so the current level only rises.
-    for (int level = 0; level < params_.levelCount; ++level) {
-        const auto current = static_cast<std::uint8_t>(level);
-        while (head_[current] != kNone) {
-            const std::uint32_t i = head_[current];
-            head_[current] = next_[i];
-            const int x = static_cast<int>(i % w);
-            const int y = static_cast<int>(i / w);
+    for (int current = 0; current < params_.levelCount; ++current) {
+        const auto floor = static_cast<std::uint8_t>(current);
+        while (head_[floor] != kNone) {
+            const std::uint32_t i = head_[floor];
+            head_[floor] = next_[i];
             for (int d = 0; d < directions; ++d) {
-                const int nx = x + kDx[d];
-                const int ny = y + kDy[d];
-                if (nx < 0 || ny < 0 || nx >= width_ || ny >= height_) continue;
-                const std::uint32_t n = static_cast<std::uint32_t>(ny) * w + static_cast<std::uint32_t>(nx);
-                if (level_[n] != kUnvisited) continue;
-                push(n, std::max(current, levelOf_[labels.at(nx, ny)]));
+                const auto n = static_cast<std::uint32_t>(static_cast<std::ptrdiff_t>(i) + offsets[d]);
+                const std::uint8_t v = level[n];
+                if ((v & kVisited) != 0) continue;  // reached already, or the frame
+                push(n, std::max(floor, v));
             }
         }
     }
@@ -109,23 +120,22 @@ Status HoleFill::process(ConstLabelView labels, LabelView filled) noexcept {
     PICKLINE_TRY(checkSize(filled, labels.width(), labels.height(), "hole-fill: output"));
     width_ = labels.width();
     height_ = labels.height();
-    const std::size_t pixels = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
-    std::fill_n(level_.begin(), pixels, kUnvisited);
+    load(labels);
     head_.fill(kNone);
     tail_.fill(kNone);
-    seedBorder(labels);
-    flood(labels);
+    seedBorder();
+    flood();
 
     stats_ = {};
-    const auto w = static_cast<std::size_t>(width_);
     for (int y = 0; y < height_; ++y) {
         const std::uint8_t* in = labels.row(y);
         std::uint8_t* out = filled.row(y);
-        const std::uint8_t* level = level_.data() + static_cast<std::size_t>(y) * w;
+        const std::uint8_t* level = level_.data() + index(0, y);
         for (int x = 0; x < width_; ++x) {
             const std::uint8_t label = in[x];
-            if (level[x] > levelOf_[label]) {
-                out[x] = params_.levelOrder[level[x]];
+            const auto reached = static_cast<std::uint8_t>(level[x] & ~kVisited);
+            if (reached > levelOf_[label]) {
+                out[x] = params_.levelOrder[reached];
                 ++stats_.pixelsFilled;
             } else {
                 out[x] = label;

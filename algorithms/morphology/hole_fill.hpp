@@ -55,22 +55,29 @@ public:
 
 private:
     static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
-    static constexpr std::uint8_t kUnvisited = 0xFF;
+    static constexpr std::uint8_t kVisited = 0x80;  // flag in level_; the frame carries it from the start
 
+    void load(ConstLabelView labels) noexcept;
     void push(std::uint32_t pixel, std::uint8_t level) noexcept;
-    void seedBorder(ConstLabelView labels) noexcept;
-    void flood(ConstLabelView labels) noexcept;
+    void seedBorder() noexcept;
+    void flood() noexcept;
+    std::uint32_t index(int x, int y) const noexcept {
+        return static_cast<std::uint32_t>((y + 1) * stride_ + x + 1);
+    }
 
     HoleFillParams params_;
     std::array<std::uint8_t, 256> levelOf_{};
-    std::span<std::uint32_t> next_;
-    std::span<std::uint8_t> level_;  // final level per pixel, kUnvisited before it is reached
+    // Padded by one pixel: level of each pixel's class until it is reached, then its filled level,
+    // with kVisited set.
+    std::span<std::uint8_t> level_;
+    std::span<std::uint32_t> next_;  // FIFO links of the bucket queues, padded like level_
     std::array<std::uint32_t, HoleFillParams::kMaxLevels> head_{};
     std::array<std::uint32_t, HoleFillParams::kMaxLevels> tail_{};
     int maxWidth_ = 0;
     int maxHeight_ = 0;
     int width_ = 0;
     int height_ = 0;
+    int stride_ = 0;
     HoleFillStats stats_;
 };
 

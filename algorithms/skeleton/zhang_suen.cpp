@@ -1,5 +1,8 @@
 #include "algorithms/skeleton/zhang_suen.hpp"
 
+#include <algorithm>
+#include <cstring>
+
 #include "algorithms/skeleton/neighbourhood.hpp"
 
 namespace pickline::skeleton {
@@ -44,10 +47,24 @@ std::uint32_t ZhangSuenThinning::fullPass(unsigned ruleBit) noexcept {
     for (int y = 0; y < image_.height(); ++y) {
         const std::uint8_t* row = image_.row(y);
         const std::uint32_t rowIndex = image_.index(0, y);
-        for (int x = 0; x < image_.width(); ++x) {
-            if ((row[x] & 1u) == 0) continue;
-            if ((kZhangSuenTable[neighbourCode(row + x, stride)] & ruleBit) != 0) {
-                deleted_[deletedCount_++] = rowIndex + static_cast<std::uint32_t>(x);
+        const int width = image_.width();
+        int x = 0;
+        while (x < width) {
+            // Twig masks are mostly background: skip it eight bytes at a time.
+            if (x + 8 <= width) {
+                std::uint64_t chunk;
+                std::memcpy(&chunk, row + x, sizeof chunk);
+                if (chunk == 0) {
+                    x += 8;
+                    continue;
+                }
+            }
+            const int end = std::min(x + 8, width);
+            for (; x < end; ++x) {
+                if ((row[x] & 1u) == 0) continue;
+                if ((kZhangSuenTable[neighbourCode(row + x, stride)] & ruleBit) != 0) {
+                    deleted_[deletedCount_++] = rowIndex + static_cast<std::uint32_t>(x);
+                }
             }
         }
     }
