@@ -125,9 +125,9 @@ TEST(AdaptiveDbscan, SeparatedBranchesGiveOneClusterEach) {
     Random rng(7);
     for (int b = 0; b < 4; ++b) {
         for (int i = 0; i < 200; ++i) {
-            f.cloud.push(static_cast<float>(b * 300 + rng.normalish() * 0.5),
-                         static_cast<float>(-2.7 * i + rng.normalish() * 0.5),
-                         static_cast<float>(900.0 + 0.5 * rng.normalish()), 0);
+            const Eigen::Vector3d n = test::draw3([&] { return rng.normalish(); });
+            f.cloud.push(static_cast<float>(b * 300 + n.x() * 0.5), static_cast<float>(-2.7 * i + n.y() * 0.5),
+                         static_cast<float>(900.0 + 0.5 * n.z()), 0);
         }
     }
     auto r = f.adaptive.process(f.cloud, f.labels);
@@ -190,13 +190,13 @@ TEST(AdaptiveDbscan, ProcessDoesNotAllocate) {
     EXPECT_EQ(guard.total(), 0u);
 }
 
-constexpr std::uint32_t kGoldenK = 68;
-constexpr std::uint64_t kGoldenEpsBits = 0x405f161bfb851eb8ull;  // 0x1.f161bfb851eb8p+6 mm
-constexpr std::uint32_t kGoldenMinPts = 70;
+constexpr std::uint32_t kGoldenK = 69;
+constexpr std::uint64_t kGoldenEpsBits = 0x405f7f29dcc28f5cull;  // 0x1.f7f29dcc28f5cp+6 mm
+constexpr std::uint32_t kGoldenMinPts = 71;
 constexpr std::uint32_t kGoldenClusters = 8;
-constexpr std::uint32_t kGoldenEvaluated = 69;
-constexpr std::uint64_t kGoldenEpsSumBits = 0x40b0a5c89bc3451dull;  // 0x1.0a5c89bc3451dp+12
-constexpr std::uint64_t kGoldenLabelHash = 0x519b7e1066f03994ull;
+constexpr std::uint32_t kGoldenEvaluated = 70;
+constexpr std::uint64_t kGoldenEpsSumBits = 0x40b108a786be01edull;  // 0x1.108a786be01edp+12
+constexpr std::uint64_t kGoldenLabelHash = 0x4a9faf2e394126e9ull;
 
 std::uint64_t bitsOf(double v) {
     std::uint64_t b;

@@ -7,6 +7,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include <Eigen/Core>
+
 #include "algorithms/core/point_cloud.hpp"
 #include "algorithms/core/random.hpp"
 
@@ -42,18 +44,31 @@ inline void makeSkeletonCloud(const SkeletonCloudSpec& spec, PointCloud& cloud) 
             x += spec.step_mm * dx / norm;
             y += spec.step_mm * dy / norm;
             z += spec.step_mm * dz / norm;
-            cloud.push(static_cast<float>(x + spec.noise_mm * rng.normalish()),
-                       static_cast<float>(y + spec.noise_mm * rng.normalish()),
-                       static_cast<float>(z + spec.noise_mm * rng.normalish()),
-                       static_cast<std::uint32_t>(cloud.size()));
+            // One draw per statement: argument evaluation order differs between compilers/targets.
+            const double nx = rng.normalish();
+            const double ny = rng.normalish();
+            const double nz = rng.normalish();
+            cloud.push(static_cast<float>(x + spec.noise_mm * nx), static_cast<float>(y + spec.noise_mm * ny),
+                       static_cast<float>(z + spec.noise_mm * nz), static_cast<std::uint32_t>(cloud.size()));
         }
     }
     for (std::size_t i = 0; i < outliers; ++i) {
-        cloud.push(static_cast<float>(rng.uniform(-450.0, 450.0)),
-                   static_cast<float>(rng.uniform(-350.0, 350.0)),
-                   static_cast<float>(rng.uniform(600.0, 1150.0)),
+        const double ox = rng.uniform(-450.0, 450.0);
+        const double oy = rng.uniform(-350.0, 350.0);
+        const double oz = rng.uniform(600.0, 1150.0);
+        cloud.push(static_cast<float>(ox), static_cast<float>(oy), static_cast<float>(oz),
                    static_cast<std::uint32_t>(cloud.size()));
     }
+}
+
+// Three draws in a fixed order (never as arguments of one call, whose evaluation order is
+// unspecified and differs between x86_64 and aarch64 builds).
+template <typename Draw>
+inline Eigen::Vector3d draw3(Draw&& draw) {
+    const double a = draw();
+    const double b = draw();
+    const double c = draw();
+    return {a, b, c};
 }
 
 // Uniform random points in a box (mm); `grid_mm` > 0 snaps them to a lattice, so that many lie

@@ -40,7 +40,10 @@ TEST(JacobiEigen, AgreesWithEigenSelfAdjointSolver) {
         Eigen::Matrix3d a = randomSymmetric(rng, scale);
         if (trial % 5 == 0) {
             // Covariance-like: positive semidefinite, one dominant direction.
-            Eigen::Vector3d d(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+            const double d0 = rng.uniform(-1, 1);
+            const double d1 = rng.uniform(-1, 1);
+            const double d2 = rng.uniform(-1, 1);
+            const Eigen::Vector3d d(d0, d1, d2);
             a = 100.0 * d * d.transpose() + 0.01 * a * a.transpose();
         }
         const SymmetricEigen3 mine = jacobiEigen3(a);

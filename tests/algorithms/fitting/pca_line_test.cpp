@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "algorithms/core/random.hpp"
+#include "tests/algorithms/clustering/skeleton_cloud.hpp"
 #include "tests/support/alloc_guard.hpp"
 
 namespace pickline::fitting {
@@ -39,7 +40,7 @@ TEST(PcaLine, NoisyLineGivesItsDirectionEndpointsAndHighRatio) {
     const Eigen::Vector3d start(10.0, 50.0, 900.0);                 // lower end (larger y)
     const Eigen::Vector3d dir = Eigen::Vector3d(0.3, -1.0, 0.2).normalized();  // pointing up
     for (int i = 0; i <= 400; ++i) {
-        const Eigen::Vector3d noise(rng.normalish(), rng.normalish(), rng.normalish());
+        const Eigen::Vector3d noise = test::draw3([&] { return rng.normalish(); });
         f.add(start + (0.25 * i) * dir + 0.3 * noise, 0);
     }
     auto s = f.fit(1);
@@ -61,7 +62,7 @@ TEST(PcaLine, IsotropicBlobHasRatioNearOneThird) {
     Fixture f;
     Random rng(6);
     for (int i = 0; i < 15000; ++i) {
-        f.add(Eigen::Vector3d(rng.normalish(), rng.normalish(), 900.0 + rng.normalish()) * 1.0, 0);
+        f.add(test::draw3([&] { return rng.normalish(); }) + Eigen::Vector3d(0.0, 0.0, 900.0), 0);
     }
     auto s = f.fit(1);
     ASSERT_TRUE(s);
@@ -123,7 +124,7 @@ TEST(PcaLine, OffsetSmallClustersNoiseAndOverflow) {
     EXPECT_FALSE(h.fitter.process(h.cloud, h.labels, 300, h.lines));  // beyond maxClusters
 }
 
-constexpr std::uint64_t kGoldenPcaHash = 0x37d48978adaa8d48ull;
+constexpr std::uint64_t kGoldenPcaHash = 0xf993c5ef2ed96095ull;
 
 std::uint32_t bitsOf(float v) {
     std::uint32_t b;
@@ -135,10 +136,15 @@ TEST(PcaLine, ProcessDoesNotAllocateAndGoldenBitsHold) {
     Fixture f;
     Random rng(99);
     for (int c = 0; c < 6; ++c) {
-        const Eigen::Vector3d base(rng.uniform(-300, 300), rng.uniform(-200, 200), rng.uniform(600, 1100));
-        const Eigen::Vector3d dir = Eigen::Vector3d(rng.uniform(-0.5, 0.5), -1.0, rng.uniform(-0.3, 0.3)).normalized();
+        const double bx = rng.uniform(-300, 300);
+        const double by = rng.uniform(-200, 200);
+        const double bz = rng.uniform(600, 1100);
+        const double tx = rng.uniform(-0.5, 0.5);
+        const double tz = rng.uniform(-0.3, 0.3);
+        const Eigen::Vector3d base(bx, by, bz);
+        const Eigen::Vector3d dir = Eigen::Vector3d(tx, -1.0, tz).normalized();
         for (int i = 0; i < 150; ++i) {
-            const Eigen::Vector3d noise(rng.normalish(), rng.normalish(), rng.normalish());
+            const Eigen::Vector3d noise = test::draw3([&] { return rng.normalish(); });
             f.add(base + 0.5 * i * dir + 1.5 * noise, c);
         }
     }
