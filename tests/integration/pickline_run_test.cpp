@@ -1,0 +1,276 @@
+// Runs the built `pickline` on replay folders and checks exit codes, targets and profile files.
+#include <signal.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/drivers/replay/replay_fixture.hpp"
+
+namespace pickline {
+namespace {
+
+using Json = nlohmann::json;
+
+struct RunResult {
+    int exitCode = -1;
+    std::string out;
+    std::string err;
+};
+
+// The emulator prefix of a cross build ("qemu-aarch64;-L;/usr/aarch64-linux-gnu"), then pickline.
+std::vector<std::string> commandPrefix() {
+    std::vector<std::string> argv;
+    std::stringstream emulator(PICKLINE_EMULATOR);
+    for (std::string part; std::getline(emulator, part, ';');) {
+        if (!part.empty()) argv.push_back(part);
+    }
+    argv.push_back(PICKLINE_EXECUTABLE);
+    return argv;
+}
+
+class PicklineRunTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        replay_ = dir_.file("scene");
+        config_ = dir_.file("pickline.toml");
+        test::writeTextFile(config_, "[pipeline]\nprofile = \"inspect\"\nsegmenter = \"truth\"\n");
+    }
+    void writeScene() { test::writeReplayFixture(replay_, spec_); }
+
+    // Starts pickline with `args`; stdout and stderr go to files in the test folder.
+    pid_t start(const std::vector<std::string>& args) {
+        std::vector<std::string> all = commandPrefix();
+        all.insert(all.end(), args.begin(), args.end());
+        const std::string outPath = dir_.file("stdout.txt");
+        const std::string errPath = dir_.file("stderr.txt");
+        const pid_t pid = ::fork();
+        if (pid == 0) {
+            std::FILE* o = std::freopen(outPath.c_str(), "w", stdout);
+            std::FILE* e = std::freopen(errPath.c_str(), "w", stderr);
+            if (o == nullptr || e == nullptr) ::_exit(127);
+            std::vector<char*> argv;
+            for (std::string& a : all) argv.push_back(a.data());
+            argv.push_back(nullptr);
+            ::execvp(argv[0], argv.data());
+            ::_exit(127);
+        }
+        return pid;
+    }
+    RunResult finish(pid_t pid) {
+        RunResult r;
+        int status = 0;
+        if (::waitpid(pid, &status, 0) == pid && WIFEXITED(status)) r.exitCode = WEXITSTATUS(status);
+        r.out = test::readTextFile(dir_.file("stdout.txt"));
+        r.err = test::readTextFile(dir_.file("stderr.txt"));
+        return r;
+    }
+    RunResult run(const std::vector<std::string>& args) { return finish(start(args)); }
+
+    std::vector<Json> targets(const std::string& path) {
+        std::vector<Json> lines;
+        std::istringstream in(test::readTextFile(path));
+        for (std::string l; std::getline(in, l);) {
+            Json j = Json::parse(l, nullptr, false);
+            EXPECT_FALSE(j.is_discarded()) << l;
+            lines.push_back(j);
+        }
+        return lines;
+    }
+    std::string framePath(int f, const char* kind) {
+        char name[64];
+        std::snprintf(name, sizeof name, "/frames/%06d.%s.png", f, kind);
+        return replay_ + name;
+    }
+
+    test::TempDir dir_;
+    test::ReplayFixtureSpec spec_;
+    std::string replay_;
+    std::string config_;
+};
+
+TEST_F(PicklineRunTest, GoodSceneGivesOneOkLinePerFrameAndAProfile) {
+    spec_.frames = 6;
+    writeScene();
+    const std::string t = dir_.file("targets.jsonl");
+    const std::string p = dir_.file("profile.json");
+    const RunResult r = run({"--config", config_, "--replay", replay_, "--targets-out", t, "--profile-out", p});
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    EXPECT_NE(r.out.find("arena: "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("in one allocation"), std::string::npos);
+    EXPECT_NE(r.out.find("profile inspect, segmenter truth"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("source: replay " + replay_), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("frame 5 ok: depth valid"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("6 frames captured, 6 processed, 0 errors, 0 dropped"), std::string::npos) << r.out;
+    const auto lines = targets(t);
+    ASSERT_EQ(lines.size(), 6u);
+    for (std::size_t f = 0; f < lines.size(); ++f) {
+        const Json& j = lines[f];
+        EXPECT_EQ(j["frame"], f);
+        EXPECT_EQ(j["t_us"], static_cast<std::int64_t>(f) * spec_.period_us);
+        EXPECT_EQ(j["profile"], "inspect");
+        EXPECT_EQ(j["status"], "ok");
+        // inspect produces no targets: those keys are omitted (REPLAY-FORMAT.md).
+        EXPECT_EQ(j.size(), 5u) << j.dump();
+        ASSERT_TRUE(j["stage_us"].is_object());
+        for (const char* stage : {"capture", "depth_stats", "label_histogram", "total"}) {
+            EXPECT_TRUE(j["stage_us"].contains(stage)) << stage;
+        }
+    }
+    const Json prof = Json::parse(test::readTextFile(p), nullptr, false);
+    ASSERT_FALSE(prof.is_discarded());
+    EXPECT_EQ(prof["frames"]["captured"], 6);
+    EXPECT_EQ(prof["frames"]["processed"], 6);
+    EXPECT_EQ(prof["frames"]["errors"], 0);
+    EXPECT_EQ(prof["frames"]["dropped"], 0);
+    for (const char* stage : {"capture", "depth_stats", "total"}) {
+        const Json& s = prof["stages"][stage];
+        EXPECT_EQ(s["count"], 6) << stage;
+        EXPECT_LE(s["min_us"].get<int>(), s["median_us"].get<int>());
+        EXPECT_LE(s["median_us"].get<int>(), s["p99_us"].get<int>());
+        EXPECT_LE(s["p99_us"].get<int>(), s["max_us"].get<int>());
+    }
+}
+
+TEST_F(PicklineRunTest, CorruptFrameInTheMiddleIsAnErrorLineAndTheRestAreOk) {
+    spec_.frames = 7;
+    writeScene();
+    const std::string colour = test::readTextFile(framePath(3, "colour"));
+    test::writeTextFile(framePath(3, "colour"), colour.substr(0, colour.size() - 30));  // truncated
+    const std::string t = dir_.file("targets.jsonl");
+    const std::string p = dir_.file("profile.json");
+    const RunResult r = run({"--config", config_, "--replay", replay_, "--targets-out", t, "--profile-out", p});
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    const auto lines = targets(t);
+    ASSERT_EQ(lines.size(), 7u);
+    for (std::size_t f = 0; f < lines.size(); ++f) {
+        EXPECT_EQ(lines[f]["frame"], f);
+        if (f == 3) {
+            EXPECT_EQ(lines[f]["status"], "error");
+            const std::string e = lines[f]["error"];
+            EXPECT_EQ(e.rfind("frame 3: ", 0), 0u) << e;
+            EXPECT_NE(e.find("000003.colour.png"), std::string::npos) << e;
+            EXPECT_EQ(lines[f]["t_us"], 3 * spec_.period_us);
+        } else {
+            EXPECT_EQ(lines[f]["status"], "ok") << lines[f].dump();
+        }
+    }
+    EXPECT_NE(r.out.find("frame 3 error: frame 3: "), std::string::npos) << r.out;
+    const Json prof = Json::parse(test::readTextFile(p), nullptr, false);
+    EXPECT_EQ(prof["frames"]["errors"], 1);
+    EXPECT_EQ(prof["frames"]["processed"], 7);
+}
+
+TEST_F(PicklineRunTest, FramesFlagStopsAfterN) {
+    writeScene();
+    const std::string t = dir_.file("targets.jsonl");
+    const RunResult r = run({"--config", config_, "--replay", replay_, "--targets-out", t, "--frames", "2", "--loop"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(targets(t).size(), 2u);
+}
+
+TEST_F(PicklineRunTest, PacedReplayTakesTheRecordedTime) {
+    spec_.frames = 5;
+    spec_.period_us = 60000;
+    writeScene();
+    timespec a{}, b{};
+    clock_gettime(CLOCK_MONOTONIC, &a);
+    const RunResult r = run({"--config", config_, "--replay", replay_, "--paced"});
+    clock_gettime(CLOCK_MONOTONIC, &b);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const double seconds = static_cast<double>(b.tv_sec - a.tv_sec) + static_cast<double>(b.tv_nsec - a.tv_nsec) * 1e-9;
+    EXPECT_GE(seconds, 0.24);  // frame 4 is due 240 ms after frame 0
+    EXPECT_NE(r.out.find("5 frames captured, 5 processed"), std::string::npos) << r.out;
+}
+
+TEST_F(PicklineRunTest, SigtermEndsALoopingRunCleanlyWithTheSummary) {
+    spec_.period_us = 20000;
+    writeScene();
+    const std::string t = dir_.file("targets.jsonl");
+    const std::string p = dir_.file("profile.json");
+    const pid_t pid = start({"--config", config_, "--replay", replay_, "--paced", "--loop", "--targets-out", t,
+                             "--profile-out", p});
+    ASSERT_GT(pid, 0);
+    // Wait until it is running (a few lines written), then stop it.
+    for (int i = 0; i < 300 && targets(t).size() < 3; ++i) ::usleep(20000);
+    ASSERT_EQ(::kill(pid, SIGTERM), 0);
+    const RunResult r = finish(pid);
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    EXPECT_NE(r.out.find("stopped by SIGTERM"), std::string::npos) << r.out;
+    const Json prof = Json::parse(test::readTextFile(p), nullptr, false);
+    ASSERT_FALSE(prof.is_discarded());
+    const auto lines = targets(t);
+    EXPECT_GE(lines.size(), 3u);
+    EXPECT_EQ(prof["frames"]["processed"], lines.size());
+    EXPECT_EQ(prof["frames"]["captured"].get<std::size_t>(),
+              lines.size() + prof["frames"]["dropped"].get<std::size_t>());
+}
+
+TEST_F(PicklineRunTest, CheckStartsUpAndExitsWithoutRunning) {
+    writeScene();
+    const std::string t = dir_.file("targets.jsonl");
+    const RunResult r = run({"--config", config_, "--replay", replay_, "--targets-out", t, "--check"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("configuration OK"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("arena: "), std::string::npos);
+    EXPECT_FALSE(std::filesystem::exists(t));
+}
+
+TEST_F(PicklineRunTest, BadCommandLinesExitWithTwo) {
+    writeScene();
+    const std::vector<std::vector<std::string>> bad = {
+        {},
+        {"--replay", replay_},
+        {"--config", config_, "--bogus"},
+        {"--config", config_, "--segmenter", "sam"},
+        {"--config", config_, "--frames", "0"},
+        {"--config", config_, "--frames"},
+        {"--config", config_, "extra"},
+    };
+    for (const auto& args : bad) {
+        const RunResult r = run(args);
+        EXPECT_EQ(r.exitCode, 2) << r.err;
+        EXPECT_NE(r.err.find("pickline: "), std::string::npos) << r.err;
+        EXPECT_NE(r.err.find("--help"), std::string::npos) << r.err;
+    }
+    const RunResult help = run({"--help"});
+    EXPECT_EQ(help.exitCode, 0);
+    EXPECT_NE(help.out.find("usage: pickline --config FILE"), std::string::npos);
+}
+
+TEST_F(PicklineRunTest, StartUpErrorsExitWithOneAndSayWhy) {
+    writeScene();
+    struct Case {
+        std::vector<std::string> args;
+        const char* expect;
+    };
+    const std::string future = dir_.file("future");
+    test::writeReplayFixture(future, spec_);
+    std::string m = test::readTextFile(future + "/manifest.json");
+    m.replace(m.find("\"version\": 1"), 12, "\"version\": 2");
+    test::writeTextFile(future + "/manifest.json", m);
+    const Case cases[] = {
+        {{"--config", dir_.file("missing.toml"), "--replay", replay_}, "missing.toml"},
+        {{"--config", config_, "--replay", dir_.file("nowhere")}, "nowhere/manifest.json"},
+        {{"--config", config_, "--replay", replay_, "--profile", "no_such"}, "unknown profile 'no_such'"},
+        {{"--config", config_, "--replay", future}, "replay format version 2 is newer than this pickline (1)"},
+        {{"--config", config_, "--replay", replay_, "--targets-out", dir_.file("no/dir/t.jsonl")}, "--targets-out"},
+    };
+    for (const Case& c : cases) {
+        const RunResult r = run(c.args);
+        EXPECT_EQ(r.exitCode, 1) << c.expect << "\n" << r.out << r.err;
+        EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+    }
+}
+
+}  // namespace
+}  // namespace pickline
