@@ -112,10 +112,10 @@ std::string formatReportTable(const EvaluationReport& report) {
     std::string out;
     const FrameAccounting& f = report.frames;
     add(out,
-        "frames: %zu with truth, %zu targets lines, %zu scored (%zu failed, %zu missing from the "
-        "targets%s, %zu targets lines without truth)\n",
+        "frames: %zu with truth, %zu targets lines, %zu scored; %zu failed (truth missed), %zu "
+        "missing from the targets (%s), %zu targets lines without truth\n",
         f.truthFrames, f.targetLines, f.scored, f.errorFrames, f.missingFromTargets,
-        report.options.skipMissingFrames ? ", skipped" : ", truth missed", f.withoutTruth);
+        report.options.skipMissingFrames ? "skipped" : "truth missed", f.withoutTruth);
     for (const FrameError& e : report.errors) {
         add(out, "  frame %lld failed: %s\n", static_cast<long long>(e.frame), e.message.c_str());
     }

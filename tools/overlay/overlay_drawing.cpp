@@ -145,18 +145,20 @@ void drawPredicted(Painter& paint, const TargetsFrame& p, int thick) {
 }
 
 void drawLegend(cv::Mat& mat, const OverlayStyle& style) {
-    const cv::Rect panel(4, 4, 150, style.frame >= 0 ? 62 : 44);
+    const int k = mat.cols >= 1600 ? 2 : 1;  // readable on a full-HD frame too
+    const double font = 0.45 * k;
+    const cv::Rect panel(4 * k, 4 * k, 150 * k, (style.frame >= 0 ? 62 : 44) * k);
     cv::rectangle(mat, panel & cv::Rect(0, 0, mat.cols, mat.rows), cv::Scalar(0, 0, 0), cv::FILLED);
     const auto entry = [&](int row, Rgb8 c, const char* text) {
-        const int y = 18 + 18 * row;
-        cv::line(mat, {10, y - 4}, {34, y - 4}, scalar(c), 2, cv::LINE_8);
-        cv::putText(mat, text, {40, y}, cv::FONT_HERSHEY_SIMPLEX, 0.45, scalar(c), 1, cv::LINE_8);
+        const int y = (18 + 18 * row) * k;
+        cv::line(mat, {10 * k, y - 4 * k}, {34 * k, y - 4 * k}, scalar(c), 2 * k, cv::LINE_8);
+        cv::putText(mat, text, {40 * k, y}, cv::FONT_HERSHEY_SIMPLEX, font, scalar(c), k, cv::LINE_8);
     };
     entry(0, kTruthColour, "truth");
     entry(1, kPredictedColour, "predicted");
     if (style.frame >= 0) {
-        cv::putText(mat, "frame " + std::to_string(style.frame), {10, 54}, cv::FONT_HERSHEY_SIMPLEX,
-                    0.45, cv::Scalar(255, 255, 255), 1, cv::LINE_8);
+        cv::putText(mat, "frame " + std::to_string(style.frame), {10 * k, 54 * k},
+                    cv::FONT_HERSHEY_SIMPLEX, font, cv::Scalar(255, 255, 255), k, cv::LINE_8);
     }
 }
 
