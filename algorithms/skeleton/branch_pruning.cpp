@@ -42,6 +42,16 @@ Status BranchPruning::configure(const BranchPruningParams& params, int maxWidth,
     if (!stack) return std::unexpected(stack.error());
     auto points = arena.allocate<std::uint32_t>(pixels, "branch-pruning.branch-points");
     if (!points) return std::unexpected(points.error());
+    auto farQueue = arena.allocate<std::uint32_t>(pixels, "branch-pruning.far-queue");
+    if (!farQueue) return std::unexpected(farQueue.error());
+    auto regionOf = arena.allocate<std::uint32_t>(paddedCapacity(maxWidth, maxHeight),
+                                                  "branch-pruning.region-of");
+    if (!regionOf) return std::unexpected(regionOf.error());
+    // At most one region per 2x2 block (regions do not touch).
+    auto regionSize = arena.allocate<std::uint32_t>(
+        static_cast<std::size_t>((maxWidth + 1) / 2) * static_cast<std::size_t>((maxHeight + 1) / 2),
+        "branch-pruning.region-size");
+    if (!regionSize) return std::unexpected(regionSize.error());
     auto ordered = arena.allocate<std::uint32_t>(pixels, "branch-pruning.ordered");
     if (!ordered) return std::unexpected(ordered.error());
     auto columns = arena.allocate<std::uint32_t>(static_cast<std::size_t>(maxWidth) + 1,
@@ -50,6 +60,9 @@ Status BranchPruning::configure(const BranchPruningParams& params, int maxWidth,
     params_ = params;
     stamps_ = *stamps;
     stack_ = *stack;
+    farQueue_ = *farQueue;
+    regionOf_ = *regionOf;
+    regionSize_ = *regionSize;
     branchPoints_ = *points;
     ordered_ = *ordered;
     columnCounts_ = *columns;
@@ -57,11 +70,12 @@ Status BranchPruning::configure(const BranchPruningParams& params, int maxWidth,
     return {};
 }
 
-void BranchPruning::nextStamp() noexcept {
+std::uint32_t BranchPruning::nextStamp() noexcept {
     if (++stamp_ == 0) {  // after 2^32 searches: forget every old stamp
         std::fill(stamps_.begin(), stamps_.end(), 0u);
         stamp_ = 1;
     }
+    return stamp_;
 }
 
 std::uint32_t BranchPruning::flood(std::uint32_t seed, bool erase) noexcept {
@@ -88,7 +102,7 @@ std::uint32_t BranchPruning::flood(std::uint32_t seed, bool erase) noexcept {
     return count;
 }
 
-BranchPruning::Split BranchPruning::measure(std::uint32_t p, std::uint32_t q) noexcept {
+BranchPruning::Split BranchPruning::measureWhole(std::uint32_t p, std::uint32_t q) noexcept {
     const std::ptrdiff_t stride = image_.stride();
     const auto offsets = neighbourOffsets(stride);
     nextStamp();
@@ -104,14 +118,8 @@ BranchPruning::Split BranchPruning::measure(std::uint32_t p, std::uint32_t q) no
     return split;
 }
 
-void BranchPruning::remove(std::uint32_t p, std::uint32_t q) noexcept {
-    std::uint8_t* image = image_.data();
-    const std::ptrdiff_t stride = image_.stride();
-    const unsigned code = neighbourCode(image + q, stride);
-    image[q] = 0;
-    ++stats_.pixelsRemoved;
-    if (kRingGroupsTable[code] <= 1) return;  // nothing hangs off q alone
-    const auto offsets = neighbourOffsets(stride);
+void BranchPruning::removeWhole(std::uint32_t p, std::uint32_t q, unsigned code) noexcept {
+    const auto offsets = neighbourOffsets(image_.stride());
     nextStamp();
     stamps_[q] = stamp_;
     flood(p, false);  // stamps P's part
@@ -120,6 +128,125 @@ void BranchPruning::remove(std::uint32_t p, std::uint32_t q) noexcept {
         stats_.pixelsRemoved += flood(
             static_cast<std::uint32_t>(static_cast<std::ptrdiff_t>(q) + offsets[static_cast<std::size_t>(k)]),
             true);
+    }
+}
+
+bool BranchPruning::expand(std::span<std::uint32_t> queue, std::uint32_t& head,
+                           std::uint32_t& tail, std::uint32_t own, std::uint32_t other,
+                           std::uint32_t q) noexcept {
+    const std::uint8_t* image = image_.data();
+    const auto offsets = neighbourOffsets(image_.stride());
+    const std::uint32_t x = queue[head++];
+    for (const std::ptrdiff_t offset : offsets) {
+        const auto n = static_cast<std::uint32_t>(static_cast<std::ptrdiff_t>(x) + offset);
+        if (n == q || (image[n] & 1u) == 0) continue;
+        const std::uint32_t s = stamps_[n];
+        if (s == own) continue;
+        if (s == other) return false;  // the two sides meet
+        stamps_[n] = own;
+        queue[tail++] = n;  // each pixel enters once: tail <= region size
+    }
+    return true;
+}
+
+BranchPruning::Sides BranchPruning::lockStep(std::uint32_t p, std::uint32_t q,
+                                             unsigned code) noexcept {
+    const auto offsets = neighbourOffsets(image_.stride());
+    ++stats_.floodFills;
+    Sides sides;
+    sides.ownStamp = nextStamp();
+    sides.farStamp = nextStamp();
+    // q's neighbours in P's ring group are P's side already; the other groups seed the far side.
+    int pBit = 0;
+    for (int k = 0; k < kNeighbourCount; ++k) {
+        if (static_cast<std::ptrdiff_t>(q) + offsets[static_cast<std::size_t>(k)] ==
+            static_cast<std::ptrdiff_t>(p)) {
+            pBit = k;
+        }
+    }
+    const unsigned ownGroup = ringGroupOf(code, pBit);
+    for (int k = 0; k < kNeighbourCount; ++k) {
+        if (((code >> k) & 1u) == 0) continue;
+        const auto n = static_cast<std::uint32_t>(static_cast<std::ptrdiff_t>(q) +
+                                                  offsets[static_cast<std::size_t>(k)]);
+        if (((ownGroup >> k) & 1u) != 0) {
+            stamps_[n] = sides.ownStamp;
+            stack_[sides.ownTail++] = n;
+        } else {
+            stamps_[n] = sides.farStamp;
+            farQueue_[sides.farTail++] = n;
+        }
+    }
+    while (sides.ownHead < sides.ownTail && sides.farHead < sides.farTail) {
+        if (!expand(stack_, sides.ownHead, sides.ownTail, sides.ownStamp, sides.farStamp, q) ||
+            !expand(farQueue_, sides.farHead, sides.farTail, sides.farStamp, sides.ownStamp, q)) {
+            sides.met = true;
+            return sides;
+        }
+    }
+    sides.ownDone = sides.ownHead == sides.ownTail;
+    return sides;
+}
+
+BranchPruning::Split BranchPruning::measure(std::uint32_t p, std::uint32_t q) noexcept {
+    if (!params_.boundedSearch) return measureWhole(p, q);
+    const unsigned code = neighbourCode(image_.data() + q, image_.stride());
+    const Sides sides = lockStep(p, q, code);
+    if (sides.met) return measureWhole(p, q);
+    const std::uint32_t rest = regionSize_[regionOf_[p]] - 1;  // the region without q
+    if (sides.ownDone) return {sides.ownTail, rest - sides.ownTail};
+    return {rest - sides.farTail, sides.farTail};
+}
+
+void BranchPruning::remove(std::uint32_t p, std::uint32_t q) noexcept {
+    std::uint8_t* image = image_.data();
+    const unsigned code = neighbourCode(image + q, image_.stride());
+    const std::uint32_t before = stats_.pixelsRemoved;
+    if (kRingGroupsTable[code] > 1) {  // else nothing hangs off q alone
+        Sides sides = params_.boundedSearch ? lockStep(p, q, code) : Sides{.met = true};
+        if (sides.met) {
+            removeWhole(p, q, code);
+        } else {
+            // Finish the far side (it cannot meet P's any more), then erase it.
+            while (sides.farHead < sides.farTail) {
+                expand(farQueue_, sides.farHead, sides.farTail, sides.farStamp, sides.ownStamp, q);
+            }
+            for (std::uint32_t i = 0; i < sides.farTail; ++i) image[farQueue_[i]] = 0;
+            stats_.pixelsRemoved += sides.farTail;
+        }
+    }
+    image[q] = 0;
+    ++stats_.pixelsRemoved;
+    if (params_.boundedSearch) regionSize_[regionOf_[p]] -= stats_.pixelsRemoved - before;
+}
+
+void BranchPruning::labelRegions() noexcept {
+    const std::uint8_t* image = image_.data();
+    const auto offsets = neighbourOffsets(image_.stride());
+    const std::uint32_t stamp = nextStamp();
+    std::uint32_t regions = 0;
+    for (int y = 0; y < image_.height(); ++y) {
+        const std::uint32_t rowIndex = image_.index(0, y);
+        for (int x = 0; x < image_.width(); ++x) {
+            const std::uint32_t seed = rowIndex + static_cast<std::uint32_t>(x);
+            if (image[seed] == 0 || stamps_[seed] == stamp) continue;
+            std::uint32_t top = 0, count = 0;
+            stack_[top++] = seed;
+            stamps_[seed] = stamp;
+            while (top > 0) {
+                const std::uint32_t i = stack_[--top];
+                regionOf_[i] = regions;
+                ++count;
+                for (const std::ptrdiff_t offset : offsets) {
+                    const auto n = static_cast<std::uint32_t>(static_cast<std::ptrdiff_t>(i) + offset);
+                    if (image[n] != 0 && stamps_[n] != stamp) {
+                        stamps_[n] = stamp;
+                        stack_[top++] = n;
+                    }
+                }
+            }
+            regionSize_[regions++] = count;
+        }
     }
 }
 
@@ -201,6 +328,7 @@ Status BranchPruning::process(ConstLabelView skeleton, LabelView pruned) noexcep
     stats_ = {};
     firstCount_ = 0;
     collectBranchPoints();
+    if (params_.boundedSearch && branchCount_ > 0) labelRegions();
     for (std::uint32_t i = 0; i < branchCount_; ++i) {
         const std::uint32_t p = ordered_[i];
         if ((image_.data()[p] & 1u) != 0) pruneAt(p);

@@ -27,9 +27,13 @@
 // Ratios are compared exactly, as fractions of integers.
 //
 // Cost: a neighbour whose remaining neighbours touch each other around it (a corner of an L-shaped
-// triangle, say) cannot split anything and gets RTO = 0 without a search; for the others a flood
-// fill over the region's pixels with an explicit stack counts the parts. Memory: the padded mask,
-// a visit stamp and the stack, all sized at configure().
+// triangle, say) cannot split anything and gets RTO = 0 without a search. For the others two
+// breadth-first searches run in lock step over the region's pixels, one from P and one from q's
+// neighbours on the far side, and stop as soon as one side is exhausted: its count is exact, the
+// other is the region's size (kept per region) minus it minus one. A short side branch costs its
+// own length, not the whole region. If the searches meet (q is on a loop), a whole-region search
+// decides. Memory: the padded mask, visit stamps, region labels and two queues, all sized at
+// configure().
 #pragma once
 
 #include <cstdint>
@@ -51,6 +55,9 @@ struct BranchPruningParams {
     // Order in which branch points are visited; litchi paper Sec. II-B-2 ("the search is conducted
     // first by row and then by column").
     PruningScanOrder scanOrder = PruningScanOrder::kColumnMajor;
+    // Lock-step searches bounded by the smaller side (see above). false: every search floods the
+    // whole region, the plain form that tests hold the bounded one to. Same output either way.
+    bool boundedSearch = true;
 };
 
 // One branch point's neighbour, as Fig. 6-e reports it.
@@ -86,17 +93,34 @@ private:
         std::uint32_t other;
     };
 
+    // Two searches from either side of a removed neighbour q (lockStep()).
+    struct Sides {
+        bool met = false;          // the sides are connected around q
+        bool ownDone = false;      // P's side was exhausted first (else the far side was)
+        std::uint32_t ownHead = 0, ownTail = 0, farHead = 0, farTail = 0;
+        std::uint32_t ownStamp = 0, farStamp = 0;
+    };
+
     void collectBranchPoints() noexcept;
+    void labelRegions() noexcept;
     void pruneAt(std::uint32_t p) noexcept;
     Split measure(std::uint32_t p, std::uint32_t q) noexcept;
+    Split measureWhole(std::uint32_t p, std::uint32_t q) noexcept;
     void remove(std::uint32_t p, std::uint32_t q) noexcept;
+    void removeWhole(std::uint32_t p, std::uint32_t q, unsigned code) noexcept;
+    Sides lockStep(std::uint32_t p, std::uint32_t q, unsigned code) noexcept;
+    bool expand(std::span<std::uint32_t> queue, std::uint32_t& head, std::uint32_t& tail,
+                std::uint32_t own, std::uint32_t other, std::uint32_t q) noexcept;
     std::uint32_t flood(std::uint32_t seed, bool erase) noexcept;
-    void nextStamp() noexcept;
+    std::uint32_t nextStamp() noexcept;
 
     BranchPruningParams params_;
     PaddedMask image_;
     std::span<std::uint32_t> stamps_;
-    std::span<std::uint32_t> stack_;
+    std::span<std::uint32_t> stack_;     // whole-region searches; the own side of lockStep()
+    std::span<std::uint32_t> farQueue_;  // the far side of lockStep()
+    std::span<std::uint32_t> regionOf_;  // region label per pixel (padded), bounded searches only
+    std::span<std::uint32_t> regionSize_;
     std::span<std::uint32_t> branchPoints_;
     std::span<std::uint32_t> ordered_;
     std::span<std::uint32_t> columnCounts_;

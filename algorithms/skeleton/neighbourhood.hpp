@@ -101,6 +101,17 @@ inline constexpr std::uint8_t ringGroupsEntry(unsigned code) noexcept {
     return static_cast<std::uint8_t>(groups);
 }
 
+// Bits of the ring positions that touch neighbour position k (Chebyshev distance 1, k excluded).
+inline constexpr std::uint8_t ringAdjacentEntry(unsigned k) noexcept {
+    unsigned mask = 0;
+    for (unsigned j = 0; j < kNeighbourCount; ++j) {
+        const int dx = kNeighbourDx[k] - kNeighbourDx[j];
+        const int dy = kNeighbourDy[k] - kNeighbourDy[j];
+        if (j != k && dx >= -1 && dx <= 1 && dy >= -1 && dy <= 1) mask |= 1u << j;
+    }
+    return static_cast<std::uint8_t>(mask);
+}
+
 template <typename F>
 inline constexpr std::array<std::uint8_t, 256> makeTable(F entry) noexcept {
     std::array<std::uint8_t, 256> table{};
@@ -109,6 +120,28 @@ inline constexpr std::array<std::uint8_t, 256> makeTable(F entry) noexcept {
 }
 
 }  // namespace detail
+
+// kRingAdjacent[k]: the ring positions next to position k.
+inline constexpr std::array<std::uint8_t, kNeighbourCount> kRingAdjacent = {
+    detail::ringAdjacentEntry(0), detail::ringAdjacentEntry(1), detail::ringAdjacentEntry(2),
+    detail::ringAdjacentEntry(3), detail::ringAdjacentEntry(4), detail::ringAdjacentEntry(5),
+    detail::ringAdjacentEntry(6), detail::ringAdjacentEntry(7)};
+
+// The ring group (as a bit set) of `code` that contains bit `k`.
+inline constexpr unsigned ringGroupOf(unsigned code, int k) noexcept {
+    unsigned group = 1u << k;
+    for (bool grew = true; grew;) {
+        grew = false;
+        for (int j = 0; j < kNeighbourCount; ++j) {
+            if (((code >> j) & 1u) == 0 || ((group >> j) & 1u) != 0) continue;
+            if ((kRingAdjacent[static_cast<std::size_t>(j)] & group) != 0) {
+                group |= 1u << j;
+                grew = true;
+            }
+        }
+    }
+    return group;
+}
 
 // Bit 0: deletable in the first sub-iteration, bit 1: in the second.
 inline constexpr std::array<std::uint8_t, 256> kZhangSuenTable =

@@ -37,6 +37,7 @@ struct Chain {
     skeleton::ZhangSuenReference thinningReference;
     skeleton::BurrRemoval burrRemoval;
     skeleton::BranchPruning pruning;
+    skeleton::BranchPruning pruningWhole;  // whole-region searches, for comparison
     TestImage labels, filled, twigs, skeleton, deburred, pruned;
 
     Chain(int w, int h, Arena a) : arena(std::move(a)) {
@@ -46,6 +47,9 @@ struct Chain {
         mustConfigure(thinningReference, skeleton::ZhangSuenParams{}, w, h, arena);
         mustConfigure(burrRemoval, skeleton::BurrRemovalParams{}, w, h, arena);
         mustConfigure(pruning, skeleton::BranchPruningParams{}, w, h, arena);
+        skeleton::BranchPruningParams whole;
+        whole.boundedSearch = false;
+        mustConfigure(pruningWhole, whole, w, h, arena);
         test::TwigSceneParams scene;
         scene.width = w;
         scene.height = h;
@@ -110,6 +114,12 @@ void BM_BranchPruning(benchmark::State& state) {
     setCounters(state, c.pruned);
     state.counters["branch_points"] = c.pruning.stats().branchPoints;
 }
+void BM_BranchPruningWholeRegionSearch(benchmark::State& state) {
+    Chain& c = chainFor(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+    TestImage out(c.deburred.width, c.deburred.height);
+    for (auto _ : state) benchmark::DoNotOptimize(c.pruningWhole.process(c.deburred.view(), out.view()));
+    setCounters(state, out);
+}
 void BM_WholeChain(benchmark::State& state) {
     Chain& c = chainFor(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
     for (auto _ : state) c.run();
@@ -123,6 +133,7 @@ BENCHMARK(BM_ZhangSuenFast) PICKLINE_SIZES;
 BENCHMARK(BM_ZhangSuenReference) PICKLINE_SIZES;
 BENCHMARK(BM_BurrRemoval) PICKLINE_SIZES;
 BENCHMARK(BM_BranchPruning) PICKLINE_SIZES;
+BENCHMARK(BM_BranchPruningWholeRegionSearch) PICKLINE_SIZES;
 BENCHMARK(BM_WholeChain) PICKLINE_SIZES;
 
 }  // namespace

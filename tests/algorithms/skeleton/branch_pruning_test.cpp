@@ -172,6 +172,47 @@ TEST(BranchPruning, RandomSkeletonsBecomeSimplePathsInsideTheInput) {
     EXPECT_GT(pruned, 100);
 }
 
+TEST(BranchPruning, BoundedSearchEqualsWholeRegionSearch) {
+    constexpr int kW = 120, kH = 90;
+    auto thin = test::configureStage<ZhangSuenThinning>(ZhangSuenParams{}, kW, kH);
+    BranchPruningParams whole;
+    whole.boundedSearch = false;
+    auto bounded = test::configureStage<BranchPruning>(BranchPruningParams{}, kW, kH);
+    auto plain = test::configureStage<BranchPruning>(whole, kW, kH);
+    for (std::uint64_t seed = 1; seed <= 150; ++seed) {
+        // Denser masks thin to skeletons with loops, where the two searches meet.
+        const TestImage mask = test::makeRandomMask(kW, kH, 0.02 + 0.03 * static_cast<double>(seed % 6),
+                                                    1 + static_cast<int>(seed % 3), seed);
+        TestImage skeleton(kW, kH), a(kW, kH), b(kW, kH);
+        ASSERT_TRUE(thin.stage.process(mask.view(), skeleton.view()).has_value());
+        ASSERT_TRUE(bounded.stage.process(skeleton.view(), a.view()).has_value());
+        ASSERT_TRUE(plain.stage.process(skeleton.view(), b.view()).has_value());
+        ASSERT_EQ(a, b) << "seed " << seed;
+        const auto fa = bounded.stage.firstBranchPoint();
+        const auto fb = plain.stage.firstBranchPoint();
+        ASSERT_EQ(fa.size(), fb.size());
+        for (std::size_t i = 0; i < fa.size(); ++i) {
+            EXPECT_EQ(fa[i].flag, fb[i].flag);
+            if (fb[i].otherPart != 0) {
+                EXPECT_EQ(fa[i].ownPart, fb[i].ownPart) << "seed " << seed;
+                EXPECT_EQ(fa[i].otherPart, fb[i].otherPart) << "seed " << seed;
+            }
+        }
+        EXPECT_EQ(bounded.stage.stats().pixelsRemoved, plain.stage.stats().pixelsRemoved);
+    }
+    // A ring with a tail: the searches around a ring pixel meet and the whole search decides.
+    TestImage ring(20, 20);
+    for (int i = 3; i <= 12; ++i) ring.at(i, 3) = ring.at(i, 12) = ring.at(3, i) = ring.at(12, i) = 1;
+    for (int x = 13; x <= 18; ++x) ring.at(x, 8) = 1;
+    TestImage a(20, 20), b(20, 20);
+    auto boundedRing = test::configureStage<BranchPruning>(BranchPruningParams{}, 20, 20);
+    auto plainRing = test::configureStage<BranchPruning>(whole, 20, 20);
+    ASSERT_TRUE(boundedRing.stage.process(ring.view(), a.view()).has_value());
+    ASSERT_TRUE(plainRing.stage.process(ring.view(), b.view()).has_value());
+    EXPECT_EQ(a, b);
+    EXPECT_TRUE(isSimplePaths(a));
+}
+
 TEST(BranchPruning, ProcessesInPlace) {
     TestImage image = figure6e();
     const TestImage expected = prune(image);
