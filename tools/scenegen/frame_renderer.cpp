@@ -51,7 +51,8 @@ std::uint8_t toByte(double v) { return static_cast<std::uint8_t>(std::clamp(std:
 
 // Zero-mean noise of unit variance from four uniforms (arithmetic only).
 double smallNoise(Random& r) {
-    const double s = r.uniform() + r.uniform() + r.uniform() + r.uniform();
+    double s = 0.0;
+    for (int i = 0; i < 4; ++i) s += r.uniform();  // a loop: operand order of + is unspecified
     return (s - 2.0) * 1.7320508075688772;
 }
 

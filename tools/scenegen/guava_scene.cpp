@@ -53,9 +53,9 @@ void buildGuava(SceneBuilder& b) {
     for (int i = 0; i < branches; ++i) addMotherBranch(b, barkMaterial);
     for (int i = 0; i < p.fruitlessTwigs; ++i) {
         const Vec3 start = b.randomPointInView(-0.1, Range{p.distance_mm.lo, p.distance_mm.hi + 100.0});
-        std::vector<Vec3> line = b.wanderingCurve(start, randomUnit(b.random()),
-                                                  drawIn(b.random(), p.twigLength_mm) * 0.6, p.twigCurl,
-                                                  Vec3{}, 8.0);
+        const Vec3 direction = randomUnit(b.random());
+        const double length = drawIn(b.random(), p.twigLength_mm) * 0.6;
+        std::vector<Vec3> line = b.wanderingCurve(start, direction, length, p.twigCurl, Vec3{}, 8.0);
         const double r = drawIn(b.random(), p.twigRadius_mm) * 0.6;
         b.addBranch(std::move(line), r, r * 0.6, false, barkMaterial);
     }

@@ -67,8 +67,9 @@ void addBunch(SceneBuilder& b, int branch, int twigMaterial) {
 void addFruitBearingBranch(SceneBuilder& b, const std::vector<int>& mains, int twigMaterial) {
     const SceneParams& p = b.params();
     // The bunch somewhere in view, its upper part clear of the image's top edge.
-    const Vec3 end = b.pointInView(b.random().uniform(-0.85, 0.85), b.random().uniform(-0.45, 0.75),
-                                   drawIn(b.random(), p.distance_mm));
+    const double u = b.random().uniform(-0.85, 0.85);
+    const double v = b.random().uniform(-0.45, 0.75);
+    const Vec3 end = b.pointInView(u, v, drawIn(b.random(), p.distance_mm));
     std::vector<Vec3> line = fruitBearingLine(b, mains, end, drawIn(b.random(), p.twigLength_mm));
     const double r = drawIn(b.random(), p.twigRadius_mm);
     const int id = b.addBranch(std::move(line), r, r * 0.7, true, twigMaterial);

@@ -155,12 +155,14 @@ void SceneBuilder::addLeaf(Vec3 centre_mm, Vec3 normal, double length_mm, double
 }
 
 void SceneBuilder::addLeafNear(Vec3 anchor_mm, double spread_mm, int material) {
-    const Vec3 c = anchor_mm + randomUnit(random_) * random_.uniform(0.3 * spread_mm, spread_mm);
+    const Vec3 offsetDirection = randomUnit(random_);
+    const Vec3 c = anchor_mm + offsetDirection * random_.uniform(0.3 * spread_mm, spread_mm);
     if (c.z < params_.fault.minRange_mm * 0.6) return;  // never a leaf glued to the lens
     // Leaves turn towards the light and the open side of the tree, roughly facing the camera.
     const Vec3 normal = randomUnit(random_) + Vec3{0.0, -0.3, -1.1};
-    addLeaf(c, normal, drawIn(random_, params_.leafLength_mm), drawIn(random_, params_.leafWidth_mm),
-            material);
+    const double length = drawIn(random_, params_.leafLength_mm);
+    const double width = drawIn(random_, params_.leafWidth_mm);
+    addLeaf(c, normal, length, width, material);
 }
 
 int SceneBuilder::leafMaterial() {
@@ -193,7 +195,8 @@ void SceneBuilder::scatterLeaves(int count) {
             const Vec3 a = anchors[random_.below(static_cast<std::uint32_t>(anchors.size()))];
             addLeafNear(a, params_.leafLength_mm.hi, shades[random_.below(kShades)]);
         } else {
-            addLeafNear(randomPointInView(-0.1, depth), 1.0, shades[random_.below(kShades)]);
+            const Vec3 anchor = randomPointInView(-0.1, depth);
+            addLeafNear(anchor, 1.0, shades[random_.below(kShades)]);
         }
     }
 }
@@ -218,8 +221,9 @@ std::vector<int> addMainBranches(SceneBuilder& b) {
         const bool fromLeft = b.random().below(2) == 0;
         const double v0 = b.random().uniform(-0.95, 0.5);
         const Vec3 start = b.pointInView(fromLeft ? -1.3 : 1.3, v0, z);
-        const Vec3 end = b.pointInView(fromLeft ? 1.3 : -1.3, v0 + b.random().uniform(-0.5, 0.5),
-                                       z + b.random().uniform(-150.0, 150.0));
+        const double v1 = v0 + b.random().uniform(-0.5, 0.5);
+        const double z1 = z + b.random().uniform(-150.0, 150.0);
+        const Vec3 end = b.pointInView(fromLeft ? 1.3 : -1.3, v1, z1);
         const double length = norm(end - start);
         std::vector<Vec3> line = b.wanderingCurve(start, end - start, length, 0.15, Vec3{}, 12.0);
         const double r = drawIn(b.random(), p.mainBranchRadius_mm);

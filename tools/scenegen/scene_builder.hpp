@@ -1,5 +1,10 @@
 // Building blocks shared by the crop scenes: random draws, wandering 3D curves, tubes made of
 // capsule chains, truth objects, fruits and leaves. A SceneBuilder appends to one Scene.
+//
+// Rule for every scene file: each random draw is its own statement, or an element of a braced list
+// (evaluated left to right). Function arguments and the operands of + or * are evaluated in an
+// unspecified order, which differs between the x86_64 and aarch64 compilers, and would make the
+// scenes differ between machines.
 #pragma once
 
 #include <vector>

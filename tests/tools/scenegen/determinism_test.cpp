@@ -39,8 +39,8 @@ std::map<std::string, std::uint64_t> renderAndHash(const Case& c, const std::str
 }
 
 // When rendering changes on purpose, regenerate and review the diff:
-//   PICKLINE_PRINT_GOLDEN=1 pickline_scenegen_tests --gtest_filter="*Golden*" | grep "^    {" \
-//       > tests/tools/scenegen/golden_hashes.inc
+//   PICKLINE_PRINT_GOLDEN=1 pickline_scenegen_tests --gtest_filter="*Golden*"
+//       | grep "^    {" > tests/tools/scenegen/golden_hashes.inc
 const std::map<std::string, std::uint64_t> kGolden = {
 #include "tests/tools/scenegen/golden_hashes.inc"
 };
