@@ -6,7 +6,7 @@ pickline_test(pickline_integration_tests
 add_dependencies(pickline_integration_tests pickline)
 set(PICKLINE_RUN_EMULATOR "")
 if(CMAKE_CROSSCOMPILING_EMULATOR)
-  list(JOIN CMAKE_CROSSCOMPILING_EMULATOR "\\;" PICKLINE_RUN_EMULATOR)
+  list(JOIN CMAKE_CROSSCOMPILING_EMULATOR "|" PICKLINE_RUN_EMULATOR)  # split again by the test
 endif()
 target_compile_definitions(pickline_integration_tests PRIVATE
   PICKLINE_EXECUTABLE="$<TARGET_FILE:pickline>"

@@ -27,11 +27,11 @@ struct RunResult {
     std::string err;
 };
 
-// The emulator prefix of a cross build ("qemu-aarch64;-L;/usr/aarch64-linux-gnu"), then pickline.
+// The emulator prefix of a cross build ("qemu-aarch64|-L|/usr/aarch64-linux-gnu"), then pickline.
 std::vector<std::string> commandPrefix() {
     std::vector<std::string> argv;
     std::stringstream emulator(PICKLINE_EMULATOR);
-    for (std::string part; std::getline(emulator, part, ';');) {
+    for (std::string part; std::getline(emulator, part, '|');) {
         if (!part.empty()) argv.push_back(part);
     }
     argv.push_back(PICKLINE_EXECUTABLE);
