@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstring>
 
 #include "algorithms/skeleton/neighbourhood.hpp"
 
@@ -90,6 +91,7 @@ std::uint32_t BranchPruning::flood(std::uint32_t seed, bool erase) noexcept {
     while (top > 0) {
         const std::uint32_t x = stack_[--top];
         ++count;
+        ++stats_.pixelsVisited;
         if (erase) image[x] = 0;
         for (const std::ptrdiff_t offset : offsets) {
             const auto n = static_cast<std::uint32_t>(static_cast<std::ptrdiff_t>(x) + offset);
@@ -131,22 +133,34 @@ void BranchPruning::removeWhole(std::uint32_t p, std::uint32_t q, unsigned code)
     }
 }
 
-bool BranchPruning::expand(std::span<std::uint32_t> queue, std::uint32_t& head,
-                           std::uint32_t& tail, std::uint32_t own, std::uint32_t other,
-                           std::uint32_t q) noexcept {
+std::uint32_t BranchPruning::expandSide(std::uint32_t* queue, std::uint32_t head,
+                                        std::uint32_t& tail, std::uint32_t steps,
+                                        std::uint32_t own, std::uint32_t other,
+                                        std::uint32_t q, bool& met) noexcept {
+    // Local copies keep head and tail in registers: stores to the stamps could alias them.
     const std::uint8_t* image = image_.data();
+    std::uint32_t* stamps = stamps_.data();
     const auto offsets = neighbourOffsets(image_.stride());
-    const std::uint32_t x = queue[head++];
-    for (const std::ptrdiff_t offset : offsets) {
-        const auto n = static_cast<std::uint32_t>(static_cast<std::ptrdiff_t>(x) + offset);
-        if (n == q || (image[n] & 1u) == 0) continue;
-        const std::uint32_t s = stamps_[n];
-        if (s == own) continue;
-        if (s == other) return false;  // the two sides meet
-        stamps_[n] = own;
-        queue[tail++] = n;  // each pixel enters once: tail <= region size
+    std::uint32_t t = tail;
+    const std::uint32_t end = head + steps;
+    while (head < t && head < end) {
+        const std::uint32_t x = queue[head++];
+        for (const std::ptrdiff_t offset : offsets) {
+            const auto n = static_cast<std::uint32_t>(static_cast<std::ptrdiff_t>(x) + offset);
+            if (n == q || (image[n] & 1u) == 0) continue;
+            const std::uint32_t s = stamps[n];
+            if (s == own) continue;
+            if (s == other) {  // the two sides meet
+                met = true;
+                tail = t;
+                return head;
+            }
+            stamps[n] = own;
+            queue[t++] = n;  // each pixel enters once: the tail stays within the region
+        }
     }
-    return true;
+    tail = t;
+    return head;
 }
 
 BranchPruning::Sides BranchPruning::lockStep(std::uint32_t p, std::uint32_t q,
@@ -177,12 +191,22 @@ BranchPruning::Sides BranchPruning::lockStep(std::uint32_t p, std::uint32_t q,
             farQueue_[sides.farTail++] = n;
         }
     }
-    while (sides.ownHead < sides.ownTail && sides.farHead < sides.farTail) {
-        if (!expand(stack_, sides.ownHead, sides.ownTail, sides.ownStamp, sides.farStamp, q) ||
-            !expand(farQueue_, sides.farHead, sides.farTail, sides.farStamp, sides.ownStamp, q)) {
-            sides.met = true;
-            return sides;
-        }
+    // Alternate a few pixels at a time; either side running dry ends the race.
+    constexpr std::uint32_t kSteps = 4;
+    bool met = false;
+    const std::uint32_t visitedBefore = sides.ownHead + sides.farHead;
+    while (sides.ownHead < sides.ownTail && sides.farHead < sides.farTail && !met) {
+        sides.ownHead = expandSide(stack_.data(), sides.ownHead, sides.ownTail, kSteps,
+                                   sides.ownStamp, sides.farStamp, q, met);
+        if (met) break;
+        sides.farHead = expandSide(farQueue_.data(), sides.farHead, sides.farTail, kSteps,
+                                   sides.farStamp, sides.ownStamp, q, met);
+    }
+    stats_.pixelsVisited += sides.ownHead + sides.farHead - visitedBefore;
+    if (met) {
+        sides.met = true;
+        ++stats_.searchesMet;
+        return sides;
     }
     sides.ownDone = sides.ownHead == sides.ownTail;
     return sides;
@@ -208,9 +232,12 @@ void BranchPruning::remove(std::uint32_t p, std::uint32_t q) noexcept {
             removeWhole(p, q, code);
         } else {
             // Finish the far side (it cannot meet P's any more), then erase it.
-            while (sides.farHead < sides.farTail) {
-                expand(farQueue_, sides.farHead, sides.farTail, sides.farStamp, sides.ownStamp, q);
-            }
+            bool met = false;
+            const std::uint32_t farBefore = sides.farHead;
+            sides.farHead = expandSide(farQueue_.data(), sides.farHead, sides.farTail,
+                                       UINT32_MAX - sides.farHead, sides.farStamp,
+                                       sides.ownStamp, q, met);
+            stats_.pixelsVisited += sides.farHead - farBefore;
             for (std::uint32_t i = 0; i < sides.farTail; ++i) image[farQueue_[i]] = 0;
             stats_.pixelsRemoved += sides.farTail;
         }
@@ -220,34 +247,25 @@ void BranchPruning::remove(std::uint32_t p, std::uint32_t q) noexcept {
     if (params_.boundedSearch) regionSize_[regionOf_[p]] -= stats_.pixelsRemoved - before;
 }
 
-void BranchPruning::labelRegions() noexcept {
+void BranchPruning::labelRegion(std::uint32_t seed, std::uint32_t stamp) noexcept {
     const std::uint8_t* image = image_.data();
     const auto offsets = neighbourOffsets(image_.stride());
-    const std::uint32_t stamp = nextStamp();
-    std::uint32_t regions = 0;
-    for (int y = 0; y < image_.height(); ++y) {
-        const std::uint32_t rowIndex = image_.index(0, y);
-        for (int x = 0; x < image_.width(); ++x) {
-            const std::uint32_t seed = rowIndex + static_cast<std::uint32_t>(x);
-            if (image[seed] == 0 || stamps_[seed] == stamp) continue;
-            std::uint32_t top = 0, count = 0;
-            stack_[top++] = seed;
-            stamps_[seed] = stamp;
-            while (top > 0) {
-                const std::uint32_t i = stack_[--top];
-                regionOf_[i] = regions;
-                ++count;
-                for (const std::ptrdiff_t offset : offsets) {
-                    const auto n = static_cast<std::uint32_t>(static_cast<std::ptrdiff_t>(i) + offset);
-                    if (image[n] != 0 && stamps_[n] != stamp) {
-                        stamps_[n] = stamp;
-                        stack_[top++] = n;
-                    }
-                }
+    std::uint32_t top = 0, count = 0;
+    stack_[top++] = seed;
+    stamps_[seed] = stamp;
+    while (top > 0) {
+        const std::uint32_t i = stack_[--top];
+        regionOf_[i] = regionCount_;
+        ++count;
+        for (const std::ptrdiff_t offset : offsets) {
+            const auto n = static_cast<std::uint32_t>(static_cast<std::ptrdiff_t>(i) + offset);
+            if (image[n] != 0 && stamps_[n] != stamp) {
+                stamps_[n] = stamp;
+                stack_[top++] = n;
             }
-            regionSize_[regions++] = count;
         }
     }
+    regionSize_[regionCount_++] = count;
 }
 
 void BranchPruning::pruneAt(std::uint32_t p) noexcept {
@@ -293,15 +311,33 @@ void BranchPruning::pruneAt(std::uint32_t p) noexcept {
 }
 
 void BranchPruning::collectBranchPoints() noexcept {
+    // One raster scan finds the branch points and, for bounded searches, labels the regions.
     const std::uint8_t* image = image_.data();
     const std::ptrdiff_t stride = image_.stride();
+    const std::uint32_t stamp = params_.boundedSearch ? nextStamp() : 0;
     branchCount_ = 0;
+    regionCount_ = 0;
+    const int width = image_.width();
     for (int y = 0; y < image_.height(); ++y) {
         const std::uint32_t rowIndex = image_.index(0, y);
-        for (int x = 0; x < image_.width(); ++x) {
-            const std::uint32_t index = rowIndex + static_cast<std::uint32_t>(x);
-            if (image[index] != 0 && kNeighbourCountTable[neighbourCode(image + index, stride)] > 2) {
-                branchPoints_[branchCount_++] = index;
+        const std::uint8_t* row = image + rowIndex;
+        int x = 0;
+        while (x < width) {
+            if (x + 8 <= width) {  // skeletons are sparse: skip background eight bytes at a time
+                std::uint64_t chunk;
+                std::memcpy(&chunk, row + x, sizeof chunk);
+                if (chunk == 0) {
+                    x += 8;
+                    continue;
+                }
+            }
+            for (const int end = std::min(x + 8, width); x < end; ++x) {
+                if (row[x] == 0) continue;
+                const std::uint32_t index = rowIndex + static_cast<std::uint32_t>(x);
+                if (kNeighbourCountTable[neighbourCode(row + x, stride)] > 2) {
+                    branchPoints_[branchCount_++] = index;
+                }
+                if (params_.boundedSearch && stamps_[index] != stamp) labelRegion(index, stamp);
             }
         }
     }
@@ -328,7 +364,6 @@ Status BranchPruning::process(ConstLabelView skeleton, LabelView pruned) noexcep
     stats_ = {};
     firstCount_ = 0;
     collectBranchPoints();
-    if (params_.boundedSearch && branchCount_ > 0) labelRegions();
     for (std::uint32_t i = 0; i < branchCount_; ++i) {
         const std::uint32_t p = ordered_[i];
         if ((image_.data()[p] & 1u) != 0) pruneAt(p);

@@ -71,6 +71,8 @@ struct BranchPruningStats {
     std::uint32_t branchPoints = 0;     // branch points pruned
     std::uint32_t pixelsRemoved = 0;
     std::uint32_t floodFills = 0;       // searches run to measure RTO or delete a part
+    std::uint32_t searchesMet = 0;      // bounded searches that met around a loop
+    std::uint64_t pixelsVisited = 0;    // by all searches: the cost of pruning
 };
 
 class BranchPruning {
@@ -102,15 +104,18 @@ private:
     };
 
     void collectBranchPoints() noexcept;
-    void labelRegions() noexcept;
+    void labelRegion(std::uint32_t seed, std::uint32_t stamp) noexcept;
     void pruneAt(std::uint32_t p) noexcept;
     Split measure(std::uint32_t p, std::uint32_t q) noexcept;
     Split measureWhole(std::uint32_t p, std::uint32_t q) noexcept;
     void remove(std::uint32_t p, std::uint32_t q) noexcept;
     void removeWhole(std::uint32_t p, std::uint32_t q, unsigned code) noexcept;
     Sides lockStep(std::uint32_t p, std::uint32_t q, unsigned code) noexcept;
-    bool expand(std::span<std::uint32_t> queue, std::uint32_t& head, std::uint32_t& tail,
-                std::uint32_t own, std::uint32_t other, std::uint32_t q) noexcept;
+    // Pops up to `steps` pixels of one side's queue, growing it; sets met when it touches the
+    // other side. Returns the new head.
+    std::uint32_t expandSide(std::uint32_t* queue, std::uint32_t head, std::uint32_t& tail,
+                             std::uint32_t steps, std::uint32_t own, std::uint32_t other,
+                             std::uint32_t q, bool& met) noexcept;
     std::uint32_t flood(std::uint32_t seed, bool erase) noexcept;
     std::uint32_t nextStamp() noexcept;
 
@@ -125,6 +130,7 @@ private:
     std::span<std::uint32_t> ordered_;
     std::span<std::uint32_t> columnCounts_;
     std::uint32_t branchCount_ = 0;
+    std::uint32_t regionCount_ = 0;
     std::uint32_t stamp_ = 0;
     BranchPruningStats stats_;
     BranchNeighbour first_[8] = {};

@@ -113,12 +113,15 @@ void BM_BranchPruning(benchmark::State& state) {
     for (auto _ : state) benchmark::DoNotOptimize(c.pruning.process(c.deburred.view(), c.pruned.view()));
     setCounters(state, c.pruned);
     state.counters["branch_points"] = c.pruning.stats().branchPoints;
+    state.counters["visited"] = static_cast<double>(c.pruning.stats().pixelsVisited);
+    state.counters["met"] = c.pruning.stats().searchesMet;
 }
 void BM_BranchPruningWholeRegionSearch(benchmark::State& state) {
     Chain& c = chainFor(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
     TestImage out(c.deburred.width, c.deburred.height);
     for (auto _ : state) benchmark::DoNotOptimize(c.pruningWhole.process(c.deburred.view(), out.view()));
     setCounters(state, out);
+    state.counters["visited"] = static_cast<double>(c.pruningWhole.stats().pixelsVisited);
 }
 void BM_WholeChain(benchmark::State& state) {
     Chain& c = chainFor(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
