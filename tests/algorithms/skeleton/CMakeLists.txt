@@ -5,7 +5,8 @@ target_link_libraries(pickline_skeleton_test_support PUBLIC pickline::core)
 
 pickline_test(pickline_skeleton_tests
   SOURCES zhang_suen_test.cpp burr_removal_test.cpp branch_pruning_test.cpp synthetic_twigs_test.cpp
-  LIBS pickline::skeleton pickline_skeleton_test_support)
+          stage_chain_test.cpp
+  LIBS pickline::skeleton pickline::morphology pickline_skeleton_test_support)
 
 # Pixel-for-pixel comparison with OpenCV's contrib thinning: a host-only oracle (the contrib
 # package exists for the host only; it is never a firmware dependency).
