@@ -20,6 +20,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <string>
 #include <type_traits>
@@ -65,6 +66,8 @@ struct KeySpec {
     const char* doc;                  // one line: what it means
     const char* source;               // where the default comes from
     const void* ownerTag;             // the struct type the accessors below expect
+    double fieldMin;                  // numbers: what the C++ field can hold, so that a range
+    double fieldMax;                  // wider than its type is caught by checkSection
     void (*read)(const void* object, FieldValue& out);
     void (*write)(void* object, const FieldValue& in);
 };
@@ -140,9 +143,18 @@ template <auto M>
 constexpr KeySpec makeKey(const char* key, ValueKind kind, double min, double max,
                           std::span<const EnumName> names, const char* unit, const char* doc,
                           const char* source) {
-    return KeySpec{
-        key,           kind,          min, max, names, unit, doc, source, &kTypeTag<Owner<M>>,
-        &readField<M>, &writeField<M>};
+    using F = Field<M>;
+    double fieldMin = 0.0;
+    double fieldMax = 0.0;
+    if constexpr (std::is_arithmetic_v<F> && !std::is_same_v<F, bool>) {
+        fieldMin = static_cast<double>(std::numeric_limits<F>::lowest());
+        fieldMax = static_cast<double>(std::numeric_limits<F>::max());
+    }
+    return KeySpec{key,           kind,     min,
+                   max,           names,    unit,
+                   doc,           source,   &kTypeTag<Owner<M>>,
+                   fieldMin,      fieldMax, &readField<M>,
+                   &writeField<M>};
 }
 
 }  // namespace schema_detail
@@ -214,8 +226,9 @@ std::size_t bindBuiltinSections(Config& config, std::span<SectionBinding> out);
 // The members of `config` that builtinSections() describe, in the same order (read-only use).
 std::array<const void*, kBuiltinSectionCount> builtinSectionObjects(const Config& config);
 
-// A section table's own consistency: owner tags match, keys unique and snake_case, ranges ordered,
-// defaults inside their ranges and sets. kInternal on a broken table.
+// A section table's own consistency: owner tags match, keys unique and snake_case, ranges ordered
+// and within what the field's type holds, defaults inside their ranges and sets. kInternal on a
+// broken table.
 Status checkSection(const SectionSpec& spec);
 
 // The value of one key of `object`, written as TOML ("replay", 1200, 550.0, true).

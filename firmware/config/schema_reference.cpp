@@ -124,8 +124,10 @@ Status checkSection(const SectionSpec& spec) {
     const void* defaults = spec.defaults();
     for (std::size_t i = 0; i < spec.keys.size(); ++i) {
         const KeySpec& k = spec.keys[i];
+        const bool number = k.kind == ValueKind::kInteger || k.kind == ValueKind::kReal;
+        const bool fits = !number || (k.min >= k.fieldMin && k.max <= k.fieldMax);
         const bool ok = isSnakeKey(k.key) && k.ownerTag == spec.ownerTag && k.min <= k.max &&
-                        (k.kind != ValueKind::kEnum || !k.names.empty());
+                        fits && (k.kind != ValueKind::kEnum || !k.names.empty());
         if (!ok) {
             return PICKLINE_FAIL(ErrorCode::kInternal, "configuration key %s.%s is malformed",
                                  spec.name, k.key);

@@ -65,6 +65,14 @@ TEST(ParseConfig, InlineAndDottedTables) {
     EXPECT_EQ(c.gpio.chip, "gpiochip1");
 }
 
+TEST(ParseConfig, ByteOrderMarkAndCrLfLineEnds) {
+    const Config c =
+        parseOk("\xEF\xBB\xBF[camera]\r\nsource = \"v4l2\"\r\n# note\r\nloop = true\r\n");
+    EXPECT_EQ(c.camera.source, CameraSourceKind::kV4l2);
+    EXPECT_TRUE(c.camera.loop);
+    EXPECT_STREQ(originOf(c, "camera.loop"), "pickline.toml:4");
+}
+
 TEST(ParseConfig, RangeEndsAreAllowed) {
     const Config c = parseOk(
         "[limits]\nframe_ring = 2\nmax_lines = 1024\n"

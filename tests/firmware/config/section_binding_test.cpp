@@ -1,5 +1,6 @@
 // A params struct from outside firmware/config bound to a section of its own, as a crop pipeline
 // does.
+#include <cstdint>
 #include <string>
 
 #include "firmware/config/config_schema.hpp"
@@ -113,6 +114,19 @@ TEST(SectionBinding, CheckSectionFindsADefaultOutsideItsRange) {
     ASSERT_FALSE(s.has_value());
     EXPECT_EQ(s.error().code(), ErrorCode::kInternal);
     EXPECT_THAT(s.error().message(), HasSubstr("bad.min_points: default 8 is outside"));
+}
+
+TEST(SectionBinding, CheckSectionFindsARangeWiderThanTheField) {
+    struct Narrow {
+        std::uint8_t level = 3;
+    };
+    static constexpr KeySpec kWide[] = {
+        numberKey<&Narrow::level>("level", 0, 1000, "", "does not fit in 8 bits", "test"),
+    };
+    static constexpr SectionSpec kWideSection = sectionOf<Narrow>("wide", "Wide", kWide);
+    const Status s = checkSection(kWideSection);
+    ASSERT_FALSE(s.has_value());
+    EXPECT_THAT(s.error().message(), HasSubstr("wide.level is malformed"));
 }
 
 TEST(SectionBinding, CheckSectionFindsADuplicateKey) {
