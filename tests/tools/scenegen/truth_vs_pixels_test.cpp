@@ -3,6 +3,8 @@
 // wherever the fault model did not drop it on purpose; fruits likewise.
 #include <cmath>
 #include <cstdint>
+#include <string>
+#include <tuple>
 #include <utility>
 
 #include <Eigen/Core>
@@ -185,9 +187,16 @@ TEST_P(TruthVsPixels, WithoutFaultsEveryTwigPixelInRangeHasExactDepth) {
     EXPECT_GT(twigPixels, 0);
 }
 
+std::string paramName(const ::testing::TestParamInfo<TruthVsPixels::ParamType>& param) {
+    std::string name = std::string(cropName(std::get<0>(param.param))) + "_" + sensorName(std::get<1>(param.param));
+    for (char& c : name) c = c == '-' ? '_' : c;
+    return name;
+}
+
 INSTANTIATE_TEST_SUITE_P(AllCropsBothSensors, TruthVsPixels,
                          ::testing::Combine(::testing::Values(Crop::kLitchi, Crop::kGuava, Crop::kCitrus),
-                                            ::testing::Values(SensorKind::kKinectV2, SensorKind::kD435i)));
+                                            ::testing::Values(SensorKind::kKinectV2, SensorKind::kD435i)),
+                         &paramName);
 
 TEST(DepthFaults, NoiseGrowsWithDistanceSquared) {
     const FaultParams f = defaultSceneParams(Crop::kLitchi, SensorKind::kKinectV2).fault;
