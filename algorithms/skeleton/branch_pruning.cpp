@@ -178,7 +178,7 @@ BranchPruning::Sides BranchPruning::lockStep(std::uint32_t p, std::uint32_t q,
             pBit = k;
         }
     }
-    const unsigned ownGroup = ringGroupOf(code, pBit);
+    const unsigned ownGroup = kRingGroupOf[code][static_cast<std::size_t>(pBit)];
     for (int k = 0; k < kNeighbourCount; ++k) {
         if (((code >> k) & 1u) == 0) continue;
         const auto n = static_cast<std::uint32_t>(static_cast<std::ptrdiff_t>(q) +

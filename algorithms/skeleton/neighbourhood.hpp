@@ -127,8 +127,10 @@ inline constexpr std::array<std::uint8_t, kNeighbourCount> kRingAdjacent = {
     detail::ringAdjacentEntry(3), detail::ringAdjacentEntry(4), detail::ringAdjacentEntry(5),
     detail::ringAdjacentEntry(6), detail::ringAdjacentEntry(7)};
 
+namespace detail {
+
 // The ring group (as a bit set) of `code` that contains bit `k`.
-inline constexpr unsigned ringGroupOf(unsigned code, int k) noexcept {
+inline constexpr std::uint8_t ringGroupEntry(unsigned code, int k) noexcept {
     unsigned group = 1u << k;
     for (bool grew = true; grew;) {
         grew = false;
@@ -140,8 +142,23 @@ inline constexpr unsigned ringGroupOf(unsigned code, int k) noexcept {
             }
         }
     }
-    return group;
+    return static_cast<std::uint8_t>(group);
 }
+
+inline constexpr std::array<std::array<std::uint8_t, kNeighbourCount>, 256> makeRingGroupTable() noexcept {
+    std::array<std::array<std::uint8_t, kNeighbourCount>, 256> table{};
+    for (unsigned code = 0; code < 256; ++code) {
+        for (int k = 0; k < kNeighbourCount; ++k) {
+            table[code][static_cast<std::size_t>(k)] = ringGroupEntry(code | (1u << k), k);
+        }
+    }
+    return table;
+}
+
+}  // namespace detail
+
+// kRingGroupOf[code][k]: the ring group, as a bit set, that neighbour k belongs to in `code`.
+inline constexpr auto kRingGroupOf = detail::makeRingGroupTable();
 
 // Bit 0: deletable in the first sub-iteration, bit 1: in the second.
 inline constexpr std::array<std::uint8_t, 256> kZhangSuenTable =

@@ -123,6 +123,40 @@ void BM_BranchPruningWholeRegionSearch(benchmark::State& state) {
     setCounters(state, out);
     state.counters["visited"] = static_cast<double>(c.pruningWhole.stats().pixelsVisited);
 }
+// A long one-pixel trunk across a 1280x720 frame with a short side branch every 20 px: the case
+// where a whole-region search per branch point costs the trunk's length each time.
+TestImage trunkWithSideBranches() {
+    TestImage image(1280, 720);
+    int y = 360;
+    for (int x = 10; x < 1270; ++x) {
+        if (x % 7 == 0) y += ((x / 140) % 2 == 0) ? 1 : -1;  // a gentle zigzag with diagonal steps
+        image.at(x, y) = 1;
+        if (x % 20 == 0) {
+            const int length = 5 + (x * 7) % 20;
+            const int dir = (x / 20) % 2 == 0 ? 1 : -1;
+            for (int i = 1; i <= length; ++i) image.at(x + i / 3, y + dir * i) = 1;
+        }
+    }
+    return image;
+}
+
+void pruneTrunk(benchmark::State& state, bool bounded) {
+    static const TestImage trunk = trunkWithSideBranches();
+    auto arena = Arena::create(std::size_t{64} << 20);
+    if (!arena) std::abort();
+    skeleton::BranchPruning pruning;
+    skeleton::BranchPruningParams params;
+    params.boundedSearch = bounded;
+    mustConfigure(pruning, params, trunk.width, trunk.height, *arena);
+    TestImage out(trunk.width, trunk.height);
+    for (auto _ : state) benchmark::DoNotOptimize(pruning.process(trunk.view(), out.view()));
+    setCounters(state, out);
+    state.counters["branch_points"] = pruning.stats().branchPoints;
+    state.counters["visited"] = static_cast<double>(pruning.stats().pixelsVisited);
+}
+void BM_BranchPruningLongTrunk(benchmark::State& state) { pruneTrunk(state, true); }
+void BM_BranchPruningLongTrunkWholeRegionSearch(benchmark::State& state) { pruneTrunk(state, false); }
+
 void BM_WholeChain(benchmark::State& state) {
     Chain& c = chainFor(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
     for (auto _ : state) c.run();
@@ -138,6 +172,8 @@ BENCHMARK(BM_BurrRemoval) PICKLINE_SIZES;
 BENCHMARK(BM_BranchPruning) PICKLINE_SIZES;
 BENCHMARK(BM_BranchPruningWholeRegionSearch) PICKLINE_SIZES;
 BENCHMARK(BM_WholeChain) PICKLINE_SIZES;
+BENCHMARK(BM_BranchPruningLongTrunk)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BranchPruningLongTrunkWholeRegionSearch)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace pickline

@@ -44,6 +44,9 @@ TEST(ZhangSuenTable, MatchesTheConditionsOnHandPickedNeighbourhoods) {
     EXPECT_EQ(kRingGroupsTable[0x05], 1);  // N and E touch diagonally
     EXPECT_EQ(kRingGroupsTable[0x55], 1);  // N E S W form a ring
     EXPECT_EQ(kRingGroupsTable[0xAA], 4);  // the four diagonals are apart
+    EXPECT_EQ(kRingGroupOf[0x11][0], 0x01);  // N alone, S apart
+    EXPECT_EQ(kRingGroupOf[0x07][0], 0x07);  // N NE E
+    EXPECT_EQ(kRingGroupOf[0x45][6], 0x45);  // W N E: W touches N, N touches E
 }
 
 TEST(ZhangSuen, ThinsABarToALineInsideIt) {
