@@ -122,6 +122,20 @@ TEST(ZhangSuen, FastEqualsReferenceOnTwigScenes) {
     }
 }
 
+TEST(ZhangSuen, FastEqualsReferenceBeyondTheStampRange) {
+    // A blob this thick needs more than the 127 sub-iterations the fast form's stamps cover
+    // before they are cleared and reused.
+    TestImage blob(300, 300);
+    for (int y = 5; y < 295; ++y) {
+        for (int x = 5; x < 295; ++x) blob.at(x, y) = ((x * 7 + y * 13) % 97 == 0) ? 0 : 1;
+    }
+    auto fast = test::configureStage<ZhangSuenThinning>(ZhangSuenParams{}, 300, 300);
+    auto reference = test::configureStage<ZhangSuenReference>(ZhangSuenParams{}, 300, 300);
+    const TestImage a = thinFast(fast.stage, blob);
+    EXPECT_GT(fast.stage.stats().subIterations, 130);
+    EXPECT_EQ(a, thinReference(reference.stage, blob));
+}
+
 TEST(ZhangSuen, IterationLimitStopsBothImplementationsAtTheSameState) {
     const TestImage mask = test::makeRandomMask(40, 30, 0.3, 3, 99);
     for (int limit = 1; limit <= 4; ++limit) {
