@@ -12,8 +12,8 @@
 // fill is the same reconstruction over class ranks: background < fruit < twig by default
 // (levelOrder). Consequences, all as in the paper's grey fill: a background or depth hole closed in
 // by twig becomes twig; one closed in by fruit, or by fruit and twig together, becomes fruit; fruit
-// enclosed by twig alone becomes twig. Labels not in levelOrder rank with background and keep their
-// label unless raised. Paths are 4-connected by default (imfill's 2-D default), so an 8-connected
+// enclosed by twig alone becomes twig. Labels not in levelOrder rank with the lowest level
+// (background by default) and keep their label unless raised. Paths are 4-connected by default (imfill's 2-D default), so an 8-connected
 // wall closes a hole.
 //
 // Computed exactly in one pass by a priority flood from the border: a bucket queue per level, each
