@@ -43,7 +43,12 @@ FrameTruth computeTruth(int frame, const Scene& scene, const CameraModel& colour
         t.id = o.id;
         t.kind = o.kind;
         t.visiblePx = pixels[static_cast<std::size_t>(o.id)];
-        if (o.kind == ObjectKind::kFruit) {
+        if (o.kind == ObjectKind::kBunch) {
+            t.fruits = o.fruits;
+            t.boxMin_mm = o.boxMin_mm;
+            t.boxMax_mm = o.boxMax_mm;
+            t.approach_mm = o.approach_mm;
+        } else if (o.kind == ObjectKind::kFruit) {
             t.centre_mm = o.centre_mm;
             t.radius_mm = o.fruitRadius_mm;
             t.branch = o.branch;

@@ -30,6 +30,10 @@ struct ObjectTruth {
     double radius_mm = 0.0;
     int branch = 0;
     Vec3 pose;
+    // Bunches (far view).
+    Vec3 boxMin_mm;
+    Vec3 boxMax_mm;
+    Vec3 approach_mm;
 };
 
 struct FrameTruth {

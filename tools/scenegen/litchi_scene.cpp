@@ -78,6 +78,7 @@ void addFruitBearingBranch(SceneBuilder& b, const std::vector<int>& mains, int t
     const std::size_t pick = static_cast<std::size_t>(static_cast<double>(c.size()) * kBareShare * 0.5);
     b.object(id).pickingPoint_mm = c[pick];
     addBunch(b, id, twigMaterial);
+    if (p.view == View::kFar && !b.object(id).fruits.empty()) b.addBunch(id);
 }
 
 void addFruitlessTwig(SceneBuilder& b, int twigMaterial) {

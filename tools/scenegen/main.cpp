@@ -17,13 +17,13 @@ using namespace pickline::scenegen;
 constexpr const char* kUsage =
     "usage: pickline-scenegen --crop litchi|guava|citrus --sensor kinect-v2|d435i --seed N --frames N\n"
     "                         --out DIR [--scene FILE.toml] [--light sunny|overcast|backlit]\n"
-    "                         [--view canopy] [--no-faults] [--quiet]\n";
+    "                         [--view canopy|far] [--no-faults] [--quiet]\n";
 
 struct Options {
     std::optional<Crop> crop;
     std::optional<SensorKind> sensor;
     std::optional<Light> light;
-    std::optional<std::string> view;
+    std::optional<View> view;
     std::uint64_t seed = 0;
     int frames = 1;
     std::string out;
@@ -64,7 +64,7 @@ bool parseArguments(int argc, char** argv, Options& o) {
         if (a == "--crop") { if (!take(parseCrop(value), o.crop)) return false; }
         else if (a == "--sensor") { if (!take(parseSensor(value), o.sensor)) return false; }
         else if (a == "--light") { if (!take(parseLight(value), o.light)) return false; }
-        else if (a == "--view") { o.view = value; }
+        else if (a == "--view") { if (!take(parseView(value), o.view)) return false; }
         else if (a == "--scene") { o.scene = value; }
         else if (a == "--out") { o.out = value; haveOut = true; }
         else if (a == "--seed") {
@@ -96,18 +96,13 @@ void reportFrame(void* context, int index, std::int64_t render_us) {
 int main(int argc, char** argv) {
     Options o;
     if (!parseArguments(argc, argv, o)) return 2;
-    Expected<SceneParams> params = loadSceneParams(o.scene, o.crop, o.sensor);
+    Expected<SceneParams> params = loadSceneParams(o.scene, o.crop, o.sensor, o.view);
     if (!params) {
         std::fprintf(stderr, "pickline-scenegen: %s\n", params.error().message());
         return 2;
     }
     if (o.light) params->light = *o.light;
     if (o.noFaults) params->faults = false;
-    if (o.view) params->view = *o.view;
-    if (params->view != "canopy") {
-        std::fprintf(stderr, "pickline-scenegen: view '%s' is not rendered yet: only canopy\n", params->view.c_str());
-        return 2;
-    }
     const Status s = writeReplay(*params, o.seed, o.frames, o.out, &reportFrame, &o);
     if (!s) {
         std::fprintf(stderr, "pickline-scenegen: %s\n", s.error().message());

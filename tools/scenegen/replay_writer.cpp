@@ -84,7 +84,7 @@ Status writeReplay(const SceneParams& params, std::uint64_t seed, int frames, co
     ReplayManifest manifest;
     manifest.crop = cropName(params.crop);
     manifest.sensor = sensorName(params.sensor);
-    manifest.view = params.view;
+    manifest.view = viewName(params.view);
     char generator[160];
     std::snprintf(generator, sizeof generator, "pickline-scenegen seed %llu light %s faults %s",
                   static_cast<unsigned long long>(seed), lightName(params.light), params.faults ? "on" : "off");

@@ -10,7 +10,7 @@
 
 namespace pickline::scenegen {
 
-enum class ObjectKind : std::uint8_t { kBranch, kFruit };
+enum class ObjectKind : std::uint8_t { kBranch, kFruit, kBunch };
 
 // A truth object (REPLAY-FORMAT.md, truth.json). Leaves are not objects: their pixels carry the
 // leaf label and instance 0.
@@ -21,11 +21,14 @@ struct SceneObject {
     std::vector<Vec3> centreline;      // branches: samples along the axis, top (-y) first
     std::vector<double> radius_mm;     // branches: tube radius at each centreline sample
     Vec3 pickingPoint_mm;              // fruit-bearing branches
-    std::vector<int> fruits;           // fruit-bearing branches: ids of the fruits it carries
+    std::vector<int> fruits;           // fruit-bearing branches and bunches: ids of their fruits
     Vec3 centre_mm;                    // fruits
     double fruitRadius_mm = 0.0;       // fruits
     int branch = 0;                    // fruits: the id of the branch carrying it (0 = none)
     Vec3 pose;                         // fruits: unit vector, nearest branch point -> centre
+    Vec3 boxMin_mm;                    // bunches (far view): axis-aligned box around its fruits
+    Vec3 boxMax_mm;
+    Vec3 approach_mm;                  // bunches: where a close shot of the bunch is taken from
 };
 
 struct Sphere {

@@ -134,6 +134,30 @@ int SceneBuilder::addFruit(Vec3 centre_mm, double radius_mm, int branch, int mat
     return o.id;
 }
 
+int SceneBuilder::addBunch(int branch) {
+    SceneObject o;
+    o.id = static_cast<int>(scene_.objects.size()) + 1;
+    o.kind = ObjectKind::kBunch;
+    o.fruits = object(branch).fruits;
+    o.boxMin_mm = Vec3{1e300, 1e300, 1e300};
+    o.boxMax_mm = Vec3{-1e300, -1e300, -1e300};
+    for (int f : o.fruits) {
+        const SceneObject& fruit = object(f);
+        const Vec3 r{fruit.fruitRadius_mm, fruit.fruitRadius_mm, fruit.fruitRadius_mm};
+        const Vec3 lo = fruit.centre_mm - r;
+        const Vec3 hi = fruit.centre_mm + r;
+        o.boxMin_mm = {std::min(o.boxMin_mm.x, lo.x), std::min(o.boxMin_mm.y, lo.y), std::min(o.boxMin_mm.z, lo.z)};
+        o.boxMax_mm = {std::max(o.boxMax_mm.x, hi.x), std::max(o.boxMax_mm.y, hi.y), std::max(o.boxMax_mm.z, hi.z)};
+    }
+    // Litchi long/close paper: the close stage looks at one bunch from about 100 mm; the camera
+    // goes there along the line of sight from the far shot.
+    const Vec3 centre = lerp(o.boxMin_mm, o.boxMax_mm, 0.5);
+    const double depth_mm = o.boxMax_mm.z - o.boxMin_mm.z;
+    o.approach_mm = centre - normalised(centre) * (0.5 * depth_mm + kCloseShotDistance_mm);
+    scene_.objects.push_back(o);
+    return o.id;
+}
+
 void SceneBuilder::addStalk(Vec3 a_mm, Vec3 b_mm, double radius_mm, int branch, int material) {
     scene_.capsules.push_back({a_mm, b_mm, radius_mm, branch, material});
 }

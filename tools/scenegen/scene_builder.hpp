@@ -28,6 +28,9 @@ int drawIn(Random& random, CountRange range);
 // The point of the polyline nearest to `p` (segments, not just samples).
 Vec3 nearestOnPolyline(const std::vector<Vec3>& polyline, Vec3 p);
 
+// Distance from a bunch's front to the camera for the close shot (litchi long/close paper).
+inline constexpr double kCloseShotDistance_mm = 100.0;
+
 class SceneBuilder {
 public:
     SceneBuilder(Scene& scene, const SceneParams& params, FieldOfView fov, Random& random)
@@ -53,6 +56,9 @@ public:
     // A fruit sphere carried by `branch` (0 = none); its pose is computed from that branch's
     // centreline. Returns its id.
     int addFruit(Vec3 centre_mm, double radius_mm, int branch, int material);
+    // A bunch object (far view) around the fruits of fruit-bearing `branch`; it has no pixels of its
+    // own. Returns its id.
+    int addBunch(int branch);
     // A thin stalk capsule drawn as part of object `branch`, not part of its centreline.
     void addStalk(Vec3 a_mm, Vec3 b_mm, double radius_mm, int branch, int material);
     void addLeaf(Vec3 centre_mm, Vec3 normal, double length_mm, double width_mm, int material);

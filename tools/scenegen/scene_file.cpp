@@ -140,15 +140,13 @@ TableReader section(const toml::table& root, const char* name) { return {root[na
 Status readScene(const toml::table& root, SceneParams& p) {
     const TableReader t = section(root, "scene");
     PICKLINE_TRY(t.keysWithin({"crop", "sensor", "light", "view", "distance_mm", "colour_noise", "frame_interval_us"}));
-    std::optional<std::string> light, view;
+    std::optional<std::string> light;
     PICKLINE_TRY(t.text("light", light));
     if (light) {
         auto l = parseLight(*light);
         if (!l) return std::unexpected(l.error());
         p.light = *l;
     }
-    PICKLINE_TRY(t.text("view", view));
-    if (view) p.view = *view;
     PICKLINE_TRY(t.range("distance_mm", p.distance_mm));
     PICKLINE_TRY(t.number("colour_noise", p.colourNoise));
     return t.integer64("frame_interval_us", p.frameInterval_us);
@@ -247,7 +245,8 @@ Expected<T> choose(std::optional<T> given, const toml::table& root, const char* 
 }  // namespace
 
 Expected<SceneParams> parseSceneText(const std::string& text, const std::string& sourceName,
-                                     std::optional<Crop> crop, std::optional<SensorKind> sensor) {
+                                     std::optional<Crop> crop, std::optional<SensorKind> sensor,
+                                     std::optional<View> view) {
     toml::parse_result parsed = toml::parse(text, sourceName);
     if (!parsed) {
         const toml::parse_error& e = parsed.error();
@@ -261,7 +260,10 @@ Expected<SceneParams> parseSceneText(const std::string& text, const std::string&
     if (!c) return fail(c.error());
     const Expected<SensorKind> k = choose(sensor, root, "sensor", &parseSensor);
     if (!k) return fail(k.error());
-    SceneParams p = defaultSceneParams(*c, *k);
+    Expected<View> v = View::kCanopy;
+    if (view || root["scene"]["view"]) v = choose(view, root, "view", &parseView);
+    if (!v) return fail(v.error());
+    SceneParams p = defaultSceneParams(*c, *k, *v);
     if (auto s = readScene(root, p); !s) return fail(s.error());
     if (auto s = readObjects(root, p); !s) return fail(s.error());
     if (auto s = readFaults(root, p); !s) return fail(s.error());
@@ -270,12 +272,12 @@ Expected<SceneParams> parseSceneText(const std::string& text, const std::string&
 }
 
 Expected<SceneParams> loadSceneParams(const std::string& path, std::optional<Crop> crop,
-                                      std::optional<SensorKind> sensor) {
+                                      std::optional<SensorKind> sensor, std::optional<View> view) {
     if (path.empty()) {
         if (!crop || !sensor) {
             return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "without a scene file both --crop and --sensor are needed");
         }
-        SceneParams p = defaultSceneParams(*crop, *sensor);
+        SceneParams p = defaultSceneParams(*crop, *sensor, view.value_or(View::kCanopy));
         PICKLINE_TRY(validateSceneParams(p));
         return p;
     }
@@ -283,7 +285,7 @@ Expected<SceneParams> loadSceneParams(const std::string& path, std::optional<Cro
     if (!in) return PICKLINE_FAIL(ErrorCode::kNotFound, "scene file %s cannot be opened", path.c_str());
     std::ostringstream text;
     text << in.rdbuf();
-    return parseSceneText(text.str(), path, crop, sensor);
+    return parseSceneText(text.str(), path, crop, sensor, view);
 }
 
 }  // namespace pickline::scenegen

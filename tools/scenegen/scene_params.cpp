@@ -28,6 +28,24 @@ const char* lightName(Light light) noexcept {
     return "?";
 }
 
+const char* viewName(View view) noexcept {
+    switch (view) {
+        case View::kCanopy: return "canopy";
+        case View::kFar: return "far";
+    }
+    return "?";
+}
+
+Expected<View> parseView(const std::string& text) {
+    for (View v : {View::kCanopy, View::kFar}) {
+        if (text == viewName(v)) return v;
+    }
+    if (text == "close") {
+        return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "view 'close' is not rendered yet: use canopy or far");
+    }
+    return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "view '%s' unknown: use canopy or far", text.c_str());
+}
+
 Expected<Crop> parseCrop(const std::string& text) {
     for (Crop c : {Crop::kLitchi, Crop::kGuava, Crop::kCitrus}) {
         if (text == cropName(c)) return c;
@@ -123,12 +141,22 @@ void applyCitrus(SceneParams& p) {
 
 }  // namespace
 
-SceneParams defaultSceneParams(Crop crop, SensorKind sensor) {
+SceneParams defaultSceneParams(Crop crop, SensorKind sensor, View view) {
     SceneParams p;
     p.crop = crop;
     p.sensor = sensor;
+    p.view = view;
     if (crop == Crop::kGuava) applyGuava(p);
     if (crop == Crop::kCitrus) applyCitrus(p);
+    if (view == View::kFar) {
+        // Litchi long/close paper: the far stage surveys bunches from 0.8-1.4 m; the tree fills more
+        // of the view, so more leaves.
+        p.distance_mm = {800.0, 1400.0};
+        p.backgroundDepth_mm = 3200.0;
+        p.leaves = 420;
+        p.mainBranches = 4;
+        p.fruitlessTwigs = 10;
+    }
     applySensorFaults(sensor, p.fault);
     return p;
 }
@@ -183,6 +211,10 @@ Status checkSizes(const SceneParams& p) {
 }  // namespace
 
 Status validateSceneParams(const SceneParams& p) {
+    if (p.view == View::kFar && p.crop != Crop::kLitchi) {
+        return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "view far is rendered for litchi only, not %s",
+                             cropName(p.crop));
+    }
     PICKLINE_TRY(checkSizes(p));
     PICKLINE_TRY(checkRange(p.distance_mm, 100.0, 5000.0, "distance_mm"));
     PICKLINE_TRY(checkValue(p.backgroundDepth_mm, p.distance_mm.hi + 100.0, 20000.0,

@@ -13,13 +13,18 @@ namespace pickline::scenegen {
 enum class Crop : std::uint8_t { kLitchi, kGuava, kCitrus };
 enum class SensorKind : std::uint8_t { kKinectV2, kD435i };
 enum class Light : std::uint8_t { kSunny, kOvercast, kBacklit };
+// canopy: 0.5-1.2 m (litchi branch, guava and citrus papers); far: the litchi long-range survey of
+// bunches at 0.8-1.4 m, with bunch boxes in the truth (REPLAY-FORMAT.md, manifest view).
+enum class View : std::uint8_t { kCanopy, kFar };
 
 const char* cropName(Crop crop) noexcept;
 const char* sensorName(SensorKind sensor) noexcept;
 const char* lightName(Light light) noexcept;
+const char* viewName(View view) noexcept;
 Expected<Crop> parseCrop(const std::string& text);
 Expected<SensorKind> parseSensor(const std::string& text);
 Expected<Light> parseLight(const std::string& text);
+Expected<View> parseView(const std::string& text);
 
 struct Range {
     double lo = 0.0;
@@ -57,7 +62,7 @@ struct SceneParams {
     Crop crop = Crop::kLitchi;
     SensorKind sensor = SensorKind::kKinectV2;
     Light light = Light::kOvercast;
-    std::string view = "canopy";
+    View view = View::kCanopy;
     bool faults = true;
 
     // Resolutions; 0 keeps the sensor's own (sensor_rig.hpp). Intrinsics scale with the width.
@@ -100,8 +105,9 @@ struct SceneParams {
     std::int64_t frameInterval_us = 33333;  // 30 fps (litchi paper Sec. II-A, Kinect V2)
 };
 
-// The built-in defaults for a crop on a sensor (the committed scenes/<crop>.toml say the same).
-SceneParams defaultSceneParams(Crop crop, SensorKind sensor);
+// The built-in defaults for a crop on a sensor (the committed scenes/<crop>.toml say the same), in
+// the given view.
+SceneParams defaultSceneParams(Crop crop, SensorKind sensor, View view = View::kCanopy);
 
 // Rejects impossible values: empty or inverted ranges, non-positive sizes, probabilities outside
 // [0, 1], counts beyond what the generator supports.

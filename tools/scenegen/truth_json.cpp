@@ -45,6 +45,26 @@ nlohmann::ordered_json fruitJson(const ObjectTruth& t) {
     return o;
 }
 
+nlohmann::ordered_json bunchJson(const ObjectTruth& t) {
+    nlohmann::ordered_json o;
+    o["id"] = t.id;
+    o["kind"] = "bunch";
+    o["box_min_mm"] = point(t.boxMin_mm);
+    o["box_max_mm"] = point(t.boxMax_mm);
+    o["fruits"] = t.fruits;
+    o["approach_mm"] = point(t.approach_mm);
+    return o;
+}
+
+nlohmann::ordered_json objectJson(const ObjectTruth& t) {
+    switch (t.kind) {
+        case ObjectKind::kFruit: return fruitJson(t);
+        case ObjectKind::kBunch: return bunchJson(t);
+        case ObjectKind::kBranch: break;
+    }
+    return branchJson(t);
+}
+
 }  // namespace
 
 std::string truthJson(const FrameTruth& truth) {
@@ -53,7 +73,7 @@ std::string truthJson(const FrameTruth& truth) {
     for (std::size_t i = 0; i < truth.objects.size(); ++i) {
         const ObjectTruth& t = truth.objects[i];
         text += i == 0 ? "\n  " : ",\n  ";
-        text += (t.kind == ObjectKind::kFruit ? fruitJson(t) : branchJson(t)).dump();
+        text += objectJson(t).dump();
     }
     text += "\n]}\n";
     return text;

@@ -80,6 +80,24 @@ TEST(SceneFile, MistakesAreNamed) {
     EXPECT_THAT(errorOf("[camera]\ncolour_size = [320, 0]\n"), HasSubstr("width and height"));
 }
 
+TEST(SceneFile, TheViewPicksItsDefaultsBeforeTheFileOverrides) {
+    auto p = parseSceneText("[scene]\nview = \"far\"\n[leaf]\ncount = 5\n", "t.toml", Crop::kLitchi,
+                            SensorKind::kKinectV2);
+    ASSERT_TRUE(p.has_value()) << p.error().message();
+    EXPECT_EQ(p->view, View::kFar);
+    EXPECT_EQ(p->distance_mm.lo, 800.0);  // litchi long-range survey
+    EXPECT_EQ(p->distance_mm.hi, 1400.0);
+    EXPECT_EQ(p->leaves, 5);
+    p = parseSceneText("[scene]\nview = \"far\"\n", "t.toml", Crop::kLitchi, SensorKind::kKinectV2, View::kCanopy);
+    ASSERT_TRUE(p.has_value());
+    EXPECT_EQ(p->view, View::kCanopy);
+    EXPECT_EQ(p->distance_mm.lo, 550.0);
+    EXPECT_THAT(errorOf("[scene]\nview = \"close\"\n"), HasSubstr("view 'close' is not rendered yet"));
+    const auto g = parseSceneText("", "t.toml", Crop::kGuava, SensorKind::kD435i, View::kFar);
+    ASSERT_FALSE(g.has_value());
+    EXPECT_THAT(g.error().message(), HasSubstr("view far is rendered for litchi only"));
+}
+
 TEST(SceneFile, CropAndSensorAreNeededSomewhere) {
     const auto p = parseSceneText("[fruit]\n", "t.toml", std::nullopt, SensorKind::kKinectV2);
     ASSERT_FALSE(p.has_value());

@@ -12,6 +12,7 @@
 
 #include "tests/tools/scenegen/scenegen_test_support.hpp"
 #include "tools/scenegen/frame_renderer.hpp"
+#include "tools/scenegen/scene_builder.hpp"
 
 namespace pickline::scenegen {
 namespace {
@@ -22,9 +23,9 @@ struct Rendered {
     RenderedFrame frame;
 };
 
-Rendered render(Crop crop, SensorKind sensor, bool faults, std::uint64_t seed) {
+Rendered render(Crop crop, SensorKind sensor, bool faults, std::uint64_t seed, View view = View::kCanopy) {
     Rendered r;
-    r.params = defaultSceneParams(crop, sensor);
+    r.params = defaultSceneParams(crop, sensor, view);
     // A quarter of the colour resolution and the sensor's own depth resolution.
     r.params.colourWidth = sensor == SensorKind::kKinectV2 ? 480 : 640;
     r.params.colourHeight = sensor == SensorKind::kKinectV2 ? 270 : 360;
@@ -144,27 +145,58 @@ void checkFruit(const Rendered& r, const ObjectTruth& t) {
     }
 }
 
+// A bunch box holds every one of its fruits, lists the fruits of one fruit-bearing branch, and its
+// approach point is the close-shot distance in front of it on the line of sight.
+void checkBunch(const Rendered& r, const ObjectTruth& t) {
+    ASSERT_FALSE(t.fruits.empty());
+    const ObjectTruth& first = r.frame.truth.objects[static_cast<std::size_t>(t.fruits.front() - 1)];
+    const ObjectTruth& branch = r.frame.truth.objects[static_cast<std::size_t>(first.branch - 1)];
+    EXPECT_EQ(branch.fruits, t.fruits);
+    for (int id : t.fruits) {
+        const ObjectTruth& f = r.frame.truth.objects[static_cast<std::size_t>(id - 1)];
+        const double c[3] = {f.centre_mm.x, f.centre_mm.y, f.centre_mm.z};
+        const double lo[3] = {t.boxMin_mm.x, t.boxMin_mm.y, t.boxMin_mm.z};
+        const double hi[3] = {t.boxMax_mm.x, t.boxMax_mm.y, t.boxMax_mm.z};
+        for (int k = 0; k < 3; ++k) {
+            EXPECT_GE(c[k] - f.radius_mm, lo[k] - 1e-9) << "fruit " << id << " outside bunch " << t.id;
+            EXPECT_LE(c[k] + f.radius_mm, hi[k] + 1e-9) << "fruit " << id << " outside bunch " << t.id;
+        }
+    }
+    const Vec3 centre = lerp(t.boxMin_mm, t.boxMax_mm, 0.5);
+    const Vec3 toBunch = centre - t.approach_mm;
+    EXPECT_NEAR(norm(toBunch), 0.5 * (t.boxMax_mm.z - t.boxMin_mm.z) + kCloseShotDistance_mm, 1e-6);
+    EXPECT_NEAR(dot(normalised(toBunch), normalised(centre)), 1.0, 1e-9);  // on the line of sight
+}
+
+// All the pixel checks of one frame; returns (visible fruit-bearing branches, thin-twig drops).
+std::pair<int, int> checkFrame(const Rendered& r) {
+    int visibleBearing = 0, depthSeen = 0, depthValid = 0, thinDropped = 0;
+    for (const ObjectTruth& t : r.frame.truth.objects) {
+        if (t.kind == ObjectKind::kBunch) {
+            checkBunch(r, t);
+        } else if (t.kind == ObjectKind::kFruit) {
+            checkFruit(r, t);
+            checkDepthOf(r, t.id, depthValid);
+        } else {
+            checkBranchPixels(r, t);
+            if (t.fruitBearing && t.visiblePx > 0) ++visibleBearing;
+            depthSeen += checkDepthOf(r, t.id, depthValid);
+        }
+    }
+    for (std::uint8_t fault : r.frame.depthFault) thinDropped += fault == kDepthThinTwig ? 1 : 0;
+    EXPECT_GT(depthSeen, 0);
+    EXPECT_GT(depthValid, 0);
+    return {visibleBearing, thinDropped};
+}
+
 class TruthVsPixels : public ::testing::TestWithParam<std::tuple<Crop, SensorKind>> {};
 
 TEST_P(TruthVsPixels, EveryVisibleObjectIsWhereTruthSays) {
     const auto [crop, sensor] = GetParam();
     for (std::uint64_t seed : {11u, 12u}) {
         const Rendered r = render(crop, sensor, true, seed);
-        int visibleBearing = 0, depthSeen = 0, depthValid = 0, thinDropped = 0;
-        for (const ObjectTruth& t : r.frame.truth.objects) {
-            if (t.kind == ObjectKind::kFruit) {
-                checkFruit(r, t);
-                checkDepthOf(r, t.id, depthValid);
-                continue;
-            }
-            checkBranchPixels(r, t);
-            if (t.fruitBearing && t.visiblePx > 0) ++visibleBearing;
-            depthSeen += checkDepthOf(r, t.id, depthValid);
-        }
-        for (std::uint8_t fault : r.frame.depthFault) thinDropped += fault == kDepthThinTwig ? 1 : 0;
+        const auto [visibleBearing, thinDropped] = checkFrame(r);
         EXPECT_GT(visibleBearing, 0) << "no visible fruit-bearing branch in seed " << seed;
-        EXPECT_GT(depthSeen, 0);
-        EXPECT_GT(depthValid, 0);
         if (crop == Crop::kLitchi) {
             EXPECT_GT(thinDropped, 0) << "litchi twigs should lose some depth";
         }
@@ -197,6 +229,22 @@ INSTANTIATE_TEST_SUITE_P(AllCropsBothSensors, TruthVsPixels,
                          ::testing::Combine(::testing::Values(Crop::kLitchi, Crop::kGuava, Crop::kCitrus),
                                             ::testing::Values(SensorKind::kKinectV2, SensorKind::kD435i)),
                          &paramName);
+
+TEST(FarView, LitchiBunchBoxesAndPixelsOnBothSensors) {
+    for (SensorKind sensor : {SensorKind::kKinectV2, SensorKind::kD435i}) {
+        const Rendered r = render(Crop::kLitchi, sensor, true, 21, View::kFar);
+        int bunches = 0, bearing = 0;
+        for (const ObjectTruth& t : r.frame.truth.objects) {
+            bunches += t.kind == ObjectKind::kBunch ? 1 : 0;
+            bearing += t.kind == ObjectKind::kBranch && t.fruitBearing ? 1 : 0;
+            if (t.kind == ObjectKind::kFruit) {
+                EXPECT_GE(t.centre_mm.z, 800.0 - 100.0);  // survey distance, bunches spread around it
+            }
+        }
+        EXPECT_EQ(bunches, bearing) << "one bunch per fruit-bearing branch";
+        EXPECT_GT(checkFrame(r).first, 0);
+    }
+}
 
 TEST(DepthFaults, NoiseGrowsWithDistanceSquared) {
     const FaultParams f = defaultSceneParams(Crop::kLitchi, SensorKind::kKinectV2).fault;
