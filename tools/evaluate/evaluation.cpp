@@ -29,6 +29,7 @@ Expected<EvaluationReport> evaluateTargets(const Dataset& truth,
     for (const DatasetFrame& frame : truth.frames) {
         if (!frame.truth) continue;
         ++report.frames.truthFrames;
+        report.frames.unknownObjects += static_cast<std::size_t>(frame.truth->unknownObjects);
         const auto it = byFrame.find(frame.index);
         const TargetsFrame* predicted = it == byFrame.end() ? nullptr : it->second;
         if (predicted == nullptr) {

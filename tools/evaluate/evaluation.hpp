@@ -36,6 +36,7 @@ struct FrameAccounting {
     std::size_t errorFrames = 0;        // status "error": scored, truth all missed
     std::size_t missingFromTargets = 0; // truth frames with no targets line
     std::size_t withoutTruth = 0;       // targets lines for manifest frames without truth
+    std::size_t unknownObjects = 0;     // truth objects of a kind not scored (skipped)
 };
 
 struct FrameError {

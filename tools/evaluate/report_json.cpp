@@ -139,7 +139,8 @@ nlohmann::json reportToJson(const EvaluationReport& report) {
                      {"scored", f.scored},
                      {"errors", f.errorFrames},
                      {"missing_from_targets", f.missingFromTargets},
-                     {"without_truth", f.withoutTruth}};
+                     {"without_truth", f.withoutTruth},
+                     {"unknown_objects", f.unknownObjects}};
     json errors = json::array();
     for (const FrameError& e : report.errors) errors.push_back({{"frame", e.frame}, {"message", e.message}});
     out["frame_errors"] = std::move(errors);

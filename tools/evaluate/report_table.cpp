@@ -116,6 +116,10 @@ std::string formatReportTable(const EvaluationReport& report) {
         "missing from the targets (%s), %zu targets lines without truth\n",
         f.truthFrames, f.targetLines, f.scored, f.errorFrames, f.missingFromTargets,
         report.options.skipMissingFrames ? "skipped" : "truth missed", f.withoutTruth);
+    if (f.unknownObjects > 0) {
+        add(out, "  %zu truth object(s) of a kind the evaluator does not score were skipped\n",
+            f.unknownObjects);
+    }
     for (const FrameError& e : report.errors) {
         add(out, "  frame %lld failed: %s\n", static_cast<long long>(e.frame), e.message.c_str());
     }

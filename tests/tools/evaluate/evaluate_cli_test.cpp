@@ -75,6 +75,7 @@ TEST_F(EvaluateCli, ScoresAFolderAndWritesEveryFigure) {
     EXPECT_EQ(j["frames"]["scored"], 2);
     EXPECT_EQ(j["frames"]["errors"], 1);
     EXPECT_EQ(j["frames"]["without_truth"], 1);
+    EXPECT_EQ(j["frames"]["unknown_objects"], 0);
     EXPECT_EQ(j["frame_errors"][0]["message"], "depth frame truncated");
     const auto& lines = j["lines"];
     EXPECT_EQ(lines["expected"], 2);
