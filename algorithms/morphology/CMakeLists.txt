@@ -2,7 +2,8 @@
 # and removal of fruitless twigs.
 add_library(pickline_morphology STATIC
   fruitless_twig_filter.cpp
-  hole_fill.cpp)
+  hole_fill.cpp
+  thick_branch_removal.cpp)
 add_library(pickline::morphology ALIAS pickline_morphology)
 pickline_target_defaults(pickline_morphology)
 target_link_libraries(pickline_morphology PUBLIC pickline::core)

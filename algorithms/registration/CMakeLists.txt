@@ -1,5 +1,6 @@
 # pickline::registration: depth to colour registration (litchi paper eq. 1-2) and mask points (eq. 3).
 add_library(pickline_registration STATIC
+  colour_grid_registration.cpp
   depth_registration.cpp
   mask_points.cpp)
 add_library(pickline::registration ALIAS pickline_registration)

@@ -2,6 +2,8 @@
 
 #include "algorithms/registration/mask_points.hpp"
 
+#include <cstring>
+
 namespace pickline::pipelines {
 
 namespace {
@@ -13,16 +15,24 @@ Expected<LabelView> carveLabelMap(Arena& arena, int width, int height, const cha
     return LabelView::packed(span->data(), width, height);
 }
 
+// Depth pixels per cell of the image stages' grid along x: converts the paper's depth-resolution
+// window sizes into cells.
+double cellsPerDepthPixel(const LitchiBranchParams& params, const CameraModel& depthCamera,
+                          const CameraModel& colourCamera) noexcept {
+    if (params.geometry == LitchiBranchGeometry::kDepthAligned) return 1.0;
+    return colourCamera.intrinsics.fx / depthCamera.intrinsics.fx / params.grid.scale;
+}
+
+int oddAtLeastOne(double v) noexcept {
+    int n = static_cast<int>(v + 0.5);
+    if (n < 1) n = 1;
+    return n % 2 == 0 ? n + 1 : n;
+}
+
 }  // namespace
 
-Status LitchiBranchPipeline::configure(const LitchiBranchParams& params,
-                                       const CameraModel& depthCamera,
-                                       const CameraModel& colourCamera,
-                                       const RigidTransform& colourFromDepth, Arena& arena) noexcept {
-    const int w = depthCamera.intrinsics.width;
-    const int h = depthCamera.intrinsics.height;
-    PICKLINE_TRY(registration_.configure(params.registration, depthCamera, colourCamera,
-                                         colourFromDepth, arena));
+Status LitchiBranchPipeline::configureImageStages(const LitchiBranchParams& params, int w, int h,
+                                                  Arena& arena) noexcept {
     PICKLINE_TRY(holeFill_.configure(params.holeFill, w, h, arena));
     PICKLINE_TRY(fruitlessTwigs_.configure(params.fruitlessTwigs, w, h, arena));
     PICKLINE_TRY(thinning_.configure(params.thinning, w, h, arena));
@@ -34,6 +44,49 @@ Status LitchiBranchPipeline::configure(const LitchiBranchParams& params,
     auto mask = carveLabelMap(arena, w, h, "litchi_branch.twig_mask");
     if (!mask) return std::unexpected(mask.error());
     mask_ = *mask;
+    return {};
+}
+
+Status LitchiBranchPipeline::configure(const LitchiBranchParams& params,
+                                       const CameraModel& depthCamera,
+                                       const CameraModel& colourCamera,
+                                       const RigidTransform& colourFromDepth, Arena& arena) noexcept {
+    if (params.pointRadius < 0 || params.pointRadius > params.grid.maxLookupRadius) {
+        return PICKLINE_FAIL(ErrorCode::kOutOfRange,
+                             "litchi branch: pointRadius %d must be 0..grid.maxLookupRadius (%d)",
+                             params.pointRadius, params.grid.maxLookupRadius);
+    }
+    geometry_ = params.geometry;
+    holeFillOnGrid_ = params.holeFillOnGrid;
+    removeThick_ = params.removeThickBranches;
+    pointRadius_ = params.pointRadius;
+    PICKLINE_TRY(registration_.configure(params.registration, depthCamera, colourCamera,
+                                         colourFromDepth, arena));
+    int w = depthCamera.intrinsics.width;
+    int h = depthCamera.intrinsics.height;
+    if (geometry_ == LitchiBranchGeometry::kColourGrid) {
+        PICKLINE_TRY(grid_.configure(params.grid, depthCamera, colourCamera, colourFromDepth, arena));
+        w = grid_.width();
+        h = grid_.height();
+        morphology::ThickBranchParams thick = params.thickBranches;
+        thick.fallbackDepth_mm = static_cast<float>(params.registration.minDepth_mm);
+        thick.farDepth_mm = static_cast<float>(params.registration.maxDepth_mm);
+        PICKLINE_TRY(thick_.configure(thick, grid_.focalX(), w, h, arena));
+        const auto depthPixels = static_cast<std::size_t>(depthCamera.intrinsics.width) *
+                                 static_cast<std::size_t>(depthCamera.intrinsics.height);
+        auto stamps = arena.allocate<std::uint32_t>(depthPixels, "litchi_branch.sample_stamps");
+        if (!stamps) return std::unexpected(stamps.error());
+        sampleStamp_ = *stamps;
+        stamp_ = 0;
+    }
+    // The paper's windows are in depth pixels; 0 asks for them converted to this geometry.
+    const double cells = cellsPerDepthPixel(params, depthCamera, colourCamera);
+    LitchiBranchParams stages = params;
+    if (stages.fruitlessTwigs.windowSize == 0) stages.fruitlessTwigs.windowSize = oddAtLeastOne(7.0 * cells);
+    if (stages.burrs.maxSpurLength == 0) {
+        stages.burrs.maxSpurLength = static_cast<int>(skeleton::BurrRemovalParams{}.maxSpurLength * cells + 0.5);
+    }
+    PICKLINE_TRY(configureImageStages(stages, w, h, arena));
     const std::size_t maxPoints = params.clustering.maxPoints;
     auto cloud = PointCloud::create(arena, maxPoints, "litchi_branch.skeleton_points");
     if (!cloud) return std::unexpected(cloud.error());
@@ -57,10 +110,30 @@ Expected<LitchiBranchReport> LitchiBranchPipeline::process(ConstDepthView depth,
         if (!r) return std::unexpected(r.error());
         report.registration = *r;
     }
-    {
+    ConstLabelView stageInput = registration_.alignedLabels();
+    if (geometry_ == LitchiBranchGeometry::kColourGrid) {
+        HookedStage stage(hooks, "colour_grid");
+        auto g = grid_.process(colourLabels, registration_.xyz());
+        if (!g) return std::unexpected(g.error());
+        report.grid = *g;
+        stageInput = grid_.labels();
+    }
+    if (geometry_ == LitchiBranchGeometry::kDepthAligned || holeFillOnGrid_) {
         HookedStage stage(hooks, "hole_fill");
-        PICKLINE_TRY(holeFill_.process(registration_.alignedLabels(), filled_));
+        PICKLINE_TRY(holeFill_.process(stageInput, filled_));
         report.holePixelsFilled = holeFill_.stats().pixelsFilled;
+        stageInput = filled_;
+    }
+    if (geometry_ == LitchiBranchGeometry::kColourGrid && removeThick_) {
+        HookedStage stage(hooks, "thick_branches");
+        PICKLINE_TRY(thick_.process(stageInput, filled_, {this, &LitchiBranchPipeline::gridDepthAt}));
+        report.thickPixelsRemoved = thick_.stats().removedPixels;
+        stageInput = filled_;
+    }
+    if (stageInput.data() != filled_.data()) {
+        for (int y = 0; y < filled_.height(); ++y) {
+            std::memcpy(filled_.row(y), stageInput.row(y), static_cast<std::size_t>(filled_.width()));
+        }
     }
     {
         HookedStage stage(hooks, "fruitless_twigs");
@@ -82,7 +155,9 @@ Expected<LitchiBranchReport> LitchiBranchPipeline::process(ConstDepthView depth,
     }
     {
         HookedStage stage(hooks, "points");
-        auto p = registration::maskToPoints(mask_, registration_.xyz(), cloud_);
+        auto p = geometry_ == LitchiBranchGeometry::kColourGrid
+                     ? gridPoints()
+                     : registration::maskToPoints(mask_, registration_.xyz(), cloud_);
         if (!p) return std::unexpected(p.error());
         report.points = *p;
         report.skeletonPixels = p->maskPixels;
@@ -101,6 +176,49 @@ Expected<LitchiBranchReport> LitchiBranchPipeline::process(ConstDepthView depth,
     }
     report.partial = report.points.overflow > 0 || report.lines.overflow > 0;
     return report;
+}
+
+float LitchiBranchPipeline::gridDepthAt(const void* context, int x, int y) noexcept {
+    const auto* self = static_cast<const LitchiBranchPipeline*>(context);
+    const std::uint32_t sample = self->grid_.lookup(x, y, self->pointRadius_, -1);
+    if (sample == registration::ColourGridRegistration::kNoSample) return 0.0f;
+    return self->registration_.xyz().z_mm.data()[sample];
+}
+
+// Each skeleton cell takes the nearest depth sample that landed on twig; a sample already taken by
+// another cell is not added twice (duplicates would put zero distances into the K-ANN means).
+Expected<registration::MaskPointsStats> LitchiBranchPipeline::gridPoints() noexcept {
+    if (++stamp_ == 0) {
+        std::fill(sampleStamp_.begin(), sampleStamp_.end(), 0u);
+        stamp_ = 1;
+    }
+    cloud_.clear();
+    registration::MaskPointsStats stats;
+    const registration::XyzPlanes xyz = registration_.xyz();
+    const float* xs = xyz.x_mm.data();
+    const float* ys = xyz.y_mm.data();
+    const float* zs = xyz.z_mm.data();
+    const int twig = static_cast<int>(kLabelTwig);
+    for (int y = 0; y < mask_.height(); ++y) {
+        const std::uint8_t* m = mask_.row(y);
+        for (int x = 0; x < mask_.width(); ++x) {
+            if (m[x] == 0) continue;
+            ++stats.maskPixels;
+            const std::uint32_t sample = grid_.lookup(x, y, pointRadius_, twig);
+            if (sample == registration::ColourGridRegistration::kNoSample) {
+                ++stats.noDepth;
+                continue;
+            }
+            if (sampleStamp_[sample] == stamp_) continue;
+            sampleStamp_[sample] = stamp_;
+            if (cloud_.push(xs[sample], ys[sample], zs[sample], sample)) {
+                ++stats.added;
+            } else {
+                ++stats.overflow;
+            }
+        }
+    }
+    return stats;
 }
 
 }  // namespace pickline::pipelines

@@ -11,8 +11,23 @@
 //   clustering        revised DBSCAN with adaptive Eps / MinPts (Sec. II-B-3)
 //   lines             one PCA line per cluster (Sec. II-B-4)
 //
-// All image stages run at depth resolution on the aligned label map. configure() carves every
-// buffer; process() never allocates.
+// Two geometries for the image stages (LitchiBranchParams::geometry):
+//
+//  kColourGrid (default)  the stages run on the colour label map reduced by an integer scale
+//      (registration/colour_grid_registration.hpp), where 2-6 mm twigs are whole; before the
+//      fruitless-twig rule, thick main branches are removed by local width in mm
+//      (morphology/thick_branch_removal.hpp), so that each fruit-bearing twig is a region of its
+//      own; each skeleton pixel takes its 3D point from the nearest depth sample that landed on
+//      twig within pointRadius cells (each depth sample used once). Hole filling is off here
+//      (holeFillOnGrid): the paper fills the holes that depth drop-outs punch into its aligned
+//      map, and the colour label map has none.
+//  kDepthAligned (the paper)  every stage on the aligned label map at depth resolution (eq. 1),
+//      as Sec. II-B describes. On a Kinect V2 a fruit-bearing twig is 0.7-2 depth pixels wide and
+//      ToF depth drops out on it, so it comes out broken or missing, and a twig that joins a main
+//      branch is pruned away in favour of the main branch: measured on generated scenes this
+//      geometry finds few fruit-bearing branches (see the README of this folder).
+//
+// configure() carves every buffer; process() never allocates.
 #pragma once
 
 #include <cstddef>
@@ -30,7 +45,9 @@
 #include "algorithms/fitting/pca_line.hpp"
 #include "algorithms/morphology/fruitless_twig_filter.hpp"
 #include "algorithms/morphology/hole_fill.hpp"
+#include "algorithms/morphology/thick_branch_removal.hpp"
 #include "algorithms/pipelines/stage_hooks.hpp"
+#include "algorithms/registration/colour_grid_registration.hpp"
 #include "algorithms/registration/depth_registration.hpp"
 #include "algorithms/registration/mask_points.hpp"
 #include "algorithms/skeleton/branch_pruning.hpp"
@@ -39,12 +56,30 @@
 
 namespace pickline::pipelines {
 
+enum class LitchiBranchGeometry : std::uint8_t {
+    kColourGrid,     // image stages on the reduced colour label map (see above)
+    kDepthAligned,   // litchi paper Sec. II-B: image stages on the aligned depth-resolution map
+};
+
 struct LitchiBranchParams {
+    LitchiBranchGeometry geometry = LitchiBranchGeometry::kColourGrid;
     registration::RegistrationParams registration;
+    registration::ColourGridParams grid;          // kColourGrid only
+    bool holeFillOnGrid = false;                  // kColourGrid: no depth holes to fill
+    bool removeThickBranches = true;              // kColourGrid; pipeline choice, see above
+    morphology::ThickBranchParams thickBranches;
+    // Cells searched around a skeleton pixel for a depth sample on twig, and around a thick-branch
+    // candidate for its depth. 3 cells at scale 2 is about one depth pixel's footprint (2.9 colour
+    // pixels) plus the misregistration of the calibration.
+    int pointRadius = 3;
     morphology::HoleFillParams holeFill;
-    morphology::FruitlessTwigParams fruitlessTwigs;
+    // litchi paper Sec. II-B-2: 7x7 at depth resolution. Set per geometry at configure() when left
+    // at 0: 7 for kDepthAligned, 7 depth pixels' extent in cells for kColourGrid.
+    morphology::FruitlessTwigParams fruitlessTwigs{.windowSize = 0};
     skeleton::ZhangSuenParams thinning;
-    skeleton::BurrRemovalParams burrs;
+    // maxSpurLength 0: the burr stage's default (10 px at depth resolution), scaled to cells for
+    // kColourGrid.
+    skeleton::BurrRemovalParams burrs{.maxSpurLength = 0};
     skeleton::BranchPruningParams pruning;
     clustering::AdaptiveDbscanParams clustering;  // its maxPoints is the skeleton point capacity
     fitting::PcaLineParams lines;
@@ -53,6 +88,8 @@ struct LitchiBranchParams {
 // What the frame went through, for the console line, the profiler and tuning.
 struct LitchiBranchReport {
     registration::RegistrationStats registration;
+    registration::ColourGridStats grid;        // kColourGrid
+    std::uint32_t thickPixelsRemoved = 0;      // kColourGrid
     std::uint32_t holePixelsFilled = 0;
     std::uint32_t twigRegions = 0;
     std::uint32_t twigRegionsKept = 0;
@@ -75,15 +112,29 @@ public:
                                          std::span<PickingLine> lines,
                                          const StageHooks& hooks = {}) noexcept;
 
-    // Intermediate results of the last process(), at depth resolution (this object's memory).
+    // Intermediate results of the last process() (this object's memory): alignedLabels at depth
+    // resolution; the others at the geometry's resolution (gridLabels: kColourGrid only).
     ConstLabelView alignedLabels() const noexcept { return registration_.alignedLabels(); }
+    ConstLabelView gridLabels() const noexcept { return grid_.labels(); }
     ConstLabelView filledLabels() const noexcept { return filled_; }
     ConstLabelView skeleton() const noexcept { return mask_; }
     const PointCloud& skeletonPoints() const noexcept { return cloud_; }
     std::span<const std::int32_t> clusterLabels() const noexcept { return clusterLabels_; }
 
 private:
+    Status configureImageStages(const LitchiBranchParams& params, int w, int h, Arena& arena) noexcept;
+    Expected<registration::MaskPointsStats> gridPoints() noexcept;
+    static float gridDepthAt(const void* context, int x, int y) noexcept;
+
+    LitchiBranchGeometry geometry_ = LitchiBranchGeometry::kColourGrid;
+    bool holeFillOnGrid_ = false;
+    bool removeThick_ = true;
+    int pointRadius_ = 3;
     registration::DepthRegistration registration_;
+    registration::ColourGridRegistration grid_;
+    morphology::ThickBranchRemoval thick_;
+    std::span<std::uint32_t> sampleStamp_;  // per depth pixel: frame stamp when used as a point
+    std::uint32_t stamp_ = 0;
     morphology::HoleFill holeFill_;
     morphology::FruitlessTwigFilter fruitlessTwigs_;
     skeleton::ZhangSuenThinning thinning_;

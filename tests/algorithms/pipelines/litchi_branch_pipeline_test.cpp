@@ -78,7 +78,10 @@ struct Fixture {
     LitchiBranchParams params;
     std::vector<PickingLine> lines = std::vector<PickingLine>(16);
 
+    // The scenes here are drawn at depth resolution with the colour camera equal to the depth
+    // camera: the paper's geometry (the colour-grid geometry has its own tests below).
     Status configure() {
+        params.geometry = LitchiBranchGeometry::kDepthAligned;
         params.clustering.maxPoints = 4096;
         return pipeline.configure(params, camera(), camera(), RigidTransform::identity(), arena);
     }
@@ -179,9 +182,12 @@ TEST(LitchiBranchPipeline, SteadyStateAllocatesNothingAndRepeatsExactly) {
     EXPECT_EQ(f.lines[0].p1_mm, reference.p1_mm);
 }
 
-TEST(LitchiBranchPipeline, SizingPassMatchesTheRealArena) {
+class LitchiBranchSizing : public ::testing::TestWithParam<LitchiBranchGeometry> {};
+
+TEST_P(LitchiBranchSizing, SizingPassMatchesTheRealArena) {
     LitchiBranchParams params;
     params.clustering.maxPoints = 4096;
+    params.geometry = GetParam();
     Arena sizer = Arena::sizing();
     LitchiBranchPipeline a;
     ASSERT_TRUE(a.configure(params, camera(), camera(), RigidTransform::identity(), sizer));
@@ -191,6 +197,10 @@ TEST(LitchiBranchPipeline, SizingPassMatchesTheRealArena) {
     ASSERT_TRUE(b.configure(params, camera(), camera(), RigidTransform::identity(), *real));
     EXPECT_EQ(real->used(), sizer.used());
 }
+
+INSTANTIATE_TEST_SUITE_P(BothGeometries, LitchiBranchSizing,
+                         ::testing::Values(LitchiBranchGeometry::kDepthAligned,
+                                           LitchiBranchGeometry::kColourGrid));
 
 }  // namespace
 }  // namespace pickline::pipelines

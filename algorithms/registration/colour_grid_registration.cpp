@@ -1,0 +1,190 @@
+#include "algorithms/registration/colour_grid_registration.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace pickline::registration {
+
+Status ColourGridRegistration::configure(const ColourGridParams& params, const CameraModel& depth,
+                                         const CameraModel& colour,
+                                         const RigidTransform& colourFromDepth,
+                                         Arena& arena) noexcept {
+    PICKLINE_TRY(depth.validate("colour grid: depth camera"));
+    PICKLINE_TRY(colour.validate("colour grid: colour camera"));
+    PICKLINE_TRY(colourFromDepth.validate("colour grid: colourFromDepth"));
+    if (params.scale < 1 || params.scale > 8) {
+        return PICKLINE_FAIL(ErrorCode::kOutOfRange, "colour grid: scale %d must be 1..8",
+                             params.scale);
+    }
+    if (params.maxLookupRadius < 0 || params.maxLookupRadius > 16) {
+        return PICKLINE_FAIL(ErrorCode::kOutOfRange,
+                             "colour grid: maxLookupRadius %d must be 0..16",
+                             params.maxLookupRadius);
+    }
+    params_ = params;
+    const Intrinsics& c = colour.intrinsics;
+    colourWidth_ = c.width;
+    colourHeight_ = c.height;
+    depthWidth_ = depth.intrinsics.width;
+    depthHeight_ = depth.intrinsics.height;
+    gridWidth_ = (colourWidth_ + params.scale - 1) / params.scale;
+    gridHeight_ = (colourHeight_ + params.scale - 1) / params.scale;
+    fx_ = static_cast<float>(c.fx);
+    fy_ = static_cast<float>(c.fy);
+    cx_ = static_cast<float>(c.cx);
+    cy_ = static_cast<float>(c.cy);
+    k1_ = static_cast<float>(c.distortion[0]);
+    k2_ = static_cast<float>(c.distortion[1]);
+    p1_ = static_cast<float>(c.distortion[2]);
+    p2_ = static_cast<float>(c.distortion[3]);
+    k3_ = static_cast<float>(c.distortion[4]);
+    distorted_ = c.hasDistortion();
+    for (int i = 0; i < 9; ++i) r_[i] = static_cast<float>(colourFromDepth.rotation(i / 3, i % 3));
+    for (int i = 0; i < 3; ++i) t_[i] = static_cast<float>(colourFromDepth.translation_mm(i));
+    gridFx_ = fx_ / static_cast<float>(params.scale);
+
+    const std::size_t cells =
+        static_cast<std::size_t>(gridWidth_) * static_cast<std::size_t>(gridHeight_);
+    auto labels = arena.allocate<std::uint8_t>(cells, "colour_grid.labels");
+    if (!labels) return std::unexpected(labels.error());
+    labels_ = LabelView::packed(labels->data(), gridWidth_, gridHeight_);
+    auto sample = arena.allocate<std::uint32_t>(cells, "colour_grid.cell_sample");
+    if (!sample) return std::unexpected(sample.error());
+    cellSample_ = *sample;
+    auto z = arena.allocate<float>(cells, "colour_grid.cell_z");
+    if (!z) return std::unexpected(z.error());
+    cellZ_ = *z;
+
+    const int r = params.maxLookupRadius;
+    const auto side = static_cast<std::size_t>(2 * r + 1);
+    auto offsets = arena.allocate<Offset>(side * side, "colour_grid.offsets");
+    if (!offsets) return std::unexpected(offsets.error());
+    offsets_ = *offsets;
+    auto within = arena.allocate<std::uint32_t>(static_cast<std::size_t>(r + 1),
+                                                "colour_grid.offsets_within");
+    if (!within) return std::unexpected(within.error());
+    offsetsWithin_ = *within;
+    if (arena.isSizing()) return {};
+    std::size_t n = 0;
+    for (int dy = -r; dy <= r; ++dy) {
+        for (int dx = -r; dx <= r; ++dx) {
+            offsets_[n++] = {static_cast<std::int16_t>(dx), static_cast<std::int16_t>(dy),
+                             dx * dx + dy * dy};
+        }
+    }
+    // Stable: equal distances keep row-then-column order.
+    std::stable_sort(offsets_.begin(), offsets_.end(),
+                     [](const Offset& a, const Offset& b) { return a.r2 < b.r2; });
+    for (int radius = 0; radius <= r; ++radius) {
+        std::uint32_t count = 0;
+        while (count < offsets_.size() && offsets_[count].r2 <= radius * radius) ++count;
+        offsetsWithin_[static_cast<std::size_t>(radius)] = count;
+    }
+    return {};
+}
+
+void ColourGridRegistration::reduceLabels(ConstLabelView colourLabels) noexcept {
+    const int s = params_.scale;
+    const std::uint8_t first = params_.priorityLabel;
+    const std::uint8_t second = params_.secondLabel;
+    for (int gy = 0; gy < gridHeight_; ++gy) {
+        std::uint8_t* out = labels_.row(gy);
+        const int y0 = gy * s;
+        const int y1 = std::min(colourHeight_, y0 + s);
+        for (int gx = 0; gx < gridWidth_; ++gx) {
+            const int x0 = gx * s;
+            const int x1 = std::min(colourWidth_, x0 + s);
+            bool hasFirst = false;
+            bool hasSecond = false;
+            for (int y = y0; y < y1; ++y) {
+                const std::uint8_t* in = colourLabels.row(y);
+                for (int x = x0; x < x1; ++x) {
+                    hasFirst = hasFirst || in[x] == first;
+                    hasSecond = hasSecond || in[x] == second;
+                }
+            }
+            out[gx] = hasFirst ? first : (hasSecond ? second : std::uint8_t{kLabelBackground});
+        }
+    }
+}
+
+void ColourGridRegistration::splat(const XyzPlanes& xyz, ColourGridStats& stats) noexcept {
+    const float s = static_cast<float>(params_.scale);
+    for (int v = 0; v < depthHeight_; ++v) {
+        const float* xr = xyz.x_mm.row(v);
+        const float* yr = xyz.y_mm.row(v);
+        const float* zr = xyz.z_mm.row(v);
+        for (int u = 0; u < depthWidth_; ++u) {
+            if (!hasDepth(zr[u])) continue;
+            const float px = xr[u], py = yr[u], pz = zr[u];
+            const float cx = r_[0] * px + r_[1] * py + r_[2] * pz + t_[0];
+            const float cy = r_[3] * px + r_[4] * py + r_[5] * pz + t_[1];
+            const float cz = r_[6] * px + r_[7] * py + r_[8] * pz + t_[2];
+            if (!(cz > 0.0f)) {
+                ++stats.outside;
+                continue;
+            }
+            float nx = cx / cz;
+            float ny = cy / cz;
+            if (distorted_) {
+                const float r2 = nx * nx + ny * ny;
+                const float radial = 1.0f + r2 * (k1_ + r2 * (k2_ + r2 * k3_));
+                const float xd = nx * radial + 2.0f * p1_ * nx * ny + p2_ * (r2 + 2.0f * nx * nx);
+                const float yd = ny * radial + p1_ * (r2 + 2.0f * ny * ny) + 2.0f * p2_ * nx * ny;
+                nx = xd;
+                ny = yd;
+            }
+            // Colour pixel centres are integers; cell j holds pixels j*s .. j*s+s-1.
+            const float uc = std::floor(fx_ * nx + cx_ + 0.5f);
+            const float vc = std::floor(fy_ * ny + cy_ + 0.5f);
+            if (!(uc >= 0.0f && vc >= 0.0f && uc < static_cast<float>(colourWidth_) &&
+                  vc < static_cast<float>(colourHeight_))) {
+                ++stats.outside;
+                continue;
+            }
+            const int gx = static_cast<int>(std::floor(uc / s));
+            const int gy = static_cast<int>(std::floor(vc / s));
+            const auto cell = static_cast<std::size_t>(gy) * static_cast<std::size_t>(gridWidth_) +
+                              static_cast<std::size_t>(gx);
+            const auto index = static_cast<std::uint32_t>(v * depthWidth_ + u);
+            ++stats.samples;
+            if (cellSample_[cell] == kNoSample || cz < cellZ_[cell]) {
+                if (cellSample_[cell] == kNoSample) ++stats.occupiedCells;
+                cellSample_[cell] = index;
+                cellZ_[cell] = cz;
+            }
+        }
+    }
+}
+
+Expected<ColourGridStats> ColourGridRegistration::process(ConstLabelView colourLabels,
+                                                          const XyzPlanes& xyz) noexcept {
+    PICKLINE_TRY(checkSize(colourLabels, colourWidth_, colourHeight_, "colour label map"));
+    PICKLINE_TRY(checkSize(xyz.z_mm, depthWidth_, depthHeight_, "colour grid: XYZ planes"));
+    reduceLabels(colourLabels);
+    std::fill(cellSample_.begin(), cellSample_.end(), kNoSample);
+    ColourGridStats stats;
+    splat(xyz, stats);
+    return stats;
+}
+
+std::uint32_t ColourGridRegistration::lookup(int x, int y, int radius,
+                                             int requireLabel) const noexcept {
+    const int r = std::clamp(radius, 0, params_.maxLookupRadius);
+    const std::uint32_t count = offsetsWithin_[static_cast<std::size_t>(r)];
+    for (std::uint32_t i = 0; i < count; ++i) {
+        const int cx = x + offsets_[i].dx;
+        const int cy = y + offsets_[i].dy;
+        if (cx < 0 || cy < 0 || cx >= gridWidth_ || cy >= gridHeight_) continue;
+        const auto cell = static_cast<std::size_t>(cy) * static_cast<std::size_t>(gridWidth_) +
+                          static_cast<std::size_t>(cx);
+        const std::uint32_t sample = cellSample_[cell];
+        if (sample == kNoSample) continue;
+        if (requireLabel >= 0 && labels_.at(cx, cy) != requireLabel) continue;
+        return sample;
+    }
+    return kNoSample;
+}
+
+}  // namespace pickline::registration
