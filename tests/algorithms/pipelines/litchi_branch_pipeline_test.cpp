@@ -80,8 +80,8 @@ struct Fixture {
 
     // The scenes here are drawn at depth resolution with the colour camera equal to the depth
     // camera: the paper's geometry (the colour-grid geometry has its own tests below).
-    Status configure() {
-        params.geometry = LitchiBranchGeometry::kDepthAligned;
+    Status configure(LitchiBranchGeometry geometry = LitchiBranchGeometry::kDepthAligned) {
+        params.geometry = geometry;
         params.clustering.maxPoints = 4096;
         return pipeline.configure(params, camera(), camera(), RigidTransform::identity(), arena);
     }
@@ -162,10 +162,12 @@ TEST(LitchiBranchPipeline, WrongSizedInputIsAnError) {
     EXPECT_FALSE(r);
 }
 
-TEST(LitchiBranchPipeline, SteadyStateAllocatesNothingAndRepeatsExactly) {
+class LitchiBranchSteadyState : public ::testing::TestWithParam<LitchiBranchGeometry> {};
+
+TEST_P(LitchiBranchSteadyState, AllocatesNothingAndRepeatsExactly) {
     const Scene s = render({{100, 60, 800, 120, 200, 820}, {260, 50, 900, 250, 210, 880}});
     Fixture f;
-    ASSERT_TRUE(f.configure());
+    ASSERT_TRUE(f.configure(GetParam()));
     auto depth = ConstDepthView::packed(s.depth.data(), kW, kH);
     auto labels = ConstLabelView::packed(s.labels.data(), kW, kH);
     auto first = f.pipeline.process(depth, labels, f.lines);
@@ -181,6 +183,10 @@ TEST(LitchiBranchPipeline, SteadyStateAllocatesNothingAndRepeatsExactly) {
     EXPECT_EQ(f.lines[0].direction, reference.direction);
     EXPECT_EQ(f.lines[0].p1_mm, reference.p1_mm);
 }
+
+INSTANTIATE_TEST_SUITE_P(BothGeometries, LitchiBranchSteadyState,
+                         ::testing::Values(LitchiBranchGeometry::kDepthAligned,
+                                           LitchiBranchGeometry::kColourGrid));
 
 class LitchiBranchSizing : public ::testing::TestWithParam<LitchiBranchGeometry> {};
 

@@ -1,0 +1,145 @@
+#include "algorithms/registration/colour_grid_registration.hpp"
+
+#include <cstdint>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "algorithms/core/labels.hpp"
+#include "algorithms/registration/depth_registration.hpp"
+#include "tests/support/alloc_guard.hpp"
+
+namespace pickline::registration {
+namespace {
+
+// Depth 64x48; colour twice as fine with the same field of view and no baseline, so depth pixel
+// (u, v) lands on colour pixel (2u + 1, 2v + 1) (centres at integers: 2u + 0.5 rounds up).
+constexpr int kDw = 64, kDh = 48, kCw = 128, kCh = 96;
+
+CameraModel depthCamera() {
+    CameraModel m;
+    m.intrinsics = {kDw, kDh, 60.0, 60.0, 31.5, 23.5, {0, 0, 0, 0, 0}};
+    return m;
+}
+CameraModel colourCamera() {
+    CameraModel m;
+    m.intrinsics = {kCw, kCh, 120.0, 120.0, 63.5, 47.5, {0, 0, 0, 0, 0}};
+    return m;
+}
+
+struct Fixture {
+    Arena arena = std::move(*Arena::create(8u << 20));
+    DepthRegistration depthReg;
+    ColourGridRegistration grid;
+    std::vector<std::uint16_t> depth = std::vector<std::uint16_t>(kDw * kDh, 800);
+    std::vector<std::uint8_t> labels = std::vector<std::uint8_t>(kCw * kCh, kLabelBackground);
+
+    Status configure(int scale) {
+        PICKLINE_TRY(depthReg.configure({}, depthCamera(), colourCamera(), RigidTransform::identity(), arena));
+        ColourGridParams p;
+        p.scale = scale;
+        return grid.configure(p, depthCamera(), colourCamera(), RigidTransform::identity(), arena);
+    }
+    Expected<ColourGridStats> run() {
+        auto l = ConstLabelView::packed(labels.data(), kCw, kCh);
+        auto r = depthReg.process(ConstDepthView::packed(depth.data(), kDw, kDh), l);
+        if (!r) return std::unexpected(r.error());
+        return grid.process(l, depthReg.xyz());
+    }
+    std::uint32_t index(int u, int v) const { return static_cast<std::uint32_t>(v * kDw + u); }
+};
+
+TEST(ColourGridRegistration, ReducesLabelsWithTwigFirstThenFruit) {
+    Fixture f;
+    ASSERT_TRUE(f.configure(2));
+    EXPECT_EQ(f.grid.width(), 64);
+    EXPECT_EQ(f.grid.height(), 48);
+    f.labels[static_cast<std::size_t>(10 * kCw + 20)] = kLabelFruit;  // cell (10, 5)
+    f.labels[static_cast<std::size_t>(11 * kCw + 21)] = kLabelTwig;   // same cell
+    f.labels[static_cast<std::size_t>(20 * kCw + 40)] = kLabelFruit;  // cell (20, 10)
+    f.labels[static_cast<std::size_t>(30 * kCw + 60)] = kLabelLeaf;   // cell (30, 15)
+    ASSERT_TRUE(f.run());
+    EXPECT_EQ(f.grid.labels().at(10, 5), kLabelTwig);
+    EXPECT_EQ(f.grid.labels().at(20, 10), kLabelFruit);
+    EXPECT_EQ(f.grid.labels().at(30, 15), kLabelBackground);
+    EXPECT_EQ(f.grid.labels().at(11, 5), kLabelBackground);
+}
+
+TEST(ColourGridRegistration, EachDepthSampleLandsInItsCell) {
+    Fixture f;
+    ASSERT_TRUE(f.configure(2));
+    f.depth[f.index(7, 9)] = 0;     // no depth
+    f.depth[f.index(8, 9)] = 3000;  // out of range
+    auto s = f.run();
+    ASSERT_TRUE(s) << s.error().message();
+    EXPECT_EQ(s->samples, static_cast<std::uint32_t>(kDw * kDh - 2));
+    EXPECT_EQ(s->occupiedCells, s->samples);
+    EXPECT_EQ(f.grid.lookup(20, 30, 0, -1), f.index(20, 30));
+    EXPECT_EQ(f.grid.lookup(7, 9, 0, -1), ColourGridRegistration::kNoSample);
+    // Radius 1: the nearest of the four straight neighbours, in row-then-column order: (7, 8).
+    EXPECT_EQ(f.grid.lookup(7, 9, 1, -1), f.index(7, 8));
+}
+
+TEST(ColourGridRegistration, ZBufferKeepsTheNearestSampleOfACell) {
+    Fixture f;
+    ASSERT_TRUE(f.configure(4));  // cell (a, b) holds depth pixels (2a..2a+1, 2b..2b+1)
+    f.depth[f.index(6, 4)] = 900;
+    f.depth[f.index(7, 4)] = 700;
+    f.depth[f.index(6, 5)] = 750;
+    f.depth[f.index(7, 5)] = 700;  // ties keep the first in scan order
+    ASSERT_TRUE(f.run());
+    EXPECT_EQ(f.grid.lookup(3, 2, 0, -1), f.index(7, 4));
+}
+
+TEST(ColourGridRegistration, LookupCanRequireTheCellsLabel) {
+    Fixture f;
+    ASSERT_TRUE(f.configure(2));
+    for (int y = 0; y < kCh; ++y) f.labels[static_cast<std::size_t>(y * kCw + 51)] = kLabelTwig;  // column 25
+    ASSERT_TRUE(f.run());
+    EXPECT_EQ(f.grid.lookup(22, 10, 3, kLabelTwig), f.index(25, 10));
+    EXPECT_EQ(f.grid.lookup(21, 10, 3, kLabelTwig), ColourGridRegistration::kNoSample);
+    EXPECT_EQ(f.grid.lookup(21, 10, 3, -1), f.index(21, 10));
+    EXPECT_EQ(f.grid.lookup(21, 10, 99, kLabelTwig), f.index(25, 10)) << "radius clamps to 6";
+}
+
+TEST(ColourGridRegistration, BaselineShiftsSamplesByTheirDisparity) {
+    // 52 mm baseline, colour fx 120: at 800 mm a sample moves 7.8 colour pixels left-to-right.
+    Fixture f;
+    RigidTransform t;
+    t.translation_mm = {52.0, 0.0, 0.0};
+    ASSERT_TRUE(f.depthReg.configure({}, depthCamera(), colourCamera(), t, f.arena));
+    ColourGridParams p;
+    ASSERT_TRUE(f.grid.configure(p, depthCamera(), colourCamera(), t, f.arena));
+    ASSERT_TRUE(f.run());
+    // Depth pixel u: colour 2u + 0.5 + 7.8 -> pixel 2u + 8 -> cell u + 4.
+    EXPECT_EQ(f.grid.lookup(24, 20, 0, -1), f.index(20, 20));
+}
+
+TEST(ColourGridRegistration, WrongSizesAreErrorsAndProcessAllocatesNothing) {
+    Fixture f;
+    ASSERT_TRUE(f.configure(2));
+    ASSERT_TRUE(f.run());
+    std::vector<std::uint8_t> small(64 * 48);
+    EXPECT_FALSE(f.grid.process(ConstLabelView::packed(small.data(), 64, 48), f.depthReg.xyz()));
+    ColourGridParams bad;
+    bad.scale = 0;
+    ColourGridRegistration other;
+    EXPECT_FALSE(other.configure(bad, depthCamera(), colourCamera(), RigidTransform::identity(), f.arena));
+    test::AllocationGuard guard;
+    for (int i = 0; i < 5; ++i) ASSERT_TRUE(f.run());
+    EXPECT_EQ(guard.total(), 0u);
+}
+
+TEST(ColourGridRegistration, SizingPassMatchesTheRealArena) {
+    Arena sizer = Arena::sizing();
+    ColourGridRegistration a;
+    ASSERT_TRUE(a.configure({}, depthCamera(), colourCamera(), RigidTransform::identity(), sizer));
+    auto real = Arena::create(sizer.used());
+    ASSERT_TRUE(real);
+    ColourGridRegistration b;
+    ASSERT_TRUE(b.configure({}, depthCamera(), colourCamera(), RigidTransform::identity(), *real));
+    EXPECT_EQ(real->used(), sizer.used());
+}
+
+}  // namespace
+}  // namespace pickline::registration
