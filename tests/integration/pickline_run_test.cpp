@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <sstream>
@@ -41,6 +42,12 @@ std::vector<std::string> commandPrefix() {
 class PicklineRunTest : public ::testing::Test {
 protected:
     void SetUp() override {
+        // qemu-user's fork emulation was seen to hang the child before exec on a loaded host;
+        // the cross build runs every unit test, and these run on the host and sanitizer builds.
+        if (std::strlen(PICKLINE_EMULATOR) != 0 && std::getenv("PICKLINE_RUN_UNDER_EMULATOR") == nullptr) {
+            GTEST_SKIP() << "end-to-end runs need fork+exec; set PICKLINE_RUN_UNDER_EMULATOR=1 to try under "
+                         << PICKLINE_EMULATOR;
+        }
         replay_ = dir_.file("scene");
         config_ = dir_.file("pickline.toml");
         test::writeTextFile(config_, "[pipeline]\nprofile = \"inspect\"\nsegmenter = \"truth\"\n");

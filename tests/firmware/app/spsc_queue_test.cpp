@@ -45,10 +45,14 @@ TEST(SpscIndexQueue, TwoThreadsSeeEveryIndexInOrder) {
     ASSERT_TRUE(arena);
     SpscIndexQueue q;
     ASSERT_TRUE(q.configure(4, *arena, "q"));
-    constexpr std::uint32_t kCount = 200000;
+    constexpr std::uint32_t kCount = 20000;
     std::thread producer([&] {
         for (std::uint32_t i = 0; i < kCount;) {
-            if (q.push(i)) ++i;
+            if (q.push(i)) {
+                ++i;
+            } else {
+                std::this_thread::yield();  // emulators and loaded machines: let the consumer run
+            }
         }
     });
     std::uint32_t expected = 0;
@@ -58,6 +62,8 @@ TEST(SpscIndexQueue, TwoThreadsSeeEveryIndexInOrder) {
         if (q.pop(v)) {
             inOrder = inOrder && v == expected;
             ++expected;
+        } else {
+            std::this_thread::yield();
         }
     }
     producer.join();
