@@ -9,6 +9,7 @@ add_library(pickline_app STATIC
   frame_ring.cpp
   pickline_app.cpp
   profile_registry.cpp
+  profile_settings.cpp
   stage_profiler.cpp
   targets_json.cpp
   text_buffer.cpp
@@ -16,6 +17,7 @@ add_library(pickline_app STATIC
 add_library(pickline::app ALIAS pickline_app)
 pickline_target_defaults(pickline_app)
 target_link_libraries(pickline_app PUBLIC pickline::replay pickline::camera pickline::config pickline::core
+                      pickline::litchi_branch pickline::controller_link pickline::target_encoding
                       Threads::Threads)
 
 add_executable(pickline main.cpp)

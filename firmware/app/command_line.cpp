@@ -11,7 +11,7 @@ namespace pickline {
 namespace {
 
 enum class Flag { kConfig, kReplay, kProfile, kSegmenter, kFrames, kTargetsOut, kProfileOut,
-                  kPaced, kFast, kLoop, kCheck, kHelp };
+                  kSerial, kPaced, kFast, kLoop, kCheck, kHelp };
 
 struct FlagSpec {
     const char* name;
@@ -26,6 +26,7 @@ constexpr FlagSpec kFlags[] = {
     {"--profile-out", Flag::kProfileOut, true}, {"--paced", Flag::kPaced, false},
     {"--fast", Flag::kFast, false},          {"--loop", Flag::kLoop, false},
     {"--check", Flag::kCheck, false},        {"--help", Flag::kHelp, false},
+    {"--serial", Flag::kSerial, true},
 };
 
 Status setValue(CommandLine& out, Flag flag, const std::string& value) {
@@ -38,6 +39,7 @@ Status setValue(CommandLine& out, Flag flag, const std::string& value) {
         case Flag::kProfile: out.profile = value; break;
         case Flag::kTargetsOut: out.targetsOut = value; break;
         case Flag::kProfileOut: out.profileOut = value; break;
+        case Flag::kSerial: out.serialDevice = value; break;
         case Flag::kSegmenter:
             if (value == "dnn") out.segmenter = SegmenterKind::kDnn;
             else if (value == "gmm") out.segmenter = SegmenterKind::kGmm;
@@ -135,6 +137,10 @@ Status applyCommandLine(const CommandLine& line, Config& config) {
                                    *line.paced ? "--paced" : "--fast"));
     }
     if (line.loop) PICKLINE_TRY(applyOverride(config, "camera.loop", "true", "--loop"));
+    if (!line.serialDevice.empty()) {
+        PICKLINE_TRY(applyOverride(config, "link.kind", "serial", "--serial"));
+        PICKLINE_TRY(applyOverride(config, "link.serial_device", line.serialDevice, "--serial"));
+    }
     return {};
 }
 
@@ -151,7 +157,7 @@ std::string usageText() {
     std::string text =
         "usage: pickline --config FILE [--replay DIR] [--profile NAME] [--segmenter dnn|gmm|truth]\n"
         "                [--frames N] [--targets-out FILE] [--profile-out FILE] [--paced|--fast]\n"
-        "                [--loop] [--check] [--help]\n"
+        "                [--serial DEV] [--loop] [--check] [--help]\n"
         "\n"
         "  --config FILE       the firmware configuration (TOML)\n"
         "  --replay DIR        replay a recorded or generated folder as the camera\n"
@@ -160,6 +166,7 @@ std::string usageText() {
         "  --frames N          stop after N frames\n"
         "  --targets-out FILE  one JSON line of targets per frame\n"
         "  --profile-out FILE  per-stage timing summary as JSON, written at exit\n"
+        "  --serial DEV        send the targets to the controller over this serial line (or pty)\n"
         "  --paced, --fast     replay at the recorded rate, or as fast as possible\n"
         "  --loop              replay again after the last frame\n"
         "  --check             start up, print the configuration and exit\n"

@@ -18,6 +18,7 @@ struct CommandLine {
     std::uint64_t frames = 0;               // --frames N: stop after N frames; 0: no limit
     std::string targetsOut;                 // --targets-out FILE
     std::string profileOut;                 // --profile-out FILE
+    std::string serialDevice;               // --serial DEV: targets to the controller over this line
     std::optional<bool> paced;              // --paced / --fast: replay pacing
     bool loop = false;                      // --loop: replay again after the last frame
     bool check = false;                     // --check: start up, report, exit without running

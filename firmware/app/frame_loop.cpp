@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cstring>
 
+#include "firmware/protocol/target_encoding.hpp"
 #include "firmware/app/monotonic_clock.hpp"
 #include "firmware/app/targets_json.hpp"
 #include "firmware/app/text_buffer.hpp"
@@ -143,6 +144,7 @@ bool FrameLoop::processStep() noexcept {
 
     const std::int64_t outputStart = monotonicNs();
     writeLines(slot, error);
+    sendToController(slot, error);
     profiler_.add(timer_);
     profiler_.add("output", (monotonicNs() - outputStart + 500) / 1000);
     if (error != nullptr) errors_.fetch_add(1, std::memory_order_relaxed);
@@ -173,6 +175,50 @@ void FrameLoop::writeLines(const FrameSlot& slot, const char* error) noexcept {
     if (options_.consoleFd >= 0 && options_.reportEvery > 0 &&
         n % static_cast<std::uint64_t>(options_.reportEvery) == 0) {
         writeConsole(slot, error);
+    }
+}
+
+void FrameLoop::sendToController(const FrameSlot& slot, const char* error) noexcept {
+    ControllerLink* link = options_.link;
+    if (link == nullptr) return;
+    const auto frameId = static_cast<std::uint32_t>(slot.frame.frameId < 0 ? 0 : slot.frame.frameId);
+    const int refs = options_.baseFromCamera != nullptr ? 2 : 1;
+    pl_message m{};
+    m.type = PL_MSG_FRAME;
+    m.u.frame.frame_id = frameId;
+    m.u.frame.status = error != nullptr ? PL_FRAME_ERROR
+                       : (targets_.lines.overflowCount() + targets_.fruits.overflowCount() > 0 ? PL_FRAME_PARTIAL
+                                                                                              : PL_FRAME_OK);
+    m.u.frame.profile = options_.profileId;
+    m.u.frame.t_ms = static_cast<std::uint32_t>(slot.frame.colourTimestamp_us / 1000);
+    m.u.frame.line_count = static_cast<std::uint8_t>(targets_.lines.size() > 255 ? 255 : targets_.lines.size());
+    m.u.frame.fruit_count = static_cast<std::uint8_t>(targets_.fruits.size() > 255 ? 255 : targets_.fruits.size());
+    m.u.frame.bunch_count = static_cast<std::uint8_t>(targets_.bunches.size() > 255 ? 255 : targets_.bunches.size());
+    const std::int64_t total_us = timer_.count() > 0 ? timer_.us(timer_.count() - 1) : 0;
+    m.u.frame.latency_ms = static_cast<std::uint8_t>(total_us / 1000 > 255 ? 255 : total_us / 1000);
+    // A failed send is counted in the link's statistics; the frame loop goes on.
+    (void)link->send(m);
+    if (error != nullptr) {
+        pl_message f{};
+        f.type = PL_MSG_FAULT;
+        f.u.fault.code = slot.outcome == GrabOutcome::kError ? PL_FAULT_BAD_FRAME : PL_FAULT_PIPELINE;
+        f.u.fault.active = 1;
+        f.u.fault.severity = 1;
+        f.u.fault.count = static_cast<std::uint16_t>(errors_.load(std::memory_order_relaxed) + 1 > 0xFFFF
+                                                         ? 0xFFFF
+                                                         : errors_.load(std::memory_order_relaxed) + 1);
+        f.u.fault.frame_id = frameId;
+        (void)link->send(f);
+        return;
+    }
+    for (int r = 0; r < refs; ++r) {
+        const RigidTransform* t = r == 0 ? nullptr : options_.baseFromCamera;
+        for (std::size_t i = 0; i < targets_.lines.size(); ++i) {
+            (void)link->send(encodeLine(targets_.lines[i], frameId, static_cast<std::uint8_t>(i), t));
+        }
+        for (std::size_t i = 0; i < targets_.fruits.size(); ++i) {
+            (void)link->send(encodeFruit(targets_.fruits[i], frameId, static_cast<std::uint8_t>(i), t));
+        }
     }
 }
 

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <span>
 
+#include "firmware/link/controller_link.hpp"
 #include "drivers/camera/camera_source.hpp"
 #include "firmware/app/frame_ring.hpp"
 #include "firmware/app/frame_targets.hpp"
@@ -35,6 +36,12 @@ struct FrameLoopOptions {
     int consoleFd = -1;             // where console lines go; -1: nowhere
     int targetsFd = -1;             // where targets lines go; -1: nowhere
     std::uint64_t maxFrames = 0;    // capture stops after this many frames handed over; 0: never
+    // Where each frame's targets go besides the targets file: the end-effector controller
+    // (borrowed; null: nowhere). Camera-frame messages, and base-frame ones too when
+    // baseFromCamera is set.
+    ControllerLink* link = nullptr;
+    const RigidTransform* baseFromCamera = nullptr;
+    std::uint8_t profileId = 0;     // pl_profile of the running profile, for FRAME messages
 };
 
 enum class CaptureStep : std::uint8_t {
@@ -72,6 +79,7 @@ public:
 
 private:
     void writeLines(const FrameSlot& slot, const char* error) noexcept;
+    void sendToController(const FrameSlot& slot, const char* error) noexcept;
     void writeConsole(const FrameSlot& slot, const char* error) noexcept;
     void writeAll(int fd, const char* data, std::size_t size) noexcept;
 

@@ -17,6 +17,8 @@
 #include "drivers/replay/replay_source.hpp"
 #include "firmware/app/command_line.hpp"
 #include "firmware/app/frame_loop.hpp"
+#include "firmware/link/controller_link.hpp"
+#include "firmware/protocol/message_text.hpp"
 #include "firmware/app/profile_registry.hpp"
 
 namespace pickline {
@@ -59,6 +61,7 @@ const char* linkName(LinkKind kind) {
 struct Program {
     Config config;
     CommandLine line;
+    ProfileSettings settings;
     const ProfileEntry* profileEntry = nullptr;
     std::unique_ptr<ReplaySource> source;
     std::unique_ptr<Profile> profile;
@@ -66,6 +69,7 @@ struct Program {
     std::unique_ptr<FrameLoop> loop;
     std::unique_ptr<Arena> arena;
     int targetsFd = -1;
+    std::unique_ptr<ControllerLink> link;
 };
 
 Status chooseSourceAndProfile(Program& p) {
@@ -86,7 +90,7 @@ Status chooseSourceAndProfile(Program& p) {
         return PICKLINE_FAIL(ErrorCode::kNotFound, "unknown profile '%s'; this pickline has: %s",
                              c.pipeline.profile.c_str(), known.c_str());
     }
-    p.profile = p.profileEntry->make();
+    p.profile = p.profileEntry->make(p.settings);
     if (c.pipeline.segmenter != SegmenterKind::kTruth && p.profile->needsLabels()) {
         return PICKLINE_FAIL(ErrorCode::kInvalidArgument,
                              "profile %s needs a label map and segmenter %s is not wired into the frame "
@@ -103,6 +107,8 @@ Status chooseSourceAndProfile(Program& p) {
     return {};
 }
 
+std::uint8_t profileIdOf(const std::string& name);
+
 void fillLoopOptions(Program& p) {
     const Config& c = p.config;
     FrameLoopOptions& o = p.options;
@@ -116,6 +122,36 @@ void fillLoopOptions(Program& p) {
     o.reportEvery = c.output.reportEvery;
     o.consoleFd = STDOUT_FILENO;
     o.maxFrames = p.line.frames;
+    o.profileId = profileIdOf(c.pipeline.profile);
+}
+
+// The wire protocol's number for a profile name (FRAME and HEARTBEAT messages).
+std::uint8_t profileIdOf(const std::string& name) {
+    for (std::uint8_t id = 1; id <= PL_PROFILE_INSPECT; ++id) {
+        if (name == profileName(id)) return id;
+    }
+    return PL_PROFILE_NONE;
+}
+
+// The link to the end-effector controller from [link]; opened before the loop so that a missing
+// device is a start-up error.
+Status openLink(Program& p) {
+    const LinkConfig& l = p.config.link;
+    LinkOptions o;
+    switch (l.kind) {
+        case LinkKind::kNone: return {};
+        case LinkKind::kSerial: o.backend = LinkBackend::kSerial; break;
+        case LinkKind::kCan: o.backend = LinkBackend::kCan; break;
+    }
+    o.serialDevice = l.serialDevice;
+    o.serialBaud = l.serialBaud;
+    o.canInterface = l.canInterface;
+    o.canBaseId = l.canBaseId;
+    auto link = openControllerLink(o);
+    if (!link) return std::unexpected(link.error());
+    p.link = std::move(*link);
+    p.options.link = p.link.get();
+    return {};
 }
 
 // The sizing pass learns the exact size; then the one allocation, and the real configuration.
@@ -156,9 +192,9 @@ void printStartup(const Program& p) {
     } else if (!p.loop->format().labels) {
         std::printf("  note: the replay has no labels.png; profiles get no label map\n");
     }
-    if (c.link.kind != LinkKind::kNone) {
-        std::printf("  note: link %s is not wired into the frame loop yet; targets go to --targets-out only\n",
-                    linkName(c.link.kind));
+    if (p.link) {
+        std::printf("  link %s: FRAME, LINE, FRUIT and FAULT messages per frame (protocol v%u)\n",
+                    p.link->name(), PL_PROTOCOL_VERSION);
     }
     std::printf("source: %s\n", p.source->description());
     std::printf("arena: %.1f MiB (%zu bytes) in one allocation; %u frame slots of %.1f MiB\n",
@@ -258,7 +294,8 @@ int runPickline(int argc, const char* const* argv) {
     }
     Program p;
     p.line = *line;
-    auto config = loadConfig(p.line.configPath.c_str());
+    const std::vector<SectionBinding> sections = bindProfileSections(p.settings);
+    auto config = loadConfig(p.line.configPath.c_str(), sections);
     if (!config) return startupError(config.error());
     p.config = std::move(*config);
     if (auto s = applyCommandLine(p.line, p.config); !s) return startupError(s.error());
@@ -276,16 +313,25 @@ int runPickline(int argc, const char* const* argv) {
         }
         p.options.targetsFd = p.targetsFd;
     }
+    if (!p.line.check) {
+        if (auto s = openLink(p); !s) return startupError(s.error());
+    }
     if (auto s = configureWithOneArena(p); !s) return startupError(s.error());
     printStartup(p);
     if (p.line.check) {
-        std::printf("effective configuration:\n%s", describeConfig(p.config).c_str());
+        std::printf("effective configuration:\n%s", describeConfig(p.config, sections).c_str());
         std::printf("pickline: configuration OK\n");
         return kExitOk;
     }
     installSignals();
     runThreads(*p.loop, p.config.camera.frameTimeout_ms);
     printSummary(*p.loop);
+    if (p.link) {
+        const LinkStats& ls = p.link->stats();
+        std::printf("pickline: link %s: %llu messages sent, %llu send failures%s\n", p.link->name(),
+                    static_cast<unsigned long long>(ls.messagesSent),
+                    static_cast<unsigned long long>(ls.sendFailures), ls.peerLost ? ", peer lost" : "");
+    }
     if (p.targetsFd >= 0 && ::close(p.targetsFd) != 0) {
         return startupError(Error::fromErrno(ErrorCode::kIo, errno, "--targets-out %s",
                                              p.config.output.targetsOut.c_str()));

@@ -2,3 +2,5 @@
 // factory is defined in the profile's own file under firmware/app/profiles/.
 PICKLINE_PROFILE("inspect", makeInspectProfile,
                  "valid depth, depth min/median/max in the working range, label histogram")
+PICKLINE_PROFILE("litchi_branch", makeLitchiBranchProfile,
+                 "litchi fruit-bearing branches: one 3D picking line per branch (litchi paper)")

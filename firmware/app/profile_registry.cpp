@@ -2,7 +2,8 @@
 
 namespace pickline {
 
-#define PICKLINE_PROFILE(name, factory, summary) std::unique_ptr<Profile> factory();
+#define PICKLINE_PROFILE(name, factory, summary) \
+    std::unique_ptr<Profile> factory(const ProfileSettings& settings);
 #include "firmware/app/profile_list.inc"
 #undef PICKLINE_PROFILE
 

@@ -6,13 +6,15 @@
 #include <string_view>
 
 #include "firmware/app/profile.hpp"
+#include "firmware/app/profile_settings.hpp"
 
 namespace pickline {
 
 struct ProfileEntry {
     const char* name;
     const char* summary;                 // one line for --help
-    std::unique_ptr<Profile> (*make)();  // start-up only: allocates the profile object
+    // Start-up only: allocates the profile object, with its configuration section.
+    std::unique_ptr<Profile> (*make)(const ProfileSettings& settings);
 };
 
 std::span<const ProfileEntry> profileRegistry() noexcept;

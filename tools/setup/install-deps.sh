@@ -16,7 +16,7 @@ for a in "$@"; do
   esac
 done
 
-host_pkgs=(cmake ninja-build g++ pkg-config file
+host_pkgs=(cmake ninja-build g++ pkg-config file socat
   libeigen3-dev libopencv-core-dev libopencv-imgproc-dev libopencv-dnn-dev
   libgpiod-dev libcamera-dev libtomlplusplus-dev nlohmann-json3-dev libspng-dev
   libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev

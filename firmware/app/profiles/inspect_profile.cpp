@@ -1,4 +1,5 @@
 #include "firmware/app/profiles/inspect_profile.hpp"
+#include "firmware/app/profile_settings.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +9,7 @@
 
 namespace pickline {
 
-std::unique_ptr<Profile> makeInspectProfile() { return std::make_unique<InspectProfile>(); }
+std::unique_ptr<Profile> makeInspectProfile(const ProfileSettings&) { return std::make_unique<InspectProfile>(); }
 
 Status InspectProfile::configure(const Config& config, const Calibration& calibration, Arena& arena) {
     const double lo_mm = config.registration.minDepth_mm;

@@ -11,7 +11,7 @@ namespace {
 TEST(ProfileRegistry, InspectIsBuiltIn) {
     const ProfileEntry* e = findProfile("inspect");
     ASSERT_NE(e, nullptr);
-    auto p = e->make();
+    auto p = e->make(ProfileSettings{});
     ASSERT_NE(p, nullptr);
     EXPECT_STREQ(p->name(), "inspect");
     EXPECT_FALSE(p->needsLabels());
@@ -29,7 +29,7 @@ TEST(ProfileRegistry, EveryEntryMakesTheProfileItNames) {
         SCOPED_TRACE(e.name);
         EXPECT_TRUE(names.insert(e.name).second) << "registered twice";
         EXPECT_NE(std::string(e.summary), "");
-        auto p = e.make();
+        auto p = e.make(ProfileSettings{});
         ASSERT_NE(p, nullptr);
         EXPECT_STREQ(p->name(), e.name);
         EXPECT_EQ(p->outputs() & ~(kTargetLines | kTargetFruits | kTargetBunches), 0u);

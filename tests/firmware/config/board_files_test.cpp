@@ -84,8 +84,8 @@ TEST(BoardFiles, HostReplay) {
     EXPECT_EQ(fs::path(c.camera.replayDir), (root / "scenes/litchi-kinect-v2").lexically_normal());
     EXPECT_FALSE(c.camera.paced);
     EXPECT_FALSE(c.camera.loop);
-    EXPECT_EQ(c.limits.maxDepthWidth, 512);
-    EXPECT_EQ(c.limits.maxDepthHeight, 424);
+    EXPECT_EQ(c.limits.maxDepthWidth, 1280);
+    EXPECT_EQ(c.limits.maxDepthHeight, 720);
     EXPECT_EQ(c.limits.maxColourWidth, 1920);  // default kept
     EXPECT_EQ(c.registration.minDepth_mm, 550.0);
     EXPECT_EQ(c.registration.maxDepth_mm, 1200.0);

@@ -1,0 +1,21 @@
+// The configuration sections of the profiles ([litchi_branch], ...), one settings struct per
+// profile. The app binds them all before reading the configuration, so every section is checked
+// whichever profile runs, and hands them to the profile it makes.
+#pragma once
+
+#include <vector>
+
+#include "firmware/app/profiles/litchi_branch_settings.hpp"
+#include "firmware/config/config_schema.hpp"
+
+namespace pickline {
+
+struct ProfileSettings {
+    LitchiBranchSettings litchiBranch;
+};
+
+// Start-up only.
+std::vector<SectionBinding> bindProfileSections(ProfileSettings& settings);
+std::vector<const SectionSpec*> profileSections();
+
+}  // namespace pickline

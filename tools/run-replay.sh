@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# The main job: the firmware on the bundled replay scenes (scenes/*), no hardware needed.
+# For each scene: pickline runs the crop's profile on every frame and sends its targets to the
+# end-effector controller's side over a pseudo-terminal, where pickline-monitor prints them
+# decoded; the evaluator scores the targets against the scene's ground truth; the overlay draws
+# the first frame's predictions (red) and truth (yellow) into a PNG.
+#   tools/run-replay.sh [SCENE_DIR ...]        (default: every folder in scenes/)
+# Results: build/replay/<scene>.{targets.jsonl,profile.json,evaluation.json,monitor.txt,overlay.png}
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+tools/setup/install-deps.sh host
+cmake --preset host-release >/dev/null
+cmake --build --preset host-release --target pickline pickline-evaluate pickline-overlay pickline-monitor
+
+bin=build/host-release
+out=build/replay
+mkdir -p "$out"
+scenes=("$@")
+[ ${#scenes[@]} -eq 0 ] && scenes=(scenes/*/)
+
+profile_for() {
+  case "$1" in
+    litchi) echo litchi_branch ;;
+    *) echo inspect ;;  # guava_pose and citrus_fruit profiles are not in this pickline yet
+  esac
+}
+
+for scene in "${scenes[@]}"; do
+  scene=${scene%/}
+  [ -f "$scene/manifest.json" ] || { echo "run-replay: $scene has no manifest.json" >&2; exit 1; }
+  name=$(basename "$scene")
+  crop=$(sed -n 's/.*"crop": *"\([a-z]*\)".*/\1/p' "$scene/manifest.json" | head -1)
+  profile=$(profile_for "$crop")
+  echo
+  echo "=== $name: crop $crop, profile $profile"
+
+  # The controller's end of the serial link: a pty pair, the monitor on one side.
+  socat "pty,raw,echo=0,link=$out/$name.pty-pickline" "pty,raw,echo=0,link=$out/$name.pty-controller" \
+    </dev/null >/dev/null 2>&1 &
+  socat_pid=$!
+  trap 'kill $socat_pid 2>/dev/null || true' EXIT
+  for _ in $(seq 50); do [ -e "$out/$name.pty-controller" ] && [ -e "$out/$name.pty-pickline" ] && break; sleep 0.1; done
+  "$bin/tools/monitor/pickline-monitor" --serial "$out/$name.pty-controller" --idle-exit-s 3 \
+    > "$out/$name.monitor.txt" 2> "$out/$name.monitor.log" &
+  monitor_pid=$!
+
+  "$bin/firmware/app/pickline" --config board/host-replay/pickline.toml --replay "$scene" \
+    --profile "$profile" --targets-out "$out/$name.targets.jsonl" --profile-out "$out/$name.profile.json" \
+    --serial "$out/$name.pty-pickline"
+
+  wait "$monitor_pid" || true
+  kill "$socat_pid" 2>/dev/null || true
+  wait "$socat_pid" 2>/dev/null || true
+  echo "--- what the controller received ($out/$name.monitor.txt), first lines:"
+  head -n 8 "$out/$name.monitor.txt"
+  echo "    ($(wc -l < "$out/$name.monitor.txt") messages; $(tail -n 1 "$out/$name.monitor.log"))"
+
+  echo "--- evaluation against the ground truth"
+  "$bin/tools/evaluate/pickline-evaluate" --truth "$scene" --targets "$out/$name.targets.jsonl" \
+    --profile "$out/$name.profile.json" --json "$out/$name.evaluation.json"
+  "$bin/tools/overlay/pickline-overlay" --truth "$scene" --targets "$out/$name.targets.jsonl" \
+    --frame 0 --out "$out/$name.overlay.png"
+  echo "--- overlay of frame 0: $out/$name.overlay.png"
+done
