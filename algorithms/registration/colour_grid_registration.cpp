@@ -30,19 +30,10 @@ Status ColourGridRegistration::configure(const ColourGridParams& params, const C
     depthHeight_ = depth.intrinsics.height;
     gridWidth_ = (colourWidth_ + params.scale - 1) / params.scale;
     gridHeight_ = (colourHeight_ + params.scale - 1) / params.scale;
-    fx_ = static_cast<float>(c.fx);
-    fy_ = static_cast<float>(c.fy);
-    cx_ = static_cast<float>(c.cx);
-    cy_ = static_cast<float>(c.cy);
-    k1_ = static_cast<float>(c.distortion[0]);
-    k2_ = static_cast<float>(c.distortion[1]);
-    p1_ = static_cast<float>(c.distortion[2]);
-    p2_ = static_cast<float>(c.distortion[3]);
-    k3_ = static_cast<float>(c.distortion[4]);
-    distorted_ = c.hasDistortion();
+    projection_.configure(c);
     for (int i = 0; i < 9; ++i) r_[i] = static_cast<float>(colourFromDepth.rotation(i / 3, i % 3));
     for (int i = 0; i < 3; ++i) t_[i] = static_cast<float>(colourFromDepth.translation_mm(i));
-    gridFx_ = fx_ / static_cast<float>(params.scale);
+    gridFx_ = projection_.fx() / static_cast<float>(params.scale);
 
     const std::size_t cells =
         static_cast<std::size_t>(gridWidth_) * static_cast<std::size_t>(gridHeight_);
@@ -121,25 +112,9 @@ void ColourGridRegistration::splat(const XyzPlanes& xyz, ColourGridStats& stats)
             const float cx = r_[0] * px + r_[1] * py + r_[2] * pz + t_[0];
             const float cy = r_[3] * px + r_[4] * py + r_[5] * pz + t_[1];
             const float cz = r_[6] * px + r_[7] * py + r_[8] * pz + t_[2];
-            if (!(cz > 0.0f)) {
-                ++stats.outside;
-                continue;
-            }
-            float nx = cx / cz;
-            float ny = cy / cz;
-            if (distorted_) {
-                const float r2 = nx * nx + ny * ny;
-                const float radial = 1.0f + r2 * (k1_ + r2 * (k2_ + r2 * k3_));
-                const float xd = nx * radial + 2.0f * p1_ * nx * ny + p2_ * (r2 + 2.0f * nx * nx);
-                const float yd = ny * radial + p1_ * (r2 + 2.0f * ny * ny) + 2.0f * p2_ * nx * ny;
-                nx = xd;
-                ny = yd;
-            }
             // Colour pixel centres are integers; cell j holds pixels j*s .. j*s+s-1.
-            const float uc = std::floor(fx_ * nx + cx_ + 0.5f);
-            const float vc = std::floor(fy_ * ny + cy_ + 0.5f);
-            if (!(uc >= 0.0f && vc >= 0.0f && uc < static_cast<float>(colourWidth_) &&
-                  vc < static_cast<float>(colourHeight_))) {
+            float uc = 0.0f, vc = 0.0f;
+            if (!projection_.nearestPixel(cx, cy, cz, uc, vc)) {
                 ++stats.outside;
                 continue;
             }

@@ -33,6 +33,7 @@
 #include "algorithms/core/image_view.hpp"
 #include "algorithms/core/labels.hpp"
 #include "algorithms/core/rigid_transform.hpp"
+#include "algorithms/registration/colour_projection.hpp"
 #include "algorithms/registration/xyz_planes.hpp"
 
 namespace pickline::registration {
@@ -90,9 +91,7 @@ private:
     int colourWidth_ = 0, colourHeight_ = 0;
     int depthWidth_ = 0, depthHeight_ = 0;
     int gridWidth_ = 0, gridHeight_ = 0;
-    float fx_ = 0.0f, fy_ = 0.0f, cx_ = 0.0f, cy_ = 0.0f;
-    float k1_ = 0.0f, k2_ = 0.0f, p1_ = 0.0f, p2_ = 0.0f, k3_ = 0.0f;
-    bool distorted_ = false;
+    ColourProjection projection_;
     float r_[9] = {};
     float t_[3] = {};
     float gridFx_ = 0.0f;

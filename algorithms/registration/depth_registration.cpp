@@ -35,17 +35,7 @@ Status DepthRegistration::configure(const RegistrationParams& params, const Came
     depthUnit_mm_ = static_cast<float>(depth.depthUnit_mm);
     minDepth_mm_ = static_cast<float>(params.minDepth_mm);
     maxDepth_mm_ = static_cast<float>(params.maxDepth_mm);
-    const Intrinsics& c = colour.intrinsics;
-    fx_ = static_cast<float>(c.fx);
-    fy_ = static_cast<float>(c.fy);
-    cx_ = static_cast<float>(c.cx);
-    cy_ = static_cast<float>(c.cy);
-    k1_ = static_cast<float>(c.distortion[0]);
-    k2_ = static_cast<float>(c.distortion[1]);
-    p1_ = static_cast<float>(c.distortion[2]);
-    p2_ = static_cast<float>(c.distortion[3]);
-    k3_ = static_cast<float>(c.distortion[4]);
-    colourDistorted_ = c.hasDistortion();
+    projection_.configure(colour.intrinsics);
     tx_ = static_cast<float>(colourFromDepth.translation_mm.x());
     ty_ = static_cast<float>(colourFromDepth.translation_mm.y());
     tz_ = static_cast<float>(colourFromDepth.translation_mm.z());
@@ -131,25 +121,8 @@ void DepthRegistration::registerRow(const std::uint16_t* depthRow, int v,
         const float pcx = z * rotX_[i] + tx_;
         const float pcy = z * rotY_[i] + ty_;
         const float pcz = z * rotZ_[i] + tz_;
-        if (!(pcz > 0.0f)) {
-            ++stats.outsideColour;
-            continue;
-        }
-        float nx = pcx / pcz;
-        float ny = pcy / pcz;
-        if (colourDistorted_) {
-            const float r2 = nx * nx + ny * ny;
-            const float radial = 1.0f + r2 * (k1_ + r2 * (k2_ + r2 * k3_));
-            const float xd = nx * radial + 2.0f * p1_ * nx * ny + p2_ * (r2 + 2.0f * nx * nx);
-            const float yd = ny * radial + p1_ * (r2 + 2.0f * ny * ny) + 2.0f * p2_ * nx * ny;
-            nx = xd;
-            ny = yd;
-        }
-        // Nearest pixel: pixel centres are at integer coordinates.
-        const float uc = std::floor(fx_ * nx + cx_ + 0.5f);
-        const float vc = std::floor(fy_ * ny + cy_ + 0.5f);
-        if (!(uc >= 0.0f && vc >= 0.0f && uc < static_cast<float>(colourWidth_) &&
-              vc < static_cast<float>(colourHeight_))) {
+        float uc = 0.0f, vc = 0.0f;
+        if (!projection_.nearestPixel(pcx, pcy, pcz, uc, vc)) {
             ++stats.outsideColour;
             continue;
         }

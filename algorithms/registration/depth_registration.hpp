@@ -30,6 +30,7 @@
 #include "algorithms/core/error.hpp"
 #include "algorithms/core/image_view.hpp"
 #include "algorithms/core/rigid_transform.hpp"
+#include "algorithms/registration/colour_projection.hpp"
 #include "algorithms/registration/xyz_planes.hpp"
 
 namespace pickline::registration {
@@ -77,9 +78,7 @@ private:
     float minDepth_mm_ = 0.0f;
     float maxDepth_mm_ = 0.0f;
     // Colour camera, float copies.
-    float fx_ = 0.0f, fy_ = 0.0f, cx_ = 0.0f, cy_ = 0.0f;
-    float k1_ = 0.0f, k2_ = 0.0f, p1_ = 0.0f, p2_ = 0.0f, k3_ = 0.0f;
-    bool colourDistorted_ = false;
+    ColourProjection projection_;
     float tx_ = 0.0f, ty_ = 0.0f, tz_ = 0.0f;
     // Per depth pixel: the unit-z ray in the depth frame (x, y; z = 1) and the same ray rotated
     // into the colour frame (rx, ry, rz), so a frame costs multiplies and one projection per pixel.
