@@ -214,16 +214,17 @@ int pl_decode_payload(uint8_t type, const uint8_t* in, size_t length, pl_message
 }
 
 uint16_t pl_crc16(const uint8_t* data, size_t length) {
-    uint16_t crc = 0xFFFFu;
+    uint32_t crc = 0xFFFFu; /* unsigned arithmetic throughout; kept to 16 bits */
     size_t i;
     int bit;
     for (i = 0; i < length; ++i) {
-        crc = (uint16_t)(crc ^ (uint16_t)(data[i] << 8));
+        crc ^= (uint32_t)data[i] << 8u;
         for (bit = 0; bit < 8; ++bit) {
-            crc = (crc & 0x8000u) ? (uint16_t)((crc << 1) ^ 0x1021u) : (uint16_t)(crc << 1);
+            crc = (crc & 0x8000u) != 0u ? ((crc << 1u) ^ 0x1021u) : (crc << 1u);
+            crc &= 0xFFFFu;
         }
     }
-    return crc;
+    return (uint16_t)crc;
 }
 
 /* ---- serial: COBS framing ---- */
