@@ -8,6 +8,10 @@ function(pickline_test name)
   add_executable(${name} ${T_SOURCES})
   pickline_target_defaults(${name})
   target_link_libraries(${name} PRIVATE ${T_LIBS} pickline_alloc_guard GTest::gtest GTest::gtest_main)
+  if(CMAKE_CROSSCOMPILING_EMULATOR)
+    # Built to run under qemu-user: a few tests that stall there know it.
+    target_compile_definitions(${name} PRIVATE PICKLINE_UNDER_EMULATOR=1)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120
                        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                        PROPERTIES ENVIRONMENT "PICKLINE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

@@ -41,6 +41,11 @@ TEST(SpscIndexQueue, ZeroCapacityAndSizingArena) {
 }
 
 TEST(SpscIndexQueue, TwoThreadsSeeEveryIndexInOrder) {
+    // Under qemu-user this two-thread handover has been seen to stall for many minutes on a
+    // loaded two-core host; it runs on the host and under the sanitizers, and must run on a board.
+#if defined(PICKLINE_UNDER_EMULATOR)
+    GTEST_SKIP() << "two-thread stress test not run under the emulator";
+#endif
     auto arena = Arena::create(4096);
     ASSERT_TRUE(arena);
     SpscIndexQueue q;
