@@ -35,7 +35,7 @@ endif()
 # Runtime libraries of the firmware, by their Debian 12 package names (shlibdeps needs the
 # target's dpkg database, which a cross build does not have).
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
-    "libopencv-core406, libopencv-imgproc406, libopencv-dnn406, libspng0, libtomlplusplus3, libgpiod2, libstdc++6 (>= 12)")
+    "libopencv-core406, libopencv-imgproc406, libopencv-dnn406, libspng0, libgpiod2, libstdc++6 (>= 12)")
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
     ${PROJECT_SOURCE_DIR}/board/debian/postinst ${PROJECT_SOURCE_DIR}/board/debian/prerm
     ${PROJECT_SOURCE_DIR}/board/debian/conffiles)
