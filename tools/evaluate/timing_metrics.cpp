@@ -10,6 +10,7 @@ TimingReport timingFromTargets(const std::vector<TargetsFrame>& frames) {
     std::vector<std::string> order;
     std::map<std::string, std::vector<double>> samples;
     std::vector<double> totals;
+    bool reportedTotal = false;  // the firmware writes its own "total"; then no sum is added
     for (const TargetsFrame& f : frames) {
         if (f.stage_us.empty()) continue;
         double total = 0.0;
@@ -18,12 +19,13 @@ TimingReport timingFromTargets(const std::vector<TargetsFrame>& frames) {
             if (inserted) order.push_back(name);
             it->second.push_back(us);
             total += us;
+            reportedTotal = reportedTotal || name == "total";
         }
         totals.push_back(total);
     }
     TimingReport report;
     for (const std::string& name : order) report.stages.push_back({name, summarize(samples[name])});
-    if (!totals.empty()) report.stages.push_back({"total", summarize(totals)});
+    if (!totals.empty() && !reportedTotal) report.stages.push_back({"total", summarize(totals)});
     return report;
 }
 

@@ -25,6 +25,16 @@ TEST(TimingMetrics, StagesFromTargetsWithTotal) {
     EXPECT_DOUBLE_EQ(r.stages[2].us.median, 260.0);
 }
 
+TEST(TimingMetrics, TheFirmwaresOwnTotalIsKeptNotSummedAgain) {
+    std::vector<TargetsFrame> frames(2);
+    frames[0].stage_us = {{"capture", 50.0}, {"lines", 5.0}, {"total", 60.0}};
+    frames[1].stage_us = {{"capture", 70.0}, {"lines", 5.0}, {"total", 80.0}};
+    const TimingReport r = timingFromTargets(frames);
+    ASSERT_EQ(r.stages.size(), 3u);
+    EXPECT_EQ(r.stages[2].name, "total");
+    EXPECT_DOUBLE_EQ(r.stages[2].us.max, 80.0);
+}
+
 TEST(TimingMetrics, ReadsTheFirmwareProfile) {
     auto p = parseProfile(R"({ "stages": { "segmentation": { "count": 10, "min_us": 1,
         "median_us": 2, "p99_us": 3, "max_us": 4 } },
