@@ -204,9 +204,8 @@ void FrameLoop::sendToController(const FrameSlot& slot, const char* error) noexc
         f.u.fault.code = slot.outcome == GrabOutcome::kError ? PL_FAULT_BAD_FRAME : PL_FAULT_PIPELINE;
         f.u.fault.active = 1;
         f.u.fault.severity = 1;
-        f.u.fault.count = static_cast<std::uint16_t>(errors_.load(std::memory_order_relaxed) + 1 > 0xFFFF
-                                                         ? 0xFFFF
-                                                         : errors_.load(std::memory_order_relaxed) + 1);
+        const std::uint64_t raised = errors_.load(std::memory_order_relaxed) + 1;  // this frame's too
+        f.u.fault.count = static_cast<std::uint16_t>(raised > 0xFFFF ? 0xFFFF : raised);
         f.u.fault.frame_id = frameId;
         (void)link->send(f);
         return;
