@@ -3,6 +3,8 @@
 # a profile that uses an algorithm library adds it to target_link_libraries below.
 find_package(Threads REQUIRED)
 file(GLOB PICKLINE_APP_PROFILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/profiles/*.cpp)
+# Segmenters likewise: one file each in segmenters/ plus one line in segmenter_list.inc.
+file(GLOB PICKLINE_APP_SEGMENTERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/segmenters/*.cpp)
 add_library(pickline_app STATIC
   command_line.cpp
   frame_loop.cpp
@@ -10,14 +12,16 @@ add_library(pickline_app STATIC
   pickline_app.cpp
   profile_registry.cpp
   profile_settings.cpp
+  segmenter_registry.cpp
   stage_profiler.cpp
   targets_json.cpp
   text_buffer.cpp
-  ${PICKLINE_APP_PROFILES})
+  ${PICKLINE_APP_PROFILES}
+  ${PICKLINE_APP_SEGMENTERS})
 add_library(pickline::app ALIAS pickline_app)
 pickline_target_defaults(pickline_app)
 target_link_libraries(pickline_app PUBLIC pickline::replay pickline::camera pickline::config pickline::core
-                      pickline::litchi_branch pickline::controller_link pickline::target_encoding
+                      pickline::litchi_branch pickline::segmentation pickline::controller_link pickline::target_encoding
                       Threads::Threads)
 
 add_executable(pickline main.cpp)

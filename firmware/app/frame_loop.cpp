@@ -24,6 +24,7 @@ std::size_t lineBytesFor(const FrameLoopOptions& o) noexcept {
 
 const char* const kNoLabels =
     "no label map for this frame: the profile needs one (--segmenter truth needs labels.png)";
+const char* const kNoColour = "no colour image in this frame: the segmenter needs one";
 
 }  // namespace
 
@@ -50,6 +51,15 @@ Status FrameLoop::configure(const Config& config, const FrameLoopOptions& option
     ring.labels = options.segmenter == SegmenterKind::kTruth && format_.labels;
     ring.instances = false;  // no profile reads truth instances
     PICKLINE_TRY(ring_.configure(ring, format_, arena));
+    predicted_ = {};
+    if (options.segmenterImpl != nullptr) {
+        PICKLINE_TRY(options.segmenterImpl->configure(format_.colourWidth, format_.colourHeight, arena));
+        auto predicted = arena.allocate<std::uint8_t>(
+            static_cast<std::size_t>(format_.colourWidth) * static_cast<std::size_t>(format_.colourHeight),
+            "segmenter.labels");
+        if (!predicted) return std::unexpected(predicted.error());
+        predicted_ = *predicted;
+    }
     PICKLINE_TRY(profile.configure(config, format_.calibration, arena));
     PICKLINE_TRY(targets_.lines.configure(static_cast<std::size_t>(options.maxLines), arena, "targets.lines"));
     PICKLINE_TRY(targets_.fruits.configure(static_cast<std::size_t>(options.maxFruits), arena, "targets.fruits"));
@@ -131,8 +141,14 @@ bool FrameLoop::processStep() noexcept {
         error = slot.error ? slot.error->message() : "capture failed";
     } else {
         ConstLabelView labels;
-        if (options_.segmenter == SegmenterKind::kTruth && slot.frame.hasLabels) labels = slot.frame.labels;
-        if (profile_->needsLabels() && labels.empty()) {
+        if (options_.segmenterImpl != nullptr) {
+            error = segmentFrame(slot.frame, labels);
+        } else if (options_.segmenter == SegmenterKind::kTruth && slot.frame.hasLabels) {
+            labels = slot.frame.labels;
+        }
+        if (error != nullptr) {
+            // reported below
+        } else if (profile_->needsLabels() && labels.empty()) {
             error = kNoLabels;
         } else {
             status = profile_->process(slot.frame, labels, targets_, timer_);
@@ -151,6 +167,19 @@ bool FrameLoop::processStep() noexcept {
     processed_.fetch_add(1, std::memory_order_relaxed);
     ring_.empty().push(index);  // last: the slot's error message was in use until here
     return true;
+}
+
+// The segmenter's label map for this frame, timed as the "segment" stage; the error message, or null.
+const char* FrameLoop::segmentFrame(const RgbdFrame& frame, ConstLabelView& labels) noexcept {
+    const ConstColourView colour = frame.colour;
+    if (colour.empty()) return kNoColour;
+    const LabelView out = LabelView::packed(predicted_.data(), colour.width(), colour.height());
+    timer_.begin("segment");
+    segmentStatus_ = options_.segmenterImpl->segment(colour, out);
+    timer_.end();
+    if (!segmentStatus_) return segmentStatus_.error().message();
+    labels = out;
+    return nullptr;
 }
 
 void FrameLoop::writeLines(const FrameSlot& slot, const char* error) noexcept {

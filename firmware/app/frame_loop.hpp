@@ -14,8 +14,9 @@
 #include <cstdint>
 #include <span>
 
-#include "firmware/link/controller_link.hpp"
+#include "algorithms/segmentation/segmenter.hpp"
 #include "drivers/camera/camera_source.hpp"
+#include "firmware/link/controller_link.hpp"
 #include "firmware/app/frame_ring.hpp"
 #include "firmware/app/frame_targets.hpp"
 #include "firmware/app/profile.hpp"
@@ -27,6 +28,9 @@ namespace pickline {
 
 struct FrameLoopOptions {
     SegmenterKind segmenter = SegmenterKind::kTruth;
+    // The segmenter that makes each frame's label map (borrowed; null with `truth`, or when the
+    // profile reads no labels).
+    Segmenter* segmenterImpl = nullptr;
     bool dropWhenFull = true;       // see the header comment
     int ringSlots = 4;              // limits.frame_ring
     int maxLines = 32;              // limits: sizes of the target lists
@@ -78,6 +82,7 @@ public:
     std::span<const char> lastTargetsLine() const noexcept { return {lineBuffer_.data(), lastLineBytes_}; }
 
 private:
+    const char* segmentFrame(const RgbdFrame& frame, ConstLabelView& labels) noexcept;
     void writeLines(const FrameSlot& slot, const char* error) noexcept;
     void sendToController(const FrameSlot& slot, const char* error) noexcept;
     void writeConsole(const FrameSlot& slot, const char* error) noexcept;
@@ -91,6 +96,8 @@ private:
     FrameTargets targets_;
     StageTimer timer_;
     StageProfiler profiler_;
+    std::span<std::uint8_t> predicted_;
+    Status segmentStatus_;               // keeps the last segmenter error's message alive  // the segmenter's label map, colour resolution
     std::span<char> lineBuffer_;
     std::size_t lastLineBytes_ = 0;
     char console_[1024] = {};

@@ -20,6 +20,7 @@
 #include "firmware/link/controller_link.hpp"
 #include "firmware/protocol/message_text.hpp"
 #include "firmware/app/profile_registry.hpp"
+#include "firmware/app/segmenter_registry.hpp"
 
 namespace pickline {
 
@@ -65,6 +66,7 @@ struct Program {
     const ProfileEntry* profileEntry = nullptr;
     std::unique_ptr<ReplaySource> source;
     std::unique_ptr<Profile> profile;
+    std::unique_ptr<Segmenter> segmenter;  // null with `truth`
     FrameLoopOptions options;
     std::unique_ptr<FrameLoop> loop;
     std::unique_ptr<Arena> arena;
@@ -91,12 +93,9 @@ Status chooseSourceAndProfile(Program& p) {
                              c.pipeline.profile.c_str(), known.c_str());
     }
     p.profile = p.profileEntry->make(p.settings);
-    if (c.pipeline.segmenter != SegmenterKind::kTruth && p.profile->needsLabels()) {
-        return PICKLINE_FAIL(ErrorCode::kInvalidArgument,
-                             "profile %s needs a label map and segmenter %s is not wired into the frame "
-                             "loop yet; use --segmenter truth on a replay with labels",
-                             p.profile->name(), segmenterName(c.pipeline.segmenter));
-    }
+    auto segmenter = makeSegmenter(c, p.settings);
+    if (!segmenter) return std::unexpected(segmenter.error());
+    p.segmenter = std::move(*segmenter);
     ReplayOptions replay;
     replay.paced = c.camera.paced;
     replay.loop = c.camera.loop;
@@ -113,6 +112,7 @@ void fillLoopOptions(Program& p) {
     const Config& c = p.config;
     FrameLoopOptions& o = p.options;
     o.segmenter = c.pipeline.segmenter;
+    o.segmenterImpl = p.segmenter.get();
     // Paced replay behaves like a camera that keeps its rate; fast replay scores every frame.
     o.dropWhenFull = c.camera.paced;
     o.ringSlots = c.limits.frameRing;
@@ -186,9 +186,8 @@ void printStartup(const Program& p) {
                 c.output.profileOut.empty() ? "none" : c.output.profileOut.c_str(), c.output.reportEvery,
                 linkName(c.link.kind));
     if (p.line.frames != 0) std::printf("  stop after %llu frames\n", static_cast<unsigned long long>(p.line.frames));
-    if (c.pipeline.segmenter != SegmenterKind::kTruth) {
-        std::printf("  note: segmenter %s is not wired into the frame loop yet; profiles get no label map\n",
-                    segmenterName(c.pipeline.segmenter));
+    if (p.segmenter) {
+        std::printf("  segmenter: %s\n", p.segmenter->description());
     } else if (!p.loop->format().labels) {
         std::printf("  note: the replay has no labels.png; profiles get no label map\n");
     }

@@ -185,7 +185,7 @@ TEST_F(FrameLoopTest, ProfileThatNeedsLabelsGetsAnErrorWithoutThem) {
             return {};
         }
     } needs;
-    options_.segmenter = SegmenterKind::kGmm;  // no segmenter wired: no label map
+    options_.segmenter = SegmenterKind::kGmm;  // segmenter kind without an implementation: no label map
     options_.dropWhenFull = false;
     ReplayOptions ro;
     auto s = ReplaySource::open(dir_.path(), ro);
@@ -201,6 +201,75 @@ TEST_F(FrameLoopTest, ProfileThatNeedsLabelsGetsAnErrorWithoutThem) {
     const std::string line(loop.lastTargetsLine().data(), loop.lastTargetsLine().size());
     EXPECT_NE(line.find("\"status\": \"error\", \"error\": \"no label map"), std::string::npos) << line;
     EXPECT_NE(line.find("\"lines\": []"), std::string::npos) << line;
+}
+
+// A segmenter in front of the profile: its label map is what the profile gets, its time is the
+// "segment" stage, and its failure is that frame's error, after which the loop goes on.
+TEST_F(FrameLoopTest, TheSegmenterMakesTheLabelMapTheProfileGets) {
+    class TwigEverywhere final : public Segmenter {
+    public:
+        const char* description() const noexcept override { return "twig everywhere"; }
+        Status configure(int w, int h, Arena&) override {
+            width = w;
+            height = h;
+            return {};
+        }
+        Status segment(ConstColourView colour, LabelView labels) noexcept override {
+            if (++calls == 2) return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "segmenter refused frame");
+            for (int y = 0; y < colour.height(); ++y) {
+                for (int x = 0; x < colour.width(); ++x) labels.at(x, y) = kLabelTwig;
+            }
+            return {};
+        }
+        int width = 0, height = 0, calls = 0;
+    } segmenter;
+    class CountsTwig final : public Profile {
+    public:
+        const char* name() const noexcept override { return "counts_twig"; }
+        unsigned outputs() const noexcept override { return kTargetLines; }
+        bool needsLabels() const noexcept override { return true; }
+        Status configure(const Config&, const Calibration&, Arena&) override { return {}; }
+        Status process(const RgbdFrame&, ConstLabelView labels, FrameTargets&, StageTimer&) noexcept override {
+            twig = 0;
+            for (int y = 0; y < labels.height(); ++y) {
+                for (int x = 0; x < labels.width(); ++x) twig += labels.at(x, y) == kLabelTwig ? 1 : 0;
+            }
+            return {};
+        }
+        long twig = 0;
+    } profile;
+    options_.segmenter = SegmenterKind::kGmm;
+    options_.segmenterImpl = &segmenter;
+    options_.dropWhenFull = false;
+    auto s = ReplaySource::open(dir_.path(), {});
+    ASSERT_TRUE(s);
+    FrameLoop loop;
+    Arena sizing = Arena::sizing();
+    ASSERT_TRUE(loop.configure(config_, options_, **s, profile, sizing));
+    auto a = Arena::create(sizing.used());
+    ASSERT_TRUE(a);
+    ASSERT_TRUE(loop.configure(config_, options_, **s, profile, *a));
+    EXPECT_EQ(segmenter.width, loop.format().colourWidth);
+    EXPECT_EQ(segmenter.height, loop.format().colourHeight);
+
+    ASSERT_EQ(loop.captureStep(0), CaptureStep::kHandedOver);
+    ASSERT_TRUE(loop.processStep());
+    std::string line(loop.lastTargetsLine().data(), loop.lastTargetsLine().size());
+    EXPECT_EQ(profile.twig, static_cast<long>(segmenter.width) * segmenter.height);
+    EXPECT_NE(line.find("\"segment\": "), std::string::npos) << line;
+    EXPECT_NE(line.find("\"status\": \"ok\""), std::string::npos) << line;
+
+    profile.twig = -1;
+    ASSERT_EQ(loop.captureStep(0), CaptureStep::kHandedOver);
+    ASSERT_TRUE(loop.processStep());
+    line.assign(loop.lastTargetsLine().data(), loop.lastTargetsLine().size());
+    EXPECT_EQ(profile.twig, -1) << "the profile ran on a frame the segmenter refused";
+    EXPECT_NE(line.find("segmenter refused frame"), std::string::npos) << line;
+
+    ASSERT_EQ(loop.captureStep(0), CaptureStep::kHandedOver);
+    ASSERT_TRUE(loop.processStep());
+    EXPECT_EQ(profile.twig, static_cast<long>(segmenter.width) * segmenter.height);
+    EXPECT_EQ(loop.counts().errors, 1u);
 }
 
 TEST_F(FrameLoopTest, FramesBiggerThanTheLimitsAreRefusedAtStartUp) {

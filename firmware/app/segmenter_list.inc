@@ -1,0 +1,4 @@
+// The segmenters built into this pickline: PICKLINE_SEGMENTER(kind, factory, summary). One line
+// per segmenter; the factory is defined in its own file under firmware/app/segmenters/ and makes
+// the segmenter from the configuration at start-up (model files read and checked there).
+// `truth` is not a segmenter: the frame loop hands the replay folder's labels straight through.
