@@ -1,5 +1,6 @@
 # What `cmake --install` puts on a board, and the Debian package (cpack -G DEB) made from it:
 #   /usr/bin/pickline, /usr/bin/pickline-monitor        the firmware and the protocol monitor
+#   /usr/bin/pickline-bench                              the stage and profile benchmarks
 #   /etc/pickline/pickline.toml                          the board's configuration (a conffile)
 #   /lib/systemd/system/pickline.service                 the service (Type=notify, watchdog)
 #   /lib/udev/rules.d/60-pickline-camera.rules           stable camera device names
@@ -35,7 +36,7 @@ endif()
 # Runtime libraries of the firmware, by their Debian 12 package names (shlibdeps needs the
 # target's dpkg database, which a cross build does not have).
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
-    "libopencv-core406, libopencv-imgproc406, libopencv-dnn406, libspng0, libgpiod2, libstdc++6 (>= 12)")
+    "libopencv-core406, libopencv-imgproc406, libopencv-dnn406, libspng0, libgpiod2, libbenchmark1debian, libstdc++6 (>= 12)")
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
     ${PROJECT_SOURCE_DIR}/board/debian/postinst ${PROJECT_SOURCE_DIR}/board/debian/prerm
     ${PROJECT_SOURCE_DIR}/board/debian/conffiles)

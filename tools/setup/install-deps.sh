@@ -1,18 +1,20 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages pickline needs to build, test and cross-build.
 # Idempotent and non-interactive; needs root (or sudo). Usage:
-#   tools/setup/install-deps.sh [host] [aarch64] [train]
-# With no argument it installs host and aarch64 (what the tests need).
+#   tools/setup/install-deps.sh [host] [aarch64] [train] [bench]
+# With no argument it installs host and aarch64 (what the tests need); bench adds the peers of
+# tools/bench/run-peers.sh (scikit-image, Open3D, OpenCV's Python module, PCL).
 set -euo pipefail
 
-want_host=0 want_arm=0 want_train=0
+want_host=0 want_arm=0 want_train=0 want_bench=0
 [ $# -eq 0 ] && set -- host aarch64
 for a in "$@"; do
   case "$a" in
     host) want_host=1 ;;
     aarch64) want_arm=1 ;;
     train) want_train=1 ;;
-    *) echo "install-deps: unknown part '$a' (host, aarch64, train)" >&2; exit 2 ;;
+    bench) want_bench=1 ;;
+    *) echo "install-deps: unknown part '$a' (host, aarch64, train, bench)" >&2; exit 2 ;;
   esac
 done
 
@@ -26,7 +28,8 @@ host_pkgs=(cmake ninja-build g++ pkg-config file socat
 arm_pkgs=(g++-aarch64-linux-gnu crossbuild-essential-arm64 qemu-user
   libopencv-core-dev:arm64 libopencv-imgproc-dev:arm64 libopencv-dnn-dev:arm64
   libgpiod-dev:arm64 libtomlplusplus-dev:arm64 libspng-dev:arm64
-  libgtest-dev:arm64 libgmock-dev:arm64)
+  libgtest-dev:arm64 libgmock-dev:arm64 libbenchmark-dev:arm64)
+bench_pkgs=(python3-numpy python3-sklearn python3-skimage python3-open3d python3-opencv libpcl-dev)
 train_pkgs=(python3-torch python3-onnx python3-numpy python3-opencv python3-sklearn)
 
 SUDO=""
@@ -50,6 +53,7 @@ if [ $want_arm = 1 ]; then
   pkgs+=("${arm_pkgs[@]}")
 fi
 [ $want_train = 1 ] && pkgs+=("${train_pkgs[@]}")
+[ $want_bench = 1 ] && pkgs+=("${bench_pkgs[@]}")
 
 todo=$(missing "${pkgs[@]}")
 if [ -z "$todo" ]; then

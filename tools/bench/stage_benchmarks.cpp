@@ -1,0 +1,537 @@
+#include "tools/bench/stage_benchmarks.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "algorithms/clustering/adaptive_dbscan.hpp"
+#include "algorithms/clustering/dbscan.hpp"
+#include "algorithms/clustering/grid_index.hpp"
+#include "algorithms/core/labels.hpp"
+#include "algorithms/core/point_cloud.hpp"
+#include "algorithms/fitting/pca_line.hpp"
+#include "algorithms/morphology/fruitless_twig_filter.hpp"
+#include "algorithms/morphology/hole_fill.hpp"
+#include "algorithms/registration/depth_registration.hpp"
+#include "algorithms/skeleton/branch_pruning.hpp"
+#include "algorithms/skeleton/burr_removal.hpp"
+#include "algorithms/skeleton/zhang_suen.hpp"
+#include "drivers/replay/replay_source.hpp"
+#include "firmware/app/profile_registry.hpp"
+#include "firmware/app/profile_settings.hpp"
+#include "firmware/app/frame_targets.hpp"
+#include "firmware/config/config.hpp"
+#include "tools/bench/npy_file.hpp"
+#include "tools/bench/stage_fixture.hpp"
+#include "tools/bench/workloads.hpp"
+
+namespace pickline::bench {
+
+namespace {
+
+const WorkloadSpec& spec(const char* name) {
+    for (const auto& s : workloadSpecs()) {
+        if (std::string(s.name) == name) return s;
+    }
+    std::fprintf(stderr, "pickline-bench: no workload %s\n", name);
+    std::exit(1);
+}
+
+Cloud makeCloud(const WorkloadSpec& s) {
+    return s.kind == WorkloadSpec::kFruit ? fruitCloud(s.points, kWorkloadSeed) : twigCloud(s.points, kWorkloadSeed);
+}
+
+// Copies a workload cloud into a PointCloud carved at configure time.
+void fillCloud(const Cloud& c, PointCloud& cloud) {
+    cloud.clear();
+    for (std::size_t i = 0; i < c.size(); ++i) cloud.push(c.x[i], c.y[i], c.z[i], static_cast<std::uint32_t>(i));
+}
+
+clustering::DbscanParams twigDbscanParams() {
+    clustering::DbscanParams p;
+    p.eps_mm = kTwigEps_mm;
+    p.minPts = kTwigMinSamples;
+    p.core.rule = clustering::CoreRule::kAtLeast;  // scikit-learn's min_samples, the peers' rule
+    p.core.countSelf = true;
+    return p;
+}
+
+void failed(benchmark::State& state, const Error& e) { state.SkipWithError(e.message()); }
+
+// ---- clouds --------------------------------------------------------------------------------
+
+void gridBuild(benchmark::State& state, const char* workload) {
+    const Cloud c = makeCloud(spec(workload));
+    PointCloud cloud;
+    clustering::GridIndex grid;
+    auto arena = configureTwice("grid_build", [&](Arena& a) -> Status {
+        auto pc = PointCloud::create(a, c.size(), "bench.cloud");
+        if (!pc) return std::unexpected(pc.error());
+        cloud = *pc;
+        return grid.configure(c.size(), a);
+    });
+    fillCloud(c, cloud);
+    for (auto _ : state) {
+        if (auto s = grid.build(cloud, kTwigEps_mm); !s) return failed(state, s.error());
+        benchmark::DoNotOptimize(grid.cellCount());
+    }
+    state.counters["points"] = static_cast<double>(c.size());
+}
+
+void dbscanFixed(benchmark::State& state, const char* workload) {
+    const Cloud c = makeCloud(spec(workload));
+    PointCloud cloud;
+    clustering::Dbscan dbscan;
+    std::span<std::int32_t> labels;
+    auto arena = configureTwice("dbscan", [&](Arena& a) -> Status {
+        auto pc = PointCloud::create(a, c.size(), "bench.cloud");
+        if (!pc) return std::unexpected(pc.error());
+        cloud = *pc;
+        auto l = a.allocate<std::int32_t>(c.size(), "bench.labels");
+        if (!l) return std::unexpected(l.error());
+        labels = *l;
+        return dbscan.configure(c.size(), a);
+    });
+    fillCloud(c, cloud);
+    const auto params = twigDbscanParams();
+    std::uint32_t clusters = 0;
+    for (auto _ : state) {
+        auto r = dbscan.process(cloud, params, labels);
+        if (!r) return failed(state, r.error());
+        clusters = r->clusterCount;
+    }
+    state.counters["points"] = static_cast<double>(c.size());
+    state.counters["clusters"] = clusters;
+}
+
+void dbscanAdaptive(benchmark::State& state, const char* workload) {
+    const Cloud c = makeCloud(spec(workload));
+    PointCloud cloud;
+    clustering::AdaptiveDbscan dbscan;
+    std::span<std::int32_t> labels;
+    clustering::AdaptiveDbscanParams params;
+    params.maxPoints = c.size();
+    auto arena = configureTwice("adaptive_dbscan", [&](Arena& a) -> Status {
+        auto pc = PointCloud::create(a, c.size(), "bench.cloud");
+        if (!pc) return std::unexpected(pc.error());
+        cloud = *pc;
+        auto l = a.allocate<std::int32_t>(c.size(), "bench.labels");
+        if (!l) return std::unexpected(l.error());
+        labels = *l;
+        return dbscan.configure(params, a);
+    });
+    fillCloud(c, cloud);
+    std::uint32_t k = 0, clusters = 0;
+    for (auto _ : state) {
+        auto r = dbscan.process(cloud, labels);
+        if (!r) return failed(state, r.error());
+        k = r->chosenK;
+        clusters = r->clusterCount;
+    }
+    state.counters["points"] = static_cast<double>(c.size());
+    state.counters["K"] = k;
+    state.counters["clusters"] = clusters;
+}
+
+void pcaLines(benchmark::State& state, const char* workload) {
+    const Cloud c = makeCloud(spec(workload));
+    PointCloud cloud;
+    clustering::Dbscan dbscan;
+    fitting::PcaLineFitter fitter;
+    std::span<std::int32_t> labels;
+    std::span<PickingLine> lines;
+    fitting::PcaLineParams params;
+    params.maxClusters = 4096;
+    auto arena = configureTwice("pca_lines", [&](Arena& a) -> Status {
+        auto pc = PointCloud::create(a, c.size(), "bench.cloud");
+        if (!pc) return std::unexpected(pc.error());
+        cloud = *pc;
+        auto l = a.allocate<std::int32_t>(c.size(), "bench.labels");
+        if (!l) return std::unexpected(l.error());
+        labels = *l;
+        auto ls = a.allocate<PickingLine>(params.maxClusters, "bench.lines");
+        if (!ls) return std::unexpected(ls.error());
+        lines = *ls;
+        PICKLINE_TRY(dbscan.configure(c.size(), a));
+        return fitter.configure(params, a);
+    });
+    fillCloud(c, cloud);
+    auto clustered = dbscan.process(cloud, twigDbscanParams(), labels);
+    if (!clustered) return failed(state, clustered.error());
+    std::uint32_t fitted = 0;
+    for (auto _ : state) {
+        auto r = fitter.process(cloud, labels, clustered->clusterCount, lines);
+        if (!r) return failed(state, r.error());
+        fitted = r->fitted;
+    }
+    state.counters["points"] = static_cast<double>(c.size());
+    state.counters["lines"] = fitted;
+}
+
+// ---- masks ---------------------------------------------------------------------------------
+
+template <typename Thinning>
+void thinning(benchmark::State& state, const char* workload) {
+    const WorkloadSpec& s = spec(workload);
+    const Mask m = twigMask(s.width, s.height, kWorkloadSeed);
+    Thinning thin;
+    std::vector<std::uint8_t> out(m.pixels.size());
+    auto arena = configureTwice("thinning", [&](Arena& a) {
+        return thin.configure(skeleton::ZhangSuenParams{}, s.width, s.height, a);
+    });
+    const auto in = ConstLabelView::packed(m.pixels.data(), s.width, s.height);
+    const auto sk = LabelView::packed(out.data(), s.width, s.height);
+    for (auto _ : state) {
+        if (auto st = thin.process(in, sk); !st) return failed(state, st.error());
+        benchmark::ClobberMemory();
+    }
+    state.counters["deleted"] = thin.stats().deleted;
+}
+
+// ---- one replayed frame through the litchi image stages -------------------------------------
+
+struct ReplayFrames {
+    Calibration calibration;
+    std::string crop, sensor, name;
+    int colourWidth = 0, colourHeight = 0, depthWidth = 0, depthHeight = 0;
+    std::vector<std::vector<Rgb8>> colour;
+    std::vector<std::vector<std::uint16_t>> depth;
+    std::vector<std::vector<std::uint8_t>> labels;
+};
+
+std::string baseName(const std::string& dir) {
+    std::string d = dir;
+    while (d.size() > 1 && d.back() == '/') d.pop_back();
+    const auto slash = d.rfind('/');
+    return slash == std::string::npos ? d : d.substr(slash + 1);
+}
+
+// Decodes every frame of `dir` (with truth labels) into memory; start-up code.
+bool loadFrames(const std::string& dir, ReplayFrames& out) {
+    auto source = ReplaySource::open(dir, ReplayOptions{});
+    if (!source) {
+        std::fprintf(stderr, "pickline-bench: %s\n", source.error().message());
+        return false;
+    }
+    auto arena = Arena::create(64u << 20);
+    if (!arena) return false;
+    auto format = (*source)->configure(*arena);
+    if (!format) {
+        std::fprintf(stderr, "pickline-bench: %s\n", format.error().message());
+        return false;
+    }
+    out.calibration = format->calibration;
+    out.crop = (*source)->manifest().crop;
+    out.sensor = (*source)->manifest().sensor;
+    out.name = baseName(dir);
+    out.colourWidth = format->colourWidth;
+    out.colourHeight = format->colourHeight;
+    out.depthWidth = format->depthWidth;
+    out.depthHeight = format->depthHeight;
+    const std::size_t nc = static_cast<std::size_t>(out.colourWidth) * static_cast<std::size_t>(out.colourHeight);
+    const std::size_t nd = static_cast<std::size_t>(out.depthWidth) * static_cast<std::size_t>(out.depthHeight);
+    for (;;) {
+        std::vector<Rgb8> colour(nc);
+        std::vector<std::uint16_t> depth(nd);
+        std::vector<std::uint8_t> labels(nc);
+        RgbdFrame frame;
+        frame.colour = ColourView::packed(colour.data(), out.colourWidth, out.colourHeight);
+        frame.depth = DepthView::packed(depth.data(), out.depthWidth, out.depthHeight);
+        frame.labels = LabelView::packed(labels.data(), out.colourWidth, out.colourHeight);
+        const GrabResult r = (*source)->grab(frame, 0);
+        if (r.outcome() == GrabOutcome::kEndOfStream) break;
+        if (r.outcome() != GrabOutcome::kFrame || !frame.hasLabels) continue;
+        out.colour.push_back(std::move(colour));
+        out.depth.push_back(std::move(depth));
+        out.labels.push_back(std::move(labels));
+    }
+    if (out.depth.empty()) {
+        std::fprintf(stderr, "pickline-bench: %s: no frame with truth labels\n", dir.c_str());
+        return false;
+    }
+    return true;
+}
+
+// The litchi image stages on a real frame, each on the previous stage's output.
+struct LitchiStages {
+    registration::DepthRegistration registration;
+    morphology::HoleFill holeFill;
+    morphology::FruitlessTwigFilter twigFilter;
+    skeleton::ZhangSuenThinning thinning;
+    skeleton::BurrRemoval burrs;
+    skeleton::BranchPruning pruning;
+    std::unique_ptr<Arena> arena;
+    int w = 0, h = 0;
+    std::vector<std::uint8_t> filled, twigs, skeleton, deburred, pruned;
+
+    bool setUp(const ReplayFrames& f) {
+        w = f.depthWidth;
+        h = f.depthHeight;
+        const auto& cal = f.calibration;
+        arena = configureTwice("litchi stages", [&](Arena& a) -> Status {
+            PICKLINE_TRY(registration.configure(registration::RegistrationParams{}, cal.depth, cal.colour,
+                                                cal.colourFromDepth, a));
+            PICKLINE_TRY(holeFill.configure(morphology::HoleFillParams{}, w, h, a));
+            PICKLINE_TRY(twigFilter.configure(morphology::FruitlessTwigParams{}, w, h, a));
+            PICKLINE_TRY(thinning.configure(skeleton::ZhangSuenParams{}, w, h, a));
+            PICKLINE_TRY(burrs.configure(skeleton::BurrRemovalParams{}, w, h, a));
+            return pruning.configure(skeleton::BranchPruningParams{}, w, h, a);
+        });
+        const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+        for (auto* v : {&filled, &twigs, &skeleton, &deburred, &pruned}) v->assign(n, 0);
+        return run(f, 0, 6);
+    }
+    ConstDepthView depth(const ReplayFrames& f, std::size_t i) const {
+        return ConstDepthView::packed(f.depth[i].data(), f.depthWidth, f.depthHeight);
+    }
+    ConstLabelView labels(const ReplayFrames& f, std::size_t i) const {
+        return ConstLabelView::packed(f.labels[i].data(), f.colourWidth, f.colourHeight);
+    }
+    LabelView view(std::vector<std::uint8_t>& v) const { return LabelView::packed(v.data(), w, h); }
+    ConstLabelView cview(const std::vector<std::uint8_t>& v) const { return ConstLabelView::packed(v.data(), w, h); }
+    // Runs stages [first, last) of frame i; false on an error.
+    bool run(const ReplayFrames& f, int first, int last) {
+        for (int s = first; s < last; ++s) {
+            Status st;
+            switch (s) {
+                case 0: {
+                    auto r = registration.process(depth(f, 0), labels(f, 0));
+                    if (!r) st = std::unexpected(r.error());
+                    break;
+                }
+                case 1: st = holeFill.process(registration.alignedLabels(), view(filled)); break;
+                case 2: st = twigFilter.process(cview(filled), view(twigs)); break;
+                case 3: st = thinning.process(cview(twigs), view(skeleton)); break;
+                case 4: st = burrs.process(cview(skeleton), view(deburred)); break;
+                default: st = pruning.process(cview(deburred), view(pruned)); break;
+            }
+            if (!st) {
+                std::fprintf(stderr, "pickline-bench: litchi stage %d: %s\n", s, st.error().message());
+                return false;
+            }
+        }
+        return true;
+    }
+};
+
+std::vector<ReplayFrames>& loadedReplays() {
+    static std::vector<ReplayFrames> replays;
+    return replays;
+}
+
+const char* const kStageNames[] = {"registration", "hole_fill", "fruitless_twig", "thinning", "burr_removal",
+                                   "pruning"};
+
+void litchiStage(benchmark::State& state, const ReplayFrames* f, int stage) {
+    LitchiStages stages;
+    if (!stages.setUp(*f)) {
+        state.SkipWithError("the litchi stages failed on this frame");
+        return;
+    }
+    for (auto _ : state) {
+        if (!stages.run(*f, stage, stage + 1)) {
+            state.SkipWithError("stage failed");
+            return;
+        }
+        benchmark::ClobberMemory();
+    }
+    state.counters["depth_px"] = static_cast<double>(stages.w) * stages.h;
+}
+
+// ---- whole profiles ------------------------------------------------------------------------
+
+const char* profileForCrop(const std::string& crop) {
+    if (crop == "litchi") return "litchi_branch";
+    if (crop == "guava") return "guava_pose";
+    if (crop == "citrus") return "citrus_fruit";
+    return nullptr;
+}
+
+void wholeProfile(benchmark::State& state, const ReplayFrames* f, const ProfileEntry* entry) {
+    ProfileSettings settings;
+    const std::vector<SectionBinding> sections = bindProfileSections(settings);
+    ParseOptions options;
+    options.sections = sections;
+    auto config = parseConfig("", "pickline-bench", options);
+    if (!config) return failed(state, config.error());
+    std::unique_ptr<Profile> profile = entry->make(settings);
+    FrameTargets targets;
+    auto arena = configureTwice(entry->name, [&](Arena& a) -> Status {
+        PICKLINE_TRY(profile->configure(*config, f->calibration, a));
+        PICKLINE_TRY(targets.lines.configure(256, a, "targets.lines"));
+        PICKLINE_TRY(targets.fruits.configure(256, a, "targets.fruits"));
+        return targets.bunches.configure(64, a, "targets.bunches");
+    });
+    const std::size_t frames = f->depth.size();
+    std::vector<RgbdFrame> rgbd(frames);
+    for (std::size_t i = 0; i < frames; ++i) {
+        RgbdFrame& r = rgbd[i];
+        r.frameId = static_cast<std::int64_t>(i);
+        r.status = FrameStatus::kOk;
+        r.hasLabels = true;
+        r.colour = ColourView::packed(const_cast<Rgb8*>(f->colour[i].data()), f->colourWidth, f->colourHeight);
+        r.depth = DepthView::packed(const_cast<std::uint16_t*>(f->depth[i].data()), f->depthWidth, f->depthHeight);
+        r.labels = LabelView::packed(const_cast<std::uint8_t*>(f->labels[i].data()), f->colourWidth, f->colourHeight);
+    }
+    StageTimer timer;
+    std::map<std::string, double> stageSum;
+    std::size_t next = 0;
+    double outputs = 0.0;
+    std::int64_t runs = 0;
+    for (auto _ : state) {
+        const RgbdFrame& frame = rgbd[next];
+        next = (next + 1) % frames;
+        targets.clear();
+        timer.reset();
+        arena->resetFrame();
+        if (auto s = profile->process(frame, frame.labels, targets, timer); !s) {
+            return failed(state, s.error());
+        }
+        state.PauseTiming();
+        for (int i = 0; i < timer.count(); ++i) stageSum[timer.name(i)] += static_cast<double>(timer.us(i));
+        outputs += static_cast<double>(targets.lines.size() + targets.fruits.size());
+        ++runs;
+        state.ResumeTiming();
+    }
+    if (runs == 0) return;
+    for (const auto& [name, sum] : stageSum) state.counters[name + "_us"] = sum / static_cast<double>(runs);
+    state.counters["targets"] = outputs / static_cast<double>(runs);
+    state.counters["arena_MiB"] = static_cast<double>(arena->capacity()) / (1024.0 * 1024.0);
+}
+
+}  // namespace
+
+void registerStageBenchmarks() {
+    for (const char* w : {"twig_800", "twig_5000", "twig_50000"}) {
+        benchmark::RegisterBenchmark((std::string("grid_build/") + w).c_str(), gridBuild, w)
+            ->Unit(benchmark::kMicrosecond);
+        benchmark::RegisterBenchmark((std::string("dbscan/") + w).c_str(), dbscanFixed, w)
+            ->Unit(benchmark::kMicrosecond);
+        benchmark::RegisterBenchmark((std::string("pca_lines/") + w).c_str(), pcaLines, w)
+            ->Unit(benchmark::kMicrosecond);
+    }
+    for (const char* w : {"twig_800", "twig_5000"}) {
+        benchmark::RegisterBenchmark((std::string("dbscan_adaptive/") + w).c_str(), dbscanAdaptive, w)
+            ->Unit(benchmark::kMicrosecond);
+    }
+    for (const char* w : {"mask_512x424", "mask_1920x1080"}) {
+        benchmark::RegisterBenchmark((std::string("thinning/") + w).c_str(), thinning<skeleton::ZhangSuenThinning>, w)
+            ->Unit(benchmark::kMicrosecond);
+    }
+    benchmark::RegisterBenchmark("thinning_reference/mask_512x424", thinning<skeleton::ZhangSuenReference>,
+                                 "mask_512x424")
+        ->Unit(benchmark::kMicrosecond);
+}
+
+void registerProfileBenchmarks(const std::vector<std::string>& replayDirs) {
+    auto& replays = loadedReplays();
+    replays.reserve(replayDirs.size());
+    for (const auto& dir : replayDirs) {
+        ReplayFrames f;
+        if (!loadFrames(dir, f)) continue;
+        replays.push_back(std::move(f));
+    }
+    for (const ReplayFrames& f : replays) {
+        if (f.crop == "litchi") {
+            for (int s = 0; s < 6; ++s) {
+                const std::string name = std::string("litchi_stage/") + kStageNames[s] + "/" + f.name;
+                benchmark::RegisterBenchmark(name.c_str(), litchiStage, &f, s)->Unit(benchmark::kMicrosecond);
+            }
+        }
+        const char* profile = profileForCrop(f.crop);
+        const ProfileEntry* entry = profile != nullptr ? findProfile(profile) : nullptr;
+        if (entry == nullptr) {
+            std::fprintf(stderr, "pickline-bench: %s: no %s profile in this pickline; its profile is not measured\n",
+                         f.name.c_str(), profile != nullptr ? profile : f.crop.c_str());
+            continue;
+        }
+        const std::string name = std::string("profile/") + entry->name + "/" + f.name;
+        benchmark::RegisterBenchmark(name.c_str(), wholeProfile, &f, entry)->Unit(benchmark::kMillisecond);
+    }
+}
+
+bool writeWorkloads(const std::string& dir) {
+    for (const auto& s : workloadSpecs()) {
+        const std::string base = dir + "/" + s.name;
+        if (s.kind == WorkloadSpec::kMask) {
+            const Mask m = twigMask(s.width, s.height, kWorkloadSeed);
+            const std::vector<std::size_t> shape = {static_cast<std::size_t>(s.height),
+                                                    static_cast<std::size_t>(s.width)};
+            if (!writeNpy(base + ".npy", m.pixels.data(), shape)) return false;
+            skeleton::ZhangSuenThinning thin;
+            std::vector<std::uint8_t> sk(m.pixels.size());
+            auto ta = configureTwice("thinning", [&](Arena& a) {
+                return thin.configure(skeleton::ZhangSuenParams{}, s.width, s.height, a);
+            });
+            if (auto st = thin.process(ConstLabelView::packed(m.pixels.data(), s.width, s.height),
+                                       LabelView::packed(sk.data(), s.width, s.height));
+                !st) {
+                std::fprintf(stderr, "pickline-bench: %s\n", st.error().message());
+                return false;
+            }
+            if (!writeNpy(base + ".pickline_skeleton.npy", sk.data(), shape)) return false;
+            continue;
+        }
+        const Cloud c = makeCloud(s);
+        std::vector<float> xyz(c.size() * 3);
+        for (std::size_t i = 0; i < c.size(); ++i) {
+            xyz[3 * i] = c.x[i];
+            xyz[3 * i + 1] = c.y[i];
+            xyz[3 * i + 2] = c.z[i];
+        }
+        if (!writeNpy(base + ".npy", xyz.data(), {c.size(), 3})) return false;
+        if (s.kind != WorkloadSpec::kTwig) continue;
+        // DBSCAN labels and one PCA direction per cluster, for the partition and angle checks.
+        PointCloud cloud;
+        clustering::Dbscan dbscan;
+        fitting::PcaLineFitter fitter;
+        fitting::PcaLineParams lineParams;
+        lineParams.maxClusters = 4096;
+        lineParams.minSupport = 2;
+        std::span<std::int32_t> labels;
+        std::span<PickingLine> lines;
+        auto ca = configureTwice("workload dbscan", [&](Arena& a) -> Status {
+            auto pc = PointCloud::create(a, c.size(), "bench.cloud");
+            if (!pc) return std::unexpected(pc.error());
+            cloud = *pc;
+            auto l = a.allocate<std::int32_t>(c.size(), "bench.labels");
+            if (!l) return std::unexpected(l.error());
+            labels = *l;
+            auto ls = a.allocate<PickingLine>(lineParams.maxClusters, "bench.lines");
+            if (!ls) return std::unexpected(ls.error());
+            lines = *ls;
+            PICKLINE_TRY(dbscan.configure(c.size(), a));
+            return fitter.configure(lineParams, a);
+        });
+        fillCloud(c, cloud);
+        auto r = dbscan.process(cloud, twigDbscanParams(), labels);
+        if (!r) {
+            std::fprintf(stderr, "pickline-bench: %s\n", r.error().message());
+            return false;
+        }
+        if (!writeNpy(base + ".pickline_dbscan.npy", labels.data(), {c.size()})) return false;
+        auto fitted = fitter.process(cloud, labels, r->clusterCount, lines);
+        if (!fitted) {
+            std::fprintf(stderr, "pickline-bench: %s\n", fitted.error().message());
+            return false;
+        }
+        // Rows: cluster id, direction x, y, z (clusters below minSupport are absent).
+        std::vector<float> dirs;
+        for (std::uint32_t i = 0; i < fitted->fitted; ++i) {
+            dirs.push_back(static_cast<float>(lines[i].clusterId));
+            dirs.push_back(lines[i].direction.x());
+            dirs.push_back(lines[i].direction.y());
+            dirs.push_back(lines[i].direction.z());
+        }
+        if (!writeNpy(base + ".pickline_lines.npy", dirs.data(), {dirs.size() / 4, 4})) return false;
+    }
+    return true;
+}
+
+}  // namespace pickline::bench

@@ -1,0 +1,18 @@
+// The per-stage suites (Google Benchmark), registered by registerStageBenchmarks(); the profile
+// suites over replay folders by registerProfileBenchmarks().
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace pickline::bench {
+
+void registerStageBenchmarks();
+// One benchmark per (folder, profile for its crop) pair, over every frame of the folder.
+void registerProfileBenchmarks(const std::vector<std::string>& replayDirs);
+
+// Writes each workload and pickline's results on it (DBSCAN labels, skeleton, PCA directions)
+// into `dir` as .npy files, for tools/bench/peers.py. False with a message on failure.
+bool writeWorkloads(const std::string& dir);
+
+}  // namespace pickline::bench
