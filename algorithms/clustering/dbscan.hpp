@@ -40,6 +40,10 @@ struct CoreDefinition {
         const std::uint32_t n = countSelf ? withSelf : withSelf - 1;
         return rule == CoreRule::kGreaterThan ? n > minPts : n >= minPts;
     }
+    // The smallest |N(p)| (p included) that makes p core: a count may stop there.
+    std::uint32_t coreThreshold(std::uint32_t minPts) const noexcept {
+        return (rule == CoreRule::kGreaterThan ? minPts + 1 : minPts) + (countSelf ? 0 : 1);
+    }
 };
 
 struct DbscanParams {
@@ -99,6 +103,10 @@ private:
     GridIndex grid_;
     std::span<std::uint8_t> core_;
     std::span<std::uint32_t> queue_;
+    // Per cell: its occupied 3x3x3 block (27 slots a cell), looked up once per build and shared
+    // by every point of the cell in both passes.
+    std::span<std::uint32_t> block_;
+    std::span<std::uint8_t> blockSize_;
 };
 
 }  // namespace pickline::clustering

@@ -128,6 +128,22 @@ std::uint32_t GridIndex::findCell(std::int32_t cx, std::int32_t cy, std::int32_t
     }
 }
 
+std::uint32_t GridIndex::blockCells(std::uint32_t cell, std::uint32_t* out) const noexcept {
+    const std::int32_t cx = cellX_[cell];
+    const std::int32_t cy = cellY_[cell];
+    const std::int32_t cz = cellZ_[cell];
+    std::uint32_t n = 0;
+    for (std::int32_t dz = -1; dz <= 1; ++dz) {
+        for (std::int32_t dy = -1; dy <= 1; ++dy) {
+            for (std::int32_t dx = -1; dx <= 1; ++dx) {
+                const std::uint32_t c = findCell(cx + dx, cy + dy, cz + dz);
+                if (c != kNone) out[n++] = c;
+            }
+        }
+    }
+    return n;
+}
+
 std::uint32_t GridIndex::findOrInsertCell(std::uint64_t key) noexcept {
     const std::size_t mask = (std::size_t{1} << tableBits_) - 1;
     for (std::size_t s = slotOf(key);; s = (s + 1) & mask) {

@@ -83,6 +83,21 @@ public:
         return n;
     }
 
+    // Cell-level access, for queries that share the block of cells around one cell (DBSCAN asks
+    // the same 27 cells for every point of a cell): the cell of point i, a cell's run [cellBegin,
+    // cellEnd) of the sorted arrays, and the occupied cells of the 3x3x3 block around a cell in
+    // forEachWithin's order (dz, dy, dx), so that a scan of those runs meets the same points with
+    // the same squared distances in the same order.
+    std::uint32_t cellOfPoint(std::uint32_t i) const noexcept { return pointCell_[i]; }
+    std::uint32_t cellBegin(std::uint32_t cell) const noexcept { return cellStart_[cell]; }
+    std::uint32_t cellEnd(std::uint32_t cell) const noexcept { return cellStart_[cell + 1]; }
+    // Writes up to 27 cell ids into `out`; returns how many.
+    std::uint32_t blockCells(std::uint32_t cell, std::uint32_t* out) const noexcept;
+    const float* sortedX() const noexcept { return sx_.data(); }
+    const float* sortedY() const noexcept { return sy_.data(); }
+    const float* sortedZ() const noexcept { return sz_.data(); }
+    const std::uint32_t* sortedIndex() const noexcept { return sortedIndex_.data(); }
+
     // The k nearest points to point i other than i itself: squared distances ascending into
     // d2[0..), their indices into index[0..) (ties in the order met). Returns how many were
     // found: k, or size() - 1 when the cloud is smaller. Both arrays must hold k entries.

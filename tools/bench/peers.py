@@ -140,10 +140,15 @@ def thinning_peers(args, ours, table):
         o = ours.get(f"thinning/{w}")
         ours_px = sk > 0
         if has_ximgproc:
-            ms, res = timed(lambda: cv2.ximgproc.thinning(mask, thinningType=cv2.ximgproc.THINNING_ZHANGSUEN),
+            # ximgproc never deletes the image's outer rows and columns; pickline counts pixels
+            # outside the image as background (Zhang and Suen's convention). The two agree on the
+            # mask framed by one background pixel, which is what ximgproc is given.
+            framed = np.pad(mask, 1)
+            ms, res = timed(lambda: cv2.ximgproc.thinning(framed, thinningType=cv2.ximgproc.THINNING_ZHANGSUEN),
                             args.repeat)
-            table.add(w, "thinning", o, "OpenCV ximgproc Zhang-Suen", ms, bool(np.array_equal(ours_px, res > 0)))
-            ms, res = timed(lambda: cv2.ximgproc.thinning(mask, thinningType=cv2.ximgproc.THINNING_GUOHALL),
+            table.add(w, "thinning", o, "OpenCV ximgproc Zhang-Suen", ms,
+                      bool(np.array_equal(ours_px, res[1:-1, 1:-1] > 0)))
+            ms, res = timed(lambda: cv2.ximgproc.thinning(framed, thinningType=cv2.ximgproc.THINNING_GUOHALL),
                             args.repeat)
             table.add(w, "thinning", o, "OpenCV ximgproc Guo-Hall", ms, "other algorithm")
         else:
