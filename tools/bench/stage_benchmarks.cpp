@@ -405,26 +405,40 @@ void wholeProfile(benchmark::State& state, const ReplayFrames* f, const ProfileE
     state.counters["arena_MiB"] = static_cast<double>(arena->capacity()) / (1024.0 * 1024.0);
 }
 
+int& fixedIterations() {
+    static int n = 0;
+    return n;
+}
+
+template <typename... Args>
+benchmark::internal::Benchmark* add(const std::string& name, Args&&... args) {
+    auto* b = benchmark::RegisterBenchmark(name.c_str(), std::forward<Args>(args)...);
+    if (fixedIterations() > 0) b->Iterations(fixedIterations());
+    return b;
+}
+
 }  // namespace
+
+void setFixedIterations(int n) { fixedIterations() = n; }
 
 void registerStageBenchmarks() {
     for (const char* w : {"twig_800", "twig_5000", "twig_50000"}) {
-        benchmark::RegisterBenchmark((std::string("grid_build/") + w).c_str(), gridBuild, w)
+        add((std::string("grid_build/") + w), gridBuild, w)
             ->Unit(benchmark::kMicrosecond);
-        benchmark::RegisterBenchmark((std::string("dbscan/") + w).c_str(), dbscanFixed, w)
+        add((std::string("dbscan/") + w), dbscanFixed, w)
             ->Unit(benchmark::kMicrosecond);
-        benchmark::RegisterBenchmark((std::string("pca_lines/") + w).c_str(), pcaLines, w)
+        add((std::string("pca_lines/") + w), pcaLines, w)
             ->Unit(benchmark::kMicrosecond);
     }
     for (const char* w : {"twig_800", "twig_5000"}) {
-        benchmark::RegisterBenchmark((std::string("dbscan_adaptive/") + w).c_str(), dbscanAdaptive, w)
+        add((std::string("dbscan_adaptive/") + w), dbscanAdaptive, w)
             ->Unit(benchmark::kMicrosecond);
     }
     for (const char* w : {"mask_512x424", "mask_1920x1080"}) {
-        benchmark::RegisterBenchmark((std::string("thinning/") + w).c_str(), thinning<skeleton::ZhangSuenThinning>, w)
+        add((std::string("thinning/") + w), thinning<skeleton::ZhangSuenThinning>, w)
             ->Unit(benchmark::kMicrosecond);
     }
-    benchmark::RegisterBenchmark("thinning_reference/mask_512x424", thinning<skeleton::ZhangSuenReference>,
+    add("thinning_reference/mask_512x424", thinning<skeleton::ZhangSuenReference>,
                                  "mask_512x424")
         ->Unit(benchmark::kMicrosecond);
 }
@@ -441,7 +455,7 @@ void registerProfileBenchmarks(const std::vector<std::string>& replayDirs) {
         if (f.crop == "litchi") {
             for (int s = 0; s < 6; ++s) {
                 const std::string name = std::string("litchi_stage/") + kStageNames[s] + "/" + f.name;
-                benchmark::RegisterBenchmark(name.c_str(), litchiStage, &f, s)->Unit(benchmark::kMicrosecond);
+                add(name, litchiStage, &f, s)->Unit(benchmark::kMicrosecond);
             }
         }
         const char* profile = profileForCrop(f.crop);
@@ -452,7 +466,7 @@ void registerProfileBenchmarks(const std::vector<std::string>& replayDirs) {
             continue;
         }
         const std::string name = std::string("profile/") + entry->name + "/" + f.name;
-        benchmark::RegisterBenchmark(name.c_str(), wholeProfile, &f, entry)->Unit(benchmark::kMillisecond);
+        add(name, wholeProfile, &f, entry)->Unit(benchmark::kMillisecond);
     }
 }
 

@@ -7,6 +7,11 @@
 
 namespace pickline::bench {
 
+// Every benchmark registered after this runs exactly `n` iterations (0: Google Benchmark's own
+// choice). With a fixed count, two runs that differ only in `n` give the per-iteration cost by
+// difference: how tools/bench/aarch64-counts.sh counts instructions under qemu.
+void setFixedIterations(int n);
+
 void registerStageBenchmarks();
 // One benchmark per (folder, profile for its crop) pair, over every frame of the folder.
 void registerProfileBenchmarks(const std::vector<std::string>& replayDirs);
