@@ -1,11 +1,13 @@
 // pickline-bench: the per-stage and per-profile suites (Google Benchmark) on this machine, the same
 // on the board. Usage:
-//   pickline-bench [--replay DIR]... [--scenes DIR] [--iterations N] [--write-workloads DIR] [benchmark flags]
+//   pickline-bench [--replay DIR]... [--scenes DIR] [--config FILE] [--iterations N] [--write-workloads DIR] [benchmark flags]
 // --replay     replay folders for the frame-stage and whole-profile suites (repeatable); without
 //              one, litchi (Kinect V2 and D435i), guava and citrus scenes are rendered into
 //              --scenes (default /tmp/pickline-bench-scenes) unless they are there already
 // --write-workloads  writes the workloads and pickline's results on them as .npy files for
 //              tools/bench/peers.py, then exits
+// --config     the whole-profile suites take their parameters from FILE (e.g.
+//              /etc/pickline/pickline.toml on a board), else from the built-in defaults
 // --iterations exactly N iterations per benchmark (for instruction counts by difference)
 // Google Benchmark's own flags (--benchmark_filter, --benchmark_out, ...) pass through.
 #include <benchmark/benchmark.h>
@@ -76,9 +78,10 @@ int main(int argc, char** argv) {
         if (a == "--replay" && hasValue) replays.emplace_back(argv[++i]);
         else if (a == "--scenes" && hasValue) scenes = argv[++i];
         else if (a == "--write-workloads" && hasValue) workloads = argv[++i];
+        else if (a == "--config" && hasValue) pickline::bench::setProfileConfig(argv[++i]);
         else if (a == "--iterations" && hasValue) pickline::bench::setFixedIterations(std::atoi(argv[++i]));
         else if (a == "--help" || a == "-h") {
-            std::printf("usage: pickline-bench [--replay DIR]... [--scenes DIR] [--iterations N] [--write-workloads DIR] "
+            std::printf("usage: pickline-bench [--replay DIR]... [--scenes DIR] [--config FILE] [--iterations N] [--write-workloads DIR] "
                         "[--benchmark_filter=REGEX] [--benchmark_out=FILE --benchmark_out_format=json]\n");
             return 0;
         } else {
@@ -113,5 +116,5 @@ int main(int argc, char** argv) {
     pickline::bench::registerProfileBenchmarks(replays);
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();
-    return 0;
+    return pickline::bench::benchmarkFailures() == 0 ? 0 : 1;
 }

@@ -35,6 +35,11 @@ namespace pickline::bench {
 
 namespace {
 
+std::string& configPath() {
+    static std::string path;
+    return path;
+}
+
 const WorkloadSpec& spec(const char* name) {
     for (const auto& s : workloadSpecs()) {
         if (std::string(s.name) == name) return s;
@@ -62,7 +67,17 @@ clustering::DbscanParams twigDbscanParams() {
     return p;
 }
 
-void failed(benchmark::State& state, const Error& e) { state.SkipWithError(e.message()); }
+int& failureCount() {
+    static int n = 0;
+    return n;
+}
+
+void failed(benchmark::State& state, const char* message) {
+    ++failureCount();
+    std::fprintf(stderr, "pickline-bench: %s\n", message);
+    state.SkipWithError(message);
+}
+void failed(benchmark::State& state, const Error& e) { failed(state, e.message()); }
 
 // ---- clouds --------------------------------------------------------------------------------
 
@@ -331,13 +346,11 @@ const char* const kStageNames[] = {"registration", "hole_fill", "fruitless_twig"
 void litchiStage(benchmark::State& state, const ReplayFrames* f, int stage) {
     LitchiStages stages;
     if (!stages.setUp(*f)) {
-        state.SkipWithError("the litchi stages failed on this frame");
-        return;
+        return failed(state, "the litchi stages failed on this frame");
     }
     for (auto _ : state) {
         if (!stages.run(*f, stage, stage + 1)) {
-            state.SkipWithError("stage failed");
-            return;
+            return failed(state, "stage failed");
         }
         benchmark::ClobberMemory();
     }
@@ -358,7 +371,11 @@ void wholeProfile(benchmark::State& state, const ReplayFrames* f, const ProfileE
     const std::vector<SectionBinding> sections = bindProfileSections(settings);
     ParseOptions options;
     options.sections = sections;
-    auto config = parseConfig("", "pickline-bench", options);
+    // The profile's parameters: the user's configuration file when given (a board's
+    // /etc/pickline/pickline.toml), else the built-in defaults.
+    const std::string builtIn = std::string("[pipeline]\nprofile = \"") + entry->name + "\"\nsegmenter = \"truth\"\n";
+    auto config = configPath().empty() ? parseConfig(builtIn, "pickline-bench", options)
+                                       : loadConfig(configPath().c_str(), sections);
     if (!config) return failed(state, config.error());
     std::unique_ptr<Profile> profile = entry->make(settings);
     FrameTargets targets;
@@ -420,6 +437,10 @@ benchmark::internal::Benchmark* add(const std::string& name, Args&&... args) {
 }  // namespace
 
 void setFixedIterations(int n) { fixedIterations() = n; }
+
+void setProfileConfig(const std::string& path) { configPath() = path; }
+
+int benchmarkFailures() { return failureCount(); }
 
 void registerStageBenchmarks() {
     for (const char* w : {"twig_800", "twig_5000", "twig_50000"}) {

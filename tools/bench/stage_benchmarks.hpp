@@ -12,7 +12,12 @@ namespace pickline::bench {
 // difference: how tools/bench/aarch64-counts.sh counts instructions under qemu.
 void setFixedIterations(int n);
 
+// The configuration file the whole-profile suites take their parameters from (empty: defaults).
+void setProfileConfig(const std::string& path);
+
 void registerStageBenchmarks();
+// Benchmarks that could not run (a stage failed or refused its input); main exits 1 when any did.
+int benchmarkFailures();
 // One benchmark per (folder, profile for its crop) pair, over every frame of the folder.
 void registerProfileBenchmarks(const std::vector<std::string>& replayDirs);
 
