@@ -15,3 +15,14 @@ pickline_target_defaults(pickline-bench)
 target_link_libraries(pickline-bench PRIVATE pickline_bench_support pickline::app pickline::scenegen
                       pickline::clustering pickline::fitting pickline::morphology pickline::skeleton
                       pickline::registration benchmark::benchmark)
+
+# PCL's Euclidean clustering as a peer (host only, when libpcl-dev is found).
+if(NOT CMAKE_CROSSCOMPILING)
+  find_package(PCL 1.10 QUIET COMPONENTS common search segmentation)
+  if(PCL_FOUND)
+    add_executable(pickline-pcl-peer pcl_peer.cpp)
+    pickline_target_defaults(pickline-pcl-peer)
+    target_include_directories(pickline-pcl-peer SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+    target_link_libraries(pickline-pcl-peer PRIVATE pickline_bench_support ${PCL_LIBRARIES})
+  endif()
+endif()

@@ -7,7 +7,8 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 tools/setup/install-deps.sh host bench
 cmake --preset host-release >/dev/null
-cmake --build build/host-release --target pickline-bench $( [ -n "$(cmake --build build/host-release --target help 2>/dev/null | grep -o '^pickline-pcl-peer')" ] && echo pickline-pcl-peer )
+cmake --build build/host-release --target pickline-bench
+cmake --build build/host-release --target pickline-pcl-peer 2>/dev/null || echo "run-peers: no PCL peer (libpcl-dev not found)"
 out=build/bench
 mkdir -p "$out/workloads"
 build/host-release/tools/bench/pickline-bench --write-workloads "$out/workloads"
