@@ -1,4 +1,5 @@
-// The interface every camera source implements: replay files now, V4L2 and libcamera later.
+// The interface every camera source implements: replay files, V4L2 RGB-D cameras and libcamera
+// colour cameras (camera_factory.hpp in firmware/app picks one from the configuration).
 //
 // libcamera style: configure() once at start-up negotiates the sizes and carves whatever the
 // source needs from the arena (it runs twice, on a sizing arena and then on the real one);
@@ -7,6 +8,7 @@
 // frame (the error, with errno where the OS gave one) and the end of a finite stream.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 
@@ -71,6 +73,14 @@ public:
 
     // Fills `frame` (views sized from the CameraFormat). Waits at most `timeout_ms` for a frame.
     virtual GrabResult grab(RgbdFrame& frame, int timeout_ms) noexcept = 0;
+
+    // One line of the source's own counters (pairing drops, reconnects, ...) into `out`, for the
+    // run summary; returns its length, 0 when the source keeps none.
+    virtual std::size_t formatStats(char* out, std::size_t size) const noexcept {
+        (void)out;
+        (void)size;
+        return 0;
+    }
 };
 
 }  // namespace pickline
