@@ -4,6 +4,7 @@
 find_package(Threads REQUIRED)
 file(GLOB PICKLINE_APP_PROFILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/profiles/*.cpp)
 add_library(pickline_app STATIC
+  camera_factory.cpp
   command_line.cpp
   frame_loop.cpp
   frame_ring.cpp

@@ -14,7 +14,7 @@
 #include <thread>
 #include <vector>
 
-#include "drivers/replay/replay_source.hpp"
+#include "firmware/app/camera_factory.hpp"
 #include "firmware/app/command_line.hpp"
 #include "firmware/app/frame_loop.hpp"
 #include "firmware/link/controller_link.hpp"
@@ -63,7 +63,7 @@ struct Program {
     CommandLine line;
     ProfileSettings settings;
     const ProfileEntry* profileEntry = nullptr;
-    std::unique_ptr<ReplaySource> source;
+    std::unique_ptr<CameraSource> source;
     std::unique_ptr<Profile> profile;
     FrameLoopOptions options;
     std::unique_ptr<FrameLoop> loop;
@@ -74,15 +74,6 @@ struct Program {
 
 Status chooseSourceAndProfile(Program& p) {
     const Config& c = p.config;
-    if (c.camera.source != CameraSourceKind::kReplay) {
-        return PICKLINE_FAIL(ErrorCode::kInvalidArgument,
-                             "%s: camera source %s is not built into this pickline yet; use --replay DIR",
-                             c.sourceName.c_str(), c.camera.source == CameraSourceKind::kV4l2 ? "v4l2" : "libcamera");
-    }
-    if (c.camera.replayDir.empty()) {
-        return PICKLINE_FAIL(ErrorCode::kInvalidArgument,
-                             "%s: no replay folder: set camera.replay_dir or pass --replay DIR", c.sourceName.c_str());
-    }
     p.profileEntry = findProfile(c.pipeline.profile);
     if (p.profileEntry == nullptr) {
         std::string known;
@@ -97,11 +88,7 @@ Status chooseSourceAndProfile(Program& p) {
                              "loop yet; use --segmenter truth on a replay with labels",
                              p.profile->name(), segmenterName(c.pipeline.segmenter));
     }
-    ReplayOptions replay;
-    replay.paced = c.camera.paced;
-    replay.loop = c.camera.loop;
-    replay.maxPngBytes = c.limits.maxPngBytes;
-    auto source = ReplaySource::open(c.camera.replayDir, replay);
+    auto source = makeCameraSource(c);
     if (!source) return std::unexpected(source.error());
     p.source = std::move(*source);
     return {};
@@ -113,8 +100,8 @@ void fillLoopOptions(Program& p) {
     const Config& c = p.config;
     FrameLoopOptions& o = p.options;
     o.segmenter = c.pipeline.segmenter;
-    // Paced replay behaves like a camera that keeps its rate; fast replay scores every frame.
-    o.dropWhenFull = c.camera.paced;
+    // A live camera keeps its rate, and paced replay behaves like one; fast replay scores every frame.
+    o.dropWhenFull = c.camera.source != CameraSourceKind::kReplay || c.camera.paced;
     o.ringSlots = c.limits.frameRing;
     o.maxLines = c.limits.maxLines;
     o.maxFruits = c.limits.maxFruits;
@@ -326,6 +313,7 @@ int runPickline(int argc, const char* const* argv) {
     installSignals();
     runThreads(*p.loop, p.config.camera.frameTimeout_ms);
     printSummary(*p.loop);
+    if (char stats[512]; p.source->formatStats(stats, sizeof stats) != 0) std::printf("pickline: %s\n", stats);
     if (p.link) {
         const LinkStats& ls = p.link->stats();
         std::printf("pickline: link %s: %llu messages sent, %llu send failures%s\n", p.link->name(),

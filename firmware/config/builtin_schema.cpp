@@ -15,6 +15,11 @@ constexpr EnumName kSourceNames[] = {
     {"libcamera", static_cast<int>(CameraSourceKind::kLibcamera)},
 };
 
+constexpr EnumName kColourFormatNames[] = {
+    {"yuyv", static_cast<int>(ColourFormatKind::kYuyv)},
+    {"rgb3", static_cast<int>(ColourFormatKind::kRgb3)},
+};
+
 constexpr EnumName kSegmenterNames[] = {
     {"truth", static_cast<int>(SegmenterKind::kTruth)},
     {"dnn", static_cast<int>(SegmenterKind::kDnn)},
@@ -37,6 +42,8 @@ constexpr const char* kDesign = "DESIGN.md";
 constexpr const char* kReplayFormat = "REPLAY-FORMAT.md";
 constexpr const char* kLitchiRange = "litchi paper Sec. II-B-1 (working range 550-1200 mm)";
 constexpr const char* kSensors = "Kinect v2 1920x1080 colour, 512x424 depth; D435i 1280x720 depth";
+constexpr const char* kD435i = "RealSense D435i (D400 series datasheet: 848x480 best depth, 30 fps)";
+constexpr const char* kCameras = "docs/cameras.md";
 constexpr const char* kBudget = "arena budget of one ARM board";
 constexpr const char* kBoard = "board wiring; -1: not wired";
 
@@ -54,6 +61,35 @@ constexpr KeySpec kCameraKeys[] = {
     numberKey<&C::frameTimeout_ms>("frame_timeout_ms", 10, 60000, "ms",
                                    "a frame later than this is a capture timeout",
                                    "30 frames at 30 fps"),
+    pathKey<&C::calibrationFile>("calibration_file",
+                                 "v4l2, libcamera: the camera pair's calibration.json (replay format); "
+                                 "required for v4l2",
+                                 kReplayFormat),
+    numberKey<&C::depthWidth>("depth_width", 16, 4096, "px", "v4l2: depth mode width", kD435i),
+    numberKey<&C::depthHeight>("depth_height", 16, 4096, "px", "v4l2: depth mode height", kD435i),
+    numberKey<&C::colourWidth>("colour_width", 16, 8192, "px",
+                               "v4l2, libcamera: colour mode width (even for yuyv)", kD435i),
+    numberKey<&C::colourHeight>("colour_height", 16, 8192, "px", "v4l2, libcamera: colour mode height",
+                                kD435i),
+    numberKey<&C::fps>("fps", 1, 300, "Hz", "v4l2: frame rate asked of both nodes", kD435i),
+    enumKey<&C::colourFormat>("colour_format", kColourFormatNames,
+                              "v4l2: colour node pixel format (yuyv is converted to RGB, BT.601)",
+                              "UVC colour default"),
+    numberKey<&C::bufferCount>("buffer_count", 2, 16, "buffers",
+                               "v4l2, libcamera: driver buffers per node (mmap ring)", kCameras),
+    numberKey<&C::pairingTolerance_us>("pairing_tolerance_us", 0, 1000000, "us",
+                                       "v4l2: most a depth and a colour timestamp may differ to pair; "
+                                       "below half the frame period",
+                                       "a quarter of a 30 fps period"),
+    numberKey<&C::reconnectMin_ms>("reconnect_min_ms", 1, 60000, "ms",
+                                   "v4l2: first wait before reconnecting a vanished camera", kCameras),
+    numberKey<&C::reconnectMax_ms>("reconnect_max_ms", 1, 600000, "ms",
+                                   "v4l2: longest wait between reconnect attempts (back-off doubles)",
+                                   kCameras),
+    numberKey<&C::depthUnit_mm>("depth_unit_mm", 0.001, 100.0, "mm",
+                                "v4l2: millimetres per Z16 depth count", kD435i),
+    stringKey<&C::libcameraId>("libcamera_id", 255, "libcamera: camera id; empty: the first camera",
+                               kCameras),
 };
 
 using L = LimitsConfig;

@@ -16,6 +16,7 @@
 namespace pickline {
 
 enum class CameraSourceKind : std::uint8_t { kReplay, kV4l2, kLibcamera };
+enum class ColourFormatKind : std::uint8_t { kYuyv, kRgb3 };  // v4l2 colour node pixel format
 enum class SegmenterKind : std::uint8_t { kTruth, kDnn, kGmm };
 enum class LinkKind : std::uint8_t { kNone, kSerial, kCan };
 enum class TriggerKind : std::uint8_t { kFreeRun, kGpio, kCommand };
@@ -28,6 +29,21 @@ struct CameraConfig {
     std::string depthDevice = "/dev/video0";   // v4l2
     std::string colourDevice = "/dev/video2";  // v4l2
     int frameTimeout_ms = 1000;     // capture: a frame later than this is a timeout
+    // Live cameras (docs/cameras.md). Defaults: RealSense D435i, depth 848x480 (its best depth
+    // mode), colour 1280x720 YUYV, 30 fps.
+    std::string calibrationFile;    // v4l2, libcamera: calibration.json (REPLAY-FORMAT.md)
+    int depthWidth = 848;           // v4l2
+    int depthHeight = 480;
+    int colourWidth = 1280;         // v4l2, libcamera
+    int colourHeight = 720;
+    int fps = 30;                   // v4l2
+    ColourFormatKind colourFormat = ColourFormatKind::kYuyv;  // v4l2
+    int bufferCount = 4;            // v4l2, libcamera: driver buffers per node
+    int pairingTolerance_us = 8000; // v4l2: depth and colour timestamps at most this far apart
+    int reconnectMin_ms = 100;      // v4l2: first wait after the camera vanished, doubling to max
+    int reconnectMax_ms = 5000;
+    double depthUnit_mm = 1.0;      // v4l2: millimetres per Z16 count (D435i default depth units)
+    std::string libcameraId;        // libcamera: camera id; empty: the first camera
 };
 
 struct LimitsConfig {

@@ -37,6 +37,39 @@ std::unexpected<Error> fail(ErrorCode code, const Config& config, std::string_vi
     return std::unexpected(Error::make(code, "%s: %s", where(config, key).c_str(), problem));
 }
 
+Status checkV4l2(const Config& c) {
+    const CameraConfig& k = c.camera;
+    if (k.depthDevice == k.colourDevice) {
+        return fail(ErrorCode::kInvalidArgument, c, "camera.colour_device",
+                    "camera.depth_device and camera.colour_device are both %s; a UVC RGB-D camera has "
+                    "one node for each (v4l2-ctl --list-devices)",
+                    k.depthDevice.c_str());
+    }
+    if (k.calibrationFile.empty()) {
+        return fail(ErrorCode::kNotFound, c, "camera.source",
+                    "missing required key camera.calibration_file (camera.source = \"v4l2\"); name the "
+                    "camera pair's calibration.json");
+    }
+    if (k.colourFormat == ColourFormatKind::kYuyv && k.colourWidth % 2 != 0) {
+        return fail(ErrorCode::kInvalidArgument, c, "camera.colour_width",
+                    "camera.colour_width = %d is odd; yuyv carries pixel pairs", k.colourWidth);
+    }
+    if (k.reconnectMin_ms > k.reconnectMax_ms) {
+        return fail(ErrorCode::kOutOfRange, c, "camera.reconnect_min_ms",
+                    "camera.reconnect_min_ms (%d ms) must not exceed camera.reconnect_max_ms (%d ms)",
+                    k.reconnectMin_ms, k.reconnectMax_ms);
+    }
+    // Past half a period a frame could pair with the wrong neighbour (frame_pairing.hpp).
+    const long long halfPeriod_us = 500000LL / k.fps;
+    if (k.pairingTolerance_us >= halfPeriod_us) {
+        return fail(ErrorCode::kOutOfRange, c, "camera.pairing_tolerance_us",
+                    "camera.pairing_tolerance_us = %d must be below half the frame period (%lld us at "
+                    "%d fps)",
+                    k.pairingTolerance_us, halfPeriod_us, k.fps);
+    }
+    return {};
+}
+
 Status checkCamera(const Config& c) {
     if (c.camera.source == CameraSourceKind::kReplay && c.camera.replayDir.empty()) {
         return fail(ErrorCode::kNotFound, c, "camera.source",
@@ -47,6 +80,9 @@ Status checkCamera(const Config& c) {
         (c.camera.depthDevice.empty() || c.camera.colourDevice.empty())) {
         return fail(ErrorCode::kNotFound, c, "camera.source",
                     "camera.source = \"v4l2\" needs camera.depth_device and camera.colour_device");
+    }
+    if (c.camera.source == CameraSourceKind::kV4l2) {
+        PICKLINE_TRY(checkV4l2(c));
     }
     return {};
 }

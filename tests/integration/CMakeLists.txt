@@ -11,3 +11,6 @@ endif()
 target_compile_definitions(pickline_integration_tests PRIVATE
   PICKLINE_EXECUTABLE="$<TARGET_FILE:pickline>"
   PICKLINE_EMULATOR="${PICKLINE_RUN_EMULATOR}")
+if(LIBCAMERA_FOUND)
+  target_compile_definitions(pickline_integration_tests PRIVATE PICKLINE_HAVE_LIBCAMERA=1)
+endif()

@@ -177,6 +177,27 @@ TEST_F(PicklineRunTest, CorruptFrameInTheMiddleIsAnErrorLineAndTheRestAreOk) {
     EXPECT_EQ(prof["frames"]["processed"], 7);
 }
 
+TEST_F(PicklineRunTest, LibcameraWithNoCameraSaysSoAndFails) {
+    if (std::filesystem::exists("/dev/media0")) GTEST_SKIP() << "a media controller exists here";
+    test::writeTextFile(config_, "[camera]\nsource = \"libcamera\"\n[pipeline]\nprofile = \"inspect\"\n"
+                                 "segmenter = \"gmm\"\n");
+    const RunResult r = run({"--config", config_});
+    EXPECT_NE(r.exitCode, 0) << r.out << r.err;
+#if PICKLINE_HAVE_LIBCAMERA
+    EXPECT_NE(r.err.find("libcamera: no camera found"), std::string::npos) << r.err;
+#else
+    EXPECT_NE(r.err.find("built without libcamera"), std::string::npos) << r.err;
+#endif
+}
+
+TEST_F(PicklineRunTest, V4l2WithoutItsCalibrationFailsNamingTheKey) {
+    test::writeTextFile(config_, "[camera]\nsource = \"v4l2\"\ncalibration_file = \"" + dir_.file("none.json") +
+                                     "\"\n[pipeline]\nprofile = \"inspect\"\nsegmenter = \"gmm\"\n");
+    const RunResult r = run({"--config", config_});
+    EXPECT_NE(r.exitCode, 0) << r.out << r.err;
+    EXPECT_NE(r.err.find("camera.calibration_file: "), std::string::npos) << r.err;
+}
+
 TEST_F(PicklineRunTest, FramesFlagStopsAfterN) {
     writeScene();
     const std::string t = dir_.file("targets.jsonl");

@@ -72,14 +72,15 @@ TEST(ValidateConfig, MinDepthEqualToMaxDepth) {
 }
 
 TEST(ValidateConfig, DnnNeedsAModel) {
-    const Config c = parseOk("[camera]\nsource = \"v4l2\"\n[pipeline]\nsegmenter = \"dnn\"\n");
+    const Config c = parseOk(
+        "[camera]\nsource = \"v4l2\"\ncalibration_file = \"cal.json\"\n[pipeline]\nsegmenter = \"dnn\"\n");
     EXPECT_THAT(validationFailure(c, ErrorCode::kNotFound),
-                HasSubstr("pickline.toml:4: missing required key pipeline.model_path "
+                HasSubstr("pickline.toml:5: missing required key pipeline.model_path "
                           "(pipeline.segmenter = \"dnn\")"));
 }
 
 TEST(ValidateConfig, TruthSegmenterNeedsReplay) {
-    const Config c = parseOk("[camera]\nsource = \"v4l2\"\n");
+    const Config c = parseOk("[camera]\nsource = \"v4l2\"\ncalibration_file = \"cal.json\"\n");
     EXPECT_THAT(validationFailure(c, ErrorCode::kInvalidArgument),
                 HasSubstr("pipeline.segmenter = \"truth\" reads a replay folder's label maps"));
 }
@@ -91,6 +92,30 @@ TEST(ValidateConfig, V4l2NeedsDevices) {
     EXPECT_THAT(validationFailure(c, ErrorCode::kNotFound),
                 HasSubstr("pickline.toml:2: camera.source = \"v4l2\" needs camera.depth_device and "
                           "camera.colour_device"));
+}
+
+TEST(ValidateConfig, V4l2NeedsItsCalibration) {
+    const Config c = parseOk("[camera]\nsource = \"v4l2\"\n[pipeline]\nsegmenter = \"gmm\"\n");
+    EXPECT_THAT(validationFailure(c, ErrorCode::kNotFound),
+                HasSubstr("pickline.toml:2: missing required key camera.calibration_file"));
+}
+
+TEST(ValidateConfig, V4l2ChecksModeAndTimingKeys) {
+    const std::string head = "[pipeline]\nsegmenter = \"gmm\"\n[camera]\nsource = \"v4l2\"\ncalibration_file = \"c.json\"\n";
+    EXPECT_THAT(validationFailure(parseOk(head + "depth_device = \"/dev/video4\"\ncolour_device = \"/dev/video4\"\n"),
+                                  ErrorCode::kInvalidArgument),
+                HasSubstr("are both /dev/video4"));
+    EXPECT_THAT(validationFailure(parseOk(head + "colour_width = 641\n"), ErrorCode::kInvalidArgument),
+                HasSubstr("camera.colour_width = 641 is odd; yuyv carries pixel pairs"));
+    EXPECT_THAT(validationFailure(parseOk(head + "reconnect_min_ms = 900\nreconnect_max_ms = 800\n"),
+                                  ErrorCode::kOutOfRange),
+                HasSubstr("camera.reconnect_min_ms (900 ms) must not exceed camera.reconnect_max_ms (800 ms)"));
+    EXPECT_THAT(validationFailure(parseOk(head + "fps = 90\n"), ErrorCode::kOutOfRange),
+                HasSubstr("camera.pairing_tolerance_us = 8000 must be below half the frame period (5555 us at "
+                          "90 fps)"));
+    const Config good = parseOk(head + "fps = 60\npairing_tolerance_us = 4000\ncolour_format = \"rgb3\"\n");
+    EXPECT_TRUE(validateConfig(good).has_value());
+    EXPECT_EQ(good.camera.colourFormat, ColourFormatKind::kRgb3);
 }
 
 TEST(ValidateConfig, LinkNeedsItsDevice) {
@@ -154,9 +179,9 @@ TEST(ApplyOverride, ChecksLikeTheFile) {
     const Status metres = applyOverride(c, "registration.max_depth_mm", "1.5", "--set");
     ASSERT_FALSE(metres.has_value());
     EXPECT_THAT(metres.error().message(), HasSubstr("looks like metres; write 1500"));
-    const Status unknown = applyOverride(c, "camera.fps", "30", "--set");
+    const Status unknown = applyOverride(c, "camera.frame_rate", "30", "--set");
     ASSERT_FALSE(unknown.has_value());
-    EXPECT_THAT(unknown.error().message(), HasSubstr("--set: no configuration key camera.fps"));
+    EXPECT_THAT(unknown.error().message(), HasSubstr("--set: no configuration key camera.frame_rate"));
 }
 
 TEST(ApplyOverride, ParsesNumbersBooleansAndNames) {
