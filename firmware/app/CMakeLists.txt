@@ -8,6 +8,7 @@ add_library(pickline_app STATIC
   command_line.cpp
   frame_loop.cpp
   frame_ring.cpp
+  loop_control.cpp
   pickline_app.cpp
   profile_registry.cpp
   profile_settings.cpp
@@ -18,7 +19,7 @@ add_library(pickline_app STATIC
 add_library(pickline::app ALIAS pickline_app)
 pickline_target_defaults(pickline_app)
 target_link_libraries(pickline_app PUBLIC pickline::replay pickline::camera pickline::config pickline::core
-                      pickline::litchi_branch pickline::controller_link pickline::target_encoding
+                      pickline::litchi_branch pickline::controller_link pickline::target_encoding pickline::gpio
                       Threads::Threads)
 
 add_executable(pickline main.cpp)

@@ -11,7 +11,7 @@ namespace pickline {
 namespace {
 
 enum class Flag { kConfig, kReplay, kProfile, kSegmenter, kFrames, kTargetsOut, kProfileOut,
-                  kSerial, kPaced, kFast, kLoop, kCheck, kHelp };
+                  kSerial, kCandumpOut, kPaced, kFast, kLoop, kCheck, kHelp };
 
 struct FlagSpec {
     const char* name;
@@ -26,7 +26,7 @@ constexpr FlagSpec kFlags[] = {
     {"--profile-out", Flag::kProfileOut, true}, {"--paced", Flag::kPaced, false},
     {"--fast", Flag::kFast, false},          {"--loop", Flag::kLoop, false},
     {"--check", Flag::kCheck, false},        {"--help", Flag::kHelp, false},
-    {"--serial", Flag::kSerial, true},
+    {"--serial", Flag::kSerial, true},       {"--candump-out", Flag::kCandumpOut, true},
 };
 
 Status setValue(CommandLine& out, Flag flag, const std::string& value) {
@@ -40,6 +40,7 @@ Status setValue(CommandLine& out, Flag flag, const std::string& value) {
         case Flag::kTargetsOut: out.targetsOut = value; break;
         case Flag::kProfileOut: out.profileOut = value; break;
         case Flag::kSerial: out.serialDevice = value; break;
+        case Flag::kCandumpOut: out.candumpOut = value; break;
         case Flag::kSegmenter:
             if (value == "dnn") out.segmenter = SegmenterKind::kDnn;
             else if (value == "gmm") out.segmenter = SegmenterKind::kGmm;
@@ -141,6 +142,14 @@ Status applyCommandLine(const CommandLine& line, Config& config) {
         PICKLINE_TRY(applyOverride(config, "link.kind", "serial", "--serial"));
         PICKLINE_TRY(applyOverride(config, "link.serial_device", line.serialDevice, "--serial"));
     }
+    if (!line.candumpOut.empty()) {
+        if (!line.serialDevice.empty()) {
+            return PICKLINE_FAIL(ErrorCode::kInvalidArgument,
+                                 "--serial and --candump-out both name the link; give one");
+        }
+        PICKLINE_TRY(applyOverride(config, "link.kind", "can_log", "--candump-out"));
+        PICKLINE_TRY(applyOverride(config, "link.can_log_path", line.candumpOut, "--candump-out"));
+    }
     return {};
 }
 
@@ -157,7 +166,7 @@ std::string usageText() {
     std::string text =
         "usage: pickline --config FILE [--replay DIR] [--profile NAME] [--segmenter dnn|gmm|truth]\n"
         "                [--frames N] [--targets-out FILE] [--profile-out FILE] [--paced|--fast]\n"
-        "                [--serial DEV] [--loop] [--check] [--help]\n"
+        "                [--serial DEV | --candump-out FILE] [--loop] [--check] [--help]\n"
         "\n"
         "  --config FILE       the firmware configuration (TOML)\n"
         "  --replay DIR        replay a recorded or generated folder as the camera\n"
@@ -167,6 +176,7 @@ std::string usageText() {
         "  --targets-out FILE  one JSON line of targets per frame\n"
         "  --profile-out FILE  per-stage timing summary as JSON, written at exit\n"
         "  --serial DEV        send the targets to the controller over this serial line (or pty)\n"
+        "  --candump-out FILE  encode the messages as CAN frames into a candump log ('-': stdout)\n"
         "  --paced, --fast     replay at the recorded rate, or as fast as possible\n"
         "  --loop              replay again after the last frame\n"
         "  --check             start up, print the configuration and exit\n"

@@ -19,6 +19,7 @@ struct CommandLine {
     std::string targetsOut;                 // --targets-out FILE
     std::string profileOut;                 // --profile-out FILE
     std::string serialDevice;               // --serial DEV: targets to the controller over this line
+    std::string candumpOut;                 // --candump-out FILE: the CAN frames into a candump log
     std::optional<bool> paced;              // --paced / --fast: replay pacing
     bool loop = false;                      // --loop: replay again after the last frame
     bool check = false;                     // --check: start up, report, exit without running

@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cstring>
 
+#include "firmware/protocol/message_text.hpp"
 #include "firmware/protocol/target_encoding.hpp"
 #include "firmware/app/monotonic_clock.hpp"
 #include "firmware/app/targets_json.hpp"
@@ -29,9 +30,30 @@ const char* const kNoLabels =
 
 Status FrameLoop::configure(const Config& config, const FrameLoopOptions& options, CameraSource& source,
                             Profile& profile, Arena& arena) {
+    Profile* const one[] = {&profile};
+    return configure(config, options, source, one, arena);
+}
+
+Status FrameLoop::configure(const Config& config, const FrameLoopOptions& options, CameraSource& source,
+                            std::span<Profile* const> profiles, Arena& arena) {
+    if (profiles.empty() || profiles.size() > static_cast<std::size_t>(kMaxProfiles)) {
+        return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "frame loop: %zu profiles, 1 to %d allowed",
+                             profiles.size(), kMaxProfiles);
+    }
     options_ = options;
     source_ = &source;
-    profile_ = &profile;
+    profileCount_ = static_cast<int>(profiles.size());
+    active_ = 0;
+    for (int i = 0; i < profileCount_; ++i) {
+        profiles_[i] = profiles[static_cast<std::size_t>(i)];
+        profileIds_[i] = profileIdOf(profiles_[i]->name());
+        for (int j = 0; j < i; ++j) {
+            if (profileIds_[j] == profileIds_[i]) {
+                return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "frame loop: profile %s is listed twice",
+                                     profiles_[i]->name());
+            }
+        }
+    }
     auto format = source.configure(arena);
     if (!format) return std::unexpected(format.error());
     format_ = *format;
@@ -50,7 +72,9 @@ Status FrameLoop::configure(const Config& config, const FrameLoopOptions& option
     ring.labels = options.segmenter == SegmenterKind::kTruth && format_.labels;
     ring.instances = false;  // no profile reads truth instances
     PICKLINE_TRY(ring_.configure(ring, format_, arena));
-    PICKLINE_TRY(profile.configure(config, format_.calibration, arena));
+    for (int i = 0; i < profileCount_; ++i) {
+        PICKLINE_TRY(profiles_[i]->configure(config, format_.calibration, arena));
+    }
     PICKLINE_TRY(targets_.lines.configure(static_cast<std::size_t>(options.maxLines), arena, "targets.lines"));
     PICKLINE_TRY(targets_.fruits.configure(static_cast<std::size_t>(options.maxFruits), arena, "targets.fruits"));
     PICKLINE_TRY(targets_.bunches.configure(static_cast<std::size_t>(options.maxBunches), arena, "targets.bunches"));
@@ -61,8 +85,9 @@ Status FrameLoop::configure(const Config& config, const FrameLoopOptions& option
     PICKLINE_TRY(profiler_.configure(arena));
     pending_ = false;
     handedOver_ = 0;
-    captured_ = dropped_ = timeouts_ = processed_ = errors_ = 0;
+    captured_ = dropped_ = timeouts_ = processed_ = errors_ = skipped_ = 0;
     writeFailures_ = 0;
+    resetControl();
     if (!arena.isSizing() && !ring_.empty().pop(current_)) {
         return PICKLINE_FAIL(ErrorCode::kInternal, "frame ring: no empty slot at start");
     }
@@ -75,7 +100,8 @@ CaptureStep FrameLoop::captureStep(int timeout_ms) noexcept {
         FrameSlot& slot = ring_.slot(current_);
         const std::int64_t start = monotonicNs();
         const GrabResult r = source_->grab(slot.frame, timeout_ms);
-        slot.grab_us = (monotonicNs() - start + 500) / 1000;
+        slot.grabbed_ns = monotonicNs();
+        slot.grab_us = (slot.grabbed_ns - start + 500) / 1000;
         switch (r.outcome()) {
             case GrabOutcome::kTimeout:
                 timeouts_.fetch_add(1, std::memory_order_relaxed);
@@ -117,9 +143,25 @@ void FrameLoop::abandonPending() noexcept {
 }
 
 bool FrameLoop::processStep() noexcept {
+    if (!mayProcess()) {
+        skipStale();
+        return false;
+    }
     std::uint32_t index = 0;
     if (!ring_.filled().pop(index)) return false;
     FrameSlot& slot = ring_.slot(index);
+    if (options_.trigger != TriggerKind::kFreeRun) {
+        if (options_.dropWhenFull && slot.grabbed_ns < triggerAt_ns_) {
+            // Grabbed before the trigger: not the frame the controller asked for.
+            skipped_.fetch_add(1, std::memory_order_relaxed);
+            ring_.empty().push(index);
+            return true;
+        }
+        --triggers_;
+        triggerAt_ns_ = monotonicNs();  // a further trigger waits for a frame after this one
+    }
+    Profile* const profile = profiles_[active_];
+    setReady(false);
     const std::int64_t start = monotonicNs();
     timer_.reset();
     targets_.clear();
@@ -132,10 +174,10 @@ bool FrameLoop::processStep() noexcept {
     } else {
         ConstLabelView labels;
         if (options_.segmenter == SegmenterKind::kTruth && slot.frame.hasLabels) labels = slot.frame.labels;
-        if (profile_->needsLabels() && labels.empty()) {
+        if (profile->needsLabels() && labels.empty()) {
             error = kNoLabels;
         } else {
-            status = profile_->process(slot.frame, labels, targets_, timer_);
+            status = profile->process(slot.frame, labels, targets_, timer_);
             if (!status) error = status.error().message();
         }
     }
@@ -150,6 +192,7 @@ bool FrameLoop::processStep() noexcept {
     if (error != nullptr) errors_.fetch_add(1, std::memory_order_relaxed);
     processed_.fetch_add(1, std::memory_order_relaxed);
     ring_.empty().push(index);  // last: the slot's error message was in use until here
+    setReady(!paused_);
     return true;
 }
 
@@ -158,10 +201,10 @@ void FrameLoop::writeLines(const FrameSlot& slot, const char* error) noexcept {
     TargetsLine t;
     t.frameId = slot.frame.frameId;
     t.t_us = slot.frame.colourTimestamp_us;
-    t.profile = profile_->name();
+    t.profile = profiles_[active_]->name();
     t.error = error;
     t.targets = &targets_;
-    t.outputs = profile_->outputs();
+    t.outputs = profiles_[active_]->outputs();
     t.stages = &timer_;
     if (!formatTargetsLine(line, t)) {
         line.clear();
@@ -179,9 +222,16 @@ void FrameLoop::writeLines(const FrameSlot& slot, const char* error) noexcept {
 }
 
 void FrameLoop::sendToController(const FrameSlot& slot, const char* error) noexcept {
-    ControllerLink* link = options_.link;
-    if (link == nullptr) return;
     const auto frameId = static_cast<std::uint32_t>(slot.frame.frameId < 0 ? 0 : slot.frame.frameId);
+    lastFrameId_ = frameId;
+    if (error != nullptr) {
+        // The fault is latched for the heartbeat and the fault line, and sent after FRAME.
+        const std::uint16_t code = slot.outcome == GrabOutcome::kError ? PL_FAULT_BAD_FRAME : PL_FAULT_PIPELINE;
+        faultBits_ = static_cast<std::uint16_t>(faultBits_ | PL_FAULT_BIT(code));
+        if (faultCounts_[code] < 0xFFFF) ++faultCounts_[code];
+        updateFaultLine();
+    }
+    if (options_.link == nullptr) return;
     const int refs = options_.baseFromCamera != nullptr ? 2 : 1;
     pl_message m{};
     m.type = PL_MSG_FRAME;
@@ -189,34 +239,32 @@ void FrameLoop::sendToController(const FrameSlot& slot, const char* error) noexc
     m.u.frame.status = error != nullptr ? PL_FRAME_ERROR
                        : (targets_.lines.overflowCount() + targets_.fruits.overflowCount() > 0 ? PL_FRAME_PARTIAL
                                                                                               : PL_FRAME_OK);
-    m.u.frame.profile = options_.profileId;
+    m.u.frame.profile = profileIds_[active_];
     m.u.frame.t_ms = static_cast<std::uint32_t>(slot.frame.colourTimestamp_us / 1000);
     m.u.frame.line_count = static_cast<std::uint8_t>(targets_.lines.size() > 255 ? 255 : targets_.lines.size());
     m.u.frame.fruit_count = static_cast<std::uint8_t>(targets_.fruits.size() > 255 ? 255 : targets_.fruits.size());
     m.u.frame.bunch_count = static_cast<std::uint8_t>(targets_.bunches.size() > 255 ? 255 : targets_.bunches.size());
     const std::int64_t total_us = timer_.count() > 0 ? timer_.us(timer_.count() - 1) : 0;
     m.u.frame.latency_ms = static_cast<std::uint8_t>(total_us / 1000 > 255 ? 255 : total_us / 1000);
-    // A failed send is counted in the link's statistics; the frame loop goes on.
-    (void)link->send(m);
+    (void)sendToLink(m);
     if (error != nullptr) {
         pl_message f{};
         f.type = PL_MSG_FAULT;
         f.u.fault.code = slot.outcome == GrabOutcome::kError ? PL_FAULT_BAD_FRAME : PL_FAULT_PIPELINE;
         f.u.fault.active = 1;
         f.u.fault.severity = 1;
-        const std::uint64_t raised = errors_.load(std::memory_order_relaxed) + 1;  // this frame's too
-        f.u.fault.count = static_cast<std::uint16_t>(raised > 0xFFFF ? 0xFFFF : raised);
+        f.u.fault.count = faultCounts_[f.u.fault.code];
         f.u.fault.frame_id = frameId;
-        (void)link->send(f);
+        (void)sendToLink(f);
         return;
     }
     for (int r = 0; r < refs; ++r) {
         const RigidTransform* t = r == 0 ? nullptr : options_.baseFromCamera;
         for (std::size_t i = 0; i < targets_.lines.size(); ++i) {
-            (void)link->send(encodeLine(targets_.lines[i], frameId, static_cast<std::uint8_t>(i), t));
+            (void)sendToLink(encodeLine(targets_.lines[i], frameId, static_cast<std::uint8_t>(i), t));
         }
         for (std::size_t i = 0; i < targets_.fruits.size(); ++i) {
-            (void)link->send(encodeFruit(targets_.fruits[i], frameId, static_cast<std::uint8_t>(i), t));
+            (void)sendToLink(encodeFruit(targets_.fruits[i], frameId, static_cast<std::uint8_t>(i), t));
         }
     }
 }
@@ -228,9 +276,9 @@ void FrameLoop::writeConsole(const FrameSlot& slot, const char* error) noexcept 
         out.append("error: %s", error);
     } else {
         out.append("ok: %s", targets_.summary[0] != '\0' ? targets_.summary : "-");
-        if (profile_->outputs() & kTargetLines) out.append(", %zu lines", targets_.lines.size());
-        if (profile_->outputs() & kTargetFruits) out.append(", %zu fruits", targets_.fruits.size());
-        if (profile_->outputs() & kTargetBunches) out.append(", %zu bunches", targets_.bunches.size());
+        if (profiles_[active_]->outputs() & kTargetLines) out.append(", %zu lines", targets_.lines.size());
+        if (profiles_[active_]->outputs() & kTargetFruits) out.append(", %zu fruits", targets_.fruits.size());
+        if (profiles_[active_]->outputs() & kTargetBunches) out.append(", %zu bunches", targets_.bunches.size());
     }
     out.append(" |");
     for (int i = 0; i < timer_.count(); ++i) {
@@ -264,6 +312,7 @@ FrameCounts FrameLoop::counts() const noexcept {
     c.processed = processed_.load(std::memory_order_relaxed);
     c.errors = errors_.load(std::memory_order_relaxed);
     c.dropped = dropped_.load(std::memory_order_relaxed);
+    c.skipped = skipped_.load(std::memory_order_relaxed);
     return c;
 }
 

@@ -8,6 +8,18 @@
 // either drops the frame it just grabbed (dropWhenFull: a live camera, or paced replay, which
 // behave like a camera that keeps its rate) or keeps it and waits for a slot (replay as fast as
 // possible, where every frame should be scored). Dropped frames are counted and reported.
+//
+//   serviceControl()  pipeline thread, between frames: the controller's commands (TRIGGER,
+//                  SELECT_PROFILE, PAUSE, RESUME, CLEAR_FAULTS, PING, each answered with an ACK),
+//                  the GPIO trigger edge, the heartbeat, the fault line, and the link's health.
+//
+// Trigger modes: free_run processes every frame; gpio and command process one frame per trigger.
+// A live source (dropWhenFull) then skips frames grabbed before the trigger, so the frame
+// processed is one taken after it; a replay keeps its frames in the ring until triggers take them
+// in order. Paused, no frame is processed (live frames are skipped, replay frames wait). Skipped
+// frames are counted. A link that fails is not waited for: messages are dropped and counted
+// while it is down, reported on the console at most once a second, and a FAULT message tells the
+// controller how many were lost once the link takes messages again.
 #pragma once
 
 #include <atomic>
@@ -16,6 +28,7 @@
 
 #include "firmware/link/controller_link.hpp"
 #include "drivers/camera/camera_source.hpp"
+#include "drivers/gpio/gpio_lines.hpp"
 #include "firmware/app/frame_ring.hpp"
 #include "firmware/app/frame_targets.hpp"
 #include "firmware/app/profile.hpp"
@@ -41,7 +54,18 @@ struct FrameLoopOptions {
     // baseFromCamera is set.
     ControllerLink* link = nullptr;
     const RigidTransform* baseFromCamera = nullptr;
-    std::uint8_t profileId = 0;     // pl_profile of the running profile, for FRAME messages
+    TriggerKind trigger = TriggerKind::kFreeRun;
+    GpioLines* gpio = nullptr;      // ready/fault outputs, trigger input (borrowed; null: none)
+    int heartbeat_ms = 0;           // HEARTBEAT period on the link; 0: none
+};
+
+struct ControlCounts {
+    std::uint64_t commands = 0;       // commands acted on and acknowledged OK
+    std::uint64_t refused = 0;        // well-formed commands answered with a NACK
+    std::uint64_t badCommands = 0;    // commands the link's intake refused, and broken frames
+    std::uint64_t heartbeats = 0;
+    std::uint64_t linkFailures = 0;   // messages the link did not take (failed or dropped while down)
+    std::uint64_t linkOutages = 0;    // times the link went down
 };
 
 enum class CaptureStep : std::uint8_t {
@@ -62,11 +86,27 @@ public:
     // profiler from `arena`. Run on a sizing arena first, then on the real one.
     Status configure(const Config& config, const FrameLoopOptions& options, CameraSource& source,
                      Profile& profile, Arena& arena);
+    // Several profiles, all configured into the arena; profiles[0] runs first, SELECT_PROFILE
+    // switches between them (by their pl_profile number) without allocating.
+    Status configure(const Config& config, const FrameLoopOptions& options, CameraSource& source,
+                     std::span<Profile* const> profiles, Arena& arena);
+    static constexpr int kMaxProfiles = 8;
 
     CaptureStep captureStep(int timeout_ms) noexcept;   // capture thread only
     bool processStep() noexcept;                        // pipeline thread only; false: nothing waits
     // At shutdown (capture thread): a frame kept while waiting for a slot counts as dropped.
     void abandonPending() noexcept;
+    // Pipeline thread, between frames (never blocks: polls with zero timeouts).
+    void serviceControl() noexcept;
+    // At shutdown (pipeline thread): frames still waiting for a trigger count as skipped.
+    void abandonWaiting() noexcept;
+    // Frames in the ring waiting for the pipeline.
+    std::size_t waiting() const noexcept { return ring_.filled().size(); }
+    bool paused() const noexcept { return paused_; }
+    const Profile& activeProfile() const noexcept { return *profiles_[active_]; }
+    std::uint16_t faultBits() const noexcept { return faultBits_; }
+    pl_heartbeat heartbeat() const noexcept;
+    ControlCounts controlCounts() const noexcept { return control_; }
 
     FrameCounts counts() const noexcept;
     std::uint64_t timeouts() const noexcept { return timeouts_.load(std::memory_order_relaxed); }
@@ -78,6 +118,19 @@ public:
     std::span<const char> lastTargetsLine() const noexcept { return {lineBuffer_.data(), lastLineBytes_}; }
 
 private:
+    void resetControl() noexcept;
+    static void onCommand(void* self, const pl_command& command, std::uint8_t seq);
+    void handleCommand(const pl_command& command) noexcept;
+    void answer(const pl_command& command, std::uint8_t result) noexcept;
+    void raiseFault(std::uint16_t code, std::uint32_t frameId, std::uint16_t detail) noexcept;
+    void clearFaults() noexcept;
+    bool mayProcess() const noexcept;
+    void skipStale() noexcept;
+    void setReady(bool ready) noexcept;
+    void updateFaultLine() noexcept;
+    bool sendToLink(const pl_message& message) noexcept;
+    void reportLink(std::int64_t now_ns, bool force) noexcept;
+    void writeText(const char* format, ...) noexcept __attribute__((format(printf, 2, 3)));
     void writeLines(const FrameSlot& slot, const char* error) noexcept;
     void sendToController(const FrameSlot& slot, const char* error) noexcept;
     void writeConsole(const FrameSlot& slot, const char* error) noexcept;
@@ -85,7 +138,10 @@ private:
 
     FrameLoopOptions options_;
     CameraSource* source_ = nullptr;
-    Profile* profile_ = nullptr;
+    Profile* profiles_[kMaxProfiles] = {};
+    std::uint8_t profileIds_[kMaxProfiles] = {};
+    int profileCount_ = 0;
+    int active_ = 0;
     CameraFormat format_;
     FrameRing ring_;
     FrameTargets targets_;
@@ -105,7 +161,30 @@ private:
     // Pipeline thread.
     std::atomic<std::uint64_t> processed_{0};
     std::atomic<std::uint64_t> errors_{0};
+    std::atomic<std::uint64_t> skipped_{0};
     std::uint64_t writeFailures_ = 0;
+    // Pipeline thread: control state.
+    bool paused_ = false;
+    std::uint32_t triggers_ = 0;            // triggers not yet given a frame
+    std::int64_t triggerAt_ns_ = 0;         // when the oldest of them came
+    bool ready_ = false;                    // last value set on the ready line
+    bool faultLine_ = false;
+    bool linesSet_ = false;                 // the lines were set at least once
+    std::uint16_t faultBits_ = 0;
+    std::uint16_t faultCounts_[16] = {};
+    std::uint32_t lastFrameId_ = 0;
+    std::int64_t start_ns_ = 0;
+    std::int64_t nextHeartbeat_ns_ = 0;
+    std::uint64_t seenReceiveErrors_ = 0;   // link receive errors + refused commands seen so far
+    ControlCounts control_;
+    // Link health (pipeline thread).
+    bool linkDown_ = false;
+    std::int64_t retryAt_ns_ = 0;
+    std::int64_t lastReport_ns_ = 0;
+    std::uint64_t failuresUnreported_ = 0;
+    std::uint64_t failuresThisOutage_ = 0;
+    std::uint16_t lastLinkFault_ = 0;
+    char linkError_[Error::kMaxMessage] = {};
 };
 
 }  // namespace pickline

@@ -22,6 +22,7 @@ struct FrameSlot {
     GrabOutcome outcome = GrabOutcome::kFrame;  // kFrame or kError once handed over
     std::optional<Error> error;     // why the grab failed (kError)
     std::int64_t grab_us = 0;       // time spent in grab(): decoding, for replay
+    std::int64_t grabbed_ns = 0;    // monotonic time grab() returned (triggers take later frames)
 };
 
 struct FrameRingOptions {
@@ -43,6 +44,7 @@ public:
     std::size_t slotBytes() const noexcept { return slotBytes_; }
 
     SpscIndexQueue& filled() noexcept { return filled_; }
+    const SpscIndexQueue& filled() const noexcept { return filled_; }
     SpscIndexQueue& empty() noexcept { return empty_; }
 
 private:

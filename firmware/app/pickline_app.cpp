@@ -14,6 +14,9 @@
 #include <thread>
 #include <vector>
 
+#include <Eigen/Geometry>
+
+#include "drivers/gpio/gpio_lines.hpp"
 #include "firmware/app/camera_factory.hpp"
 #include "firmware/app/command_line.hpp"
 #include "firmware/app/frame_loop.hpp"
@@ -54,6 +57,16 @@ const char* linkName(LinkKind kind) {
         case LinkKind::kNone: return "none";
         case LinkKind::kSerial: return "serial";
         case LinkKind::kCan: return "can";
+        case LinkKind::kCanLog: return "can_log";
+    }
+    return "unknown";
+}
+
+const char* triggerName(TriggerKind kind) {
+    switch (kind) {
+        case TriggerKind::kFreeRun: return "free_run";
+        case TriggerKind::kGpio: return "gpio";
+        case TriggerKind::kCommand: return "command";
     }
     return "unknown";
 }
@@ -65,6 +78,10 @@ struct Program {
     const ProfileEntry* profileEntry = nullptr;
     std::unique_ptr<CameraSource> source;
     std::unique_ptr<Profile> profile;
+    std::vector<std::unique_ptr<Profile>> moreProfiles;  // [link] profiles, for SELECT_PROFILE
+    std::vector<Profile*> profiles;                      // profile first, then moreProfiles
+    RigidTransform handEye;
+    std::unique_ptr<GpioLines> gpio;
     FrameLoopOptions options;
     std::unique_ptr<FrameLoop> loop;
     std::unique_ptr<Arena> arena;
@@ -94,7 +111,75 @@ Status chooseSourceAndProfile(Program& p) {
     return {};
 }
 
-std::uint8_t profileIdOf(const std::string& name);
+// The further profiles of link.profiles ("inspect, litchi_branch"), each made and checked like
+// pipeline.profile, so that SELECT_PROFILE only switches between objects configured at start-up.
+Status makeSelectableProfiles(Program& p) {
+    p.profiles = {p.profile.get()};
+    const std::string& list = p.config.link.profiles;
+    std::size_t from = 0;
+    while (from <= list.size()) {
+        std::size_t to = list.find(',', from);
+        if (to == std::string::npos) to = list.size();
+        std::string name = list.substr(from, to - from);
+        while (!name.empty() && name.front() == ' ') name.erase(0, 1);
+        while (!name.empty() && name.back() == ' ') name.pop_back();
+        from = to + 1;
+        if (name.empty()) continue;
+        const ProfileEntry* entry = findProfile(name);
+        if (entry == nullptr) {
+            return PICKLINE_FAIL(ErrorCode::kNotFound, "link.profiles: unknown profile '%s'", name.c_str());
+        }
+        if (profileIdOf(entry->name) == PL_PROFILE_NONE) {
+            return PICKLINE_FAIL(ErrorCode::kInvalidArgument,
+                                 "link.profiles: profile %s has no number in the wire protocol, so "
+                                 "SELECT_PROFILE cannot name it", entry->name);
+        }
+        bool listed = false;
+        for (const Profile* q : p.profiles) listed = listed || name == q->name();
+        if (listed) continue;  // pipeline.profile may be listed too
+        if (p.profiles.size() >= static_cast<std::size_t>(FrameLoop::kMaxProfiles)) {
+            return PICKLINE_FAIL(ErrorCode::kCapacity, "link.profiles: at most %d profiles in all",
+                                 FrameLoop::kMaxProfiles);
+        }
+        p.moreProfiles.push_back(entry->make(p.settings));
+        Profile* made = p.moreProfiles.back().get();
+        if (p.config.pipeline.segmenter != SegmenterKind::kTruth && made->needsLabels()) {
+            return PICKLINE_FAIL(ErrorCode::kInvalidArgument,
+                                 "link.profiles: profile %s needs a label map and segmenter %s is not "
+                                 "wired into the frame loop yet", made->name(),
+                                 segmenterName(p.config.pipeline.segmenter));
+        }
+        p.profiles.push_back(made);
+    }
+    return {};
+}
+
+// [hand_eye]: the quaternion and translation as the transform targets are sent through.
+Status makeHandEye(Program& p) {
+    const HandEyeConfig& h = p.config.handEye;
+    if (h.to == HandEyeKind::kNone) return {};
+    const Eigen::Quaterniond q(h.qw, h.qx, h.qy, h.qz);
+    p.handEye.rotation = q.normalized().toRotationMatrix();
+    p.handEye.translation_mm = Eigen::Vector3d(h.x_mm, h.y_mm, h.z_mm);
+    PICKLINE_TRY(p.handEye.validate("hand_eye"));
+    p.options.baseFromCamera = &p.handEye;
+    return {};
+}
+
+// [gpio]: the libgpiod lines, or the stand-in that accepts every call when no chip is named.
+Status openGpio(Program& p) {
+    const GpioConfig& g = p.config.gpio;
+    GpioOptions o;
+    o.chip = g.chip;
+    o.triggerLine = g.triggerLine;
+    o.readyLine = g.readyLine;
+    o.faultLine = g.faultLine;
+    auto lines = openGpioLines(o);
+    if (!lines) return std::unexpected(lines.error());
+    p.gpio = std::move(*lines);
+    p.options.gpio = p.gpio.get();
+    return {};
+}
 
 void fillLoopOptions(Program& p) {
     const Config& c = p.config;
@@ -109,15 +194,8 @@ void fillLoopOptions(Program& p) {
     o.reportEvery = c.output.reportEvery;
     o.consoleFd = STDOUT_FILENO;
     o.maxFrames = p.line.frames;
-    o.profileId = profileIdOf(c.pipeline.profile);
-}
-
-// The wire protocol's number for a profile name (FRAME and HEARTBEAT messages).
-std::uint8_t profileIdOf(const std::string& name) {
-    for (std::uint8_t id = 1; id <= PL_PROFILE_INSPECT; ++id) {
-        if (name == profileName(id)) return id;
-    }
-    return PL_PROFILE_NONE;
+    o.trigger = c.trigger;
+    o.heartbeat_ms = c.link.heartbeat_ms;
 }
 
 // The link to the end-effector controller from [link]; opened before the loop so that a missing
@@ -129,11 +207,15 @@ Status openLink(Program& p) {
         case LinkKind::kNone: return {};
         case LinkKind::kSerial: o.backend = LinkBackend::kSerial; break;
         case LinkKind::kCan: o.backend = LinkBackend::kCan; break;
+        case LinkKind::kCanLog: o.backend = LinkBackend::kCanLog; break;
     }
     o.serialDevice = l.serialDevice;
     o.serialBaud = l.serialBaud;
     o.canInterface = l.canInterface;
     o.canBaseId = l.canBaseId;
+    o.canFd = l.canFd;
+    o.canLogPath = l.canLogPath;
+    o.writeTimeout_ms = l.writeTimeout_ms;
     auto link = openControllerLink(o);
     if (!link) return std::unexpected(link.error());
     p.link = std::move(*link);
@@ -145,11 +227,11 @@ Status openLink(Program& p) {
 Status configureWithOneArena(Program& p) {
     p.loop = std::make_unique<FrameLoop>();
     Arena sizing = Arena::sizing();
-    PICKLINE_TRY(p.loop->configure(p.config, p.options, *p.source, *p.profile, sizing));
+    PICKLINE_TRY(p.loop->configure(p.config, p.options, *p.source, p.profiles, sizing));
     auto arena = Arena::create(sizing.used());
     if (!arena) return std::unexpected(arena.error());
     p.arena = std::make_unique<Arena>(std::move(*arena));
-    PICKLINE_TRY(p.loop->configure(p.config, p.options, *p.source, *p.profile, *p.arena));
+    PICKLINE_TRY(p.loop->configure(p.config, p.options, *p.source, p.profiles, *p.arena));
     if (p.arena->used() != sizing.used()) {
         return PICKLINE_FAIL(ErrorCode::kInternal, "arena: sizing pass counted %zu bytes, configuration used %zu",
                              sizing.used(), p.arena->used());
@@ -180,8 +262,21 @@ void printStartup(const Program& p) {
         std::printf("  note: the replay has no labels.png; profiles get no label map\n");
     }
     if (p.link) {
-        std::printf("  link %s: FRAME, LINE, FRUIT and FAULT messages per frame (protocol v%u)\n",
-                    p.link->name(), PL_PROTOCOL_VERSION);
+        std::printf("  link %s: FRAME, LINE, FRUIT and FAULT messages per frame (protocol v%u)", p.link->name(),
+                    PL_PROTOCOL_VERSION);
+        if (c.link.heartbeat_ms > 0) std::printf(", HEARTBEAT every %d ms", c.link.heartbeat_ms);
+        std::printf("\n");
+    }
+    std::printf("  trigger %s", triggerName(c.trigger));
+    if (p.profiles.size() > 1) {
+        std::printf("; SELECT_PROFILE may choose");
+        for (const Profile* q : p.profiles) std::printf(" %s", q->name());
+    }
+    std::printf("\n");
+    if (p.options.baseFromCamera != nullptr) {
+        const Eigen::Vector3d& t = p.handEye.translation_mm;
+        std::printf("  hand-eye: targets also in the %s frame (camera origin at %.1f, %.1f, %.1f mm)\n",
+                    c.handEye.to == HandEyeKind::kFlange ? "flange" : "base", t.x(), t.y(), t.z());
     }
     std::printf("source: %s\n", p.source->description());
     std::printf("arena: %.1f MiB (%zu bytes) in one allocation; %u frame slots of %.1f MiB\n",
@@ -198,7 +293,10 @@ void installSignals() {
     sigaction(SIGTERM, &sa, nullptr);
 }
 
-// Capture on its own thread (created here, at start-up); the pipeline on this one.
+// Capture on its own thread (created here, at start-up); the pipeline on this one, which also
+// serves the controller between frames. The run ends when the capture has ended and no frame is
+// left in the ring (in a triggered mode, a replay's frames wait there for their triggers), or on
+// a signal.
 void runThreads(FrameLoop& loop, int timeout_ms) {
     std::atomic<bool> captureDone{false};
     // The capture thread never takes the signals: they reach this thread, which stops both.
@@ -220,15 +318,18 @@ void runThreads(FrameLoop& loop, int timeout_ms) {
     pthread_sigmask(SIG_SETMASK, &previous, nullptr);
 
     while (true) {
+        loop.serviceControl();
         if (loop.processStep()) continue;
         if (captureDone.load(std::memory_order_acquire)) {
             while (loop.processStep()) {
             }
-            break;
+            if (loop.waiting() == 0 || gStop.load(std::memory_order_relaxed)) break;
         }
         pollPause();
     }
     capture.join();
+    loop.abandonWaiting();
+    loop.serviceControl();  // a last heartbeat or link report when one is due
 }
 
 void printSummary(const FrameLoop& loop) {
@@ -239,6 +340,19 @@ void printSummary(const FrameLoop& loop) {
                 static_cast<unsigned long long>(n.captured), static_cast<unsigned long long>(n.processed),
                 static_cast<unsigned long long>(n.errors), static_cast<unsigned long long>(n.dropped),
                 static_cast<unsigned long long>(loop.timeouts()));
+    if (n.skipped != 0) {
+        std::printf("pickline: %llu frames skipped (paused, or no trigger asked for them)\n",
+                    static_cast<unsigned long long>(n.skipped));
+    }
+    const ControlCounts cc = loop.controlCounts();
+    if (cc.commands + cc.refused + cc.badCommands + cc.heartbeats + cc.linkFailures != 0) {
+        std::printf("pickline: controller: %llu commands done, %llu refused, %llu bad; %llu heartbeats; "
+                    "%llu messages lost in %llu link outages; faults active 0x%04x\n",
+                    static_cast<unsigned long long>(cc.commands), static_cast<unsigned long long>(cc.refused),
+                    static_cast<unsigned long long>(cc.badCommands), static_cast<unsigned long long>(cc.heartbeats),
+                    static_cast<unsigned long long>(cc.linkFailures), static_cast<unsigned long long>(cc.linkOutages),
+                    loop.faultBits());
+    }
     if (loop.writeFailures() != 0) {
         std::printf("pickline: %llu writes of targets or console lines failed\n",
                     static_cast<unsigned long long>(loop.writeFailures()));
@@ -288,7 +402,9 @@ int runPickline(int argc, const char* const* argv) {
     if (auto s = applyCommandLine(p.line, p.config); !s) return startupError(s.error());
     if (auto s = validateConfig(p.config); !s) return startupError(s.error());
     if (auto s = chooseSourceAndProfile(p); !s) return startupError(s.error());
+    if (auto s = makeSelectableProfiles(p); !s) return startupError(s.error());
     fillLoopOptions(p);
+    if (auto s = makeHandEye(p); !s) return startupError(s.error());
     if (!p.config.output.targetsOut.empty()) {
         // Opened before configuring so that the loop writes to it; --check leaves it untouched.
         if (!p.line.check) {
@@ -302,6 +418,7 @@ int runPickline(int argc, const char* const* argv) {
     }
     if (!p.line.check) {
         if (auto s = openLink(p); !s) return startupError(s.error());
+        if (auto s = openGpio(p); !s) return startupError(s.error());
     }
     if (auto s = configureWithOneArena(p); !s) return startupError(s.error());
     printStartup(p);

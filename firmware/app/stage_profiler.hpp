@@ -32,6 +32,7 @@ struct FrameCounts {
     std::uint64_t processed = 0; // frames the pipeline finished (a targets line each)
     std::uint64_t errors = 0;    // processed frames with status error
     std::uint64_t dropped = 0;   // captured frames thrown away because the ring was full
+    std::uint64_t skipped = 0;   // captured frames not processed: paused, or no trigger for them
 };
 
 class StageProfiler {

@@ -30,6 +30,13 @@ constexpr EnumName kLinkNames[] = {
     {"none", static_cast<int>(LinkKind::kNone)},
     {"serial", static_cast<int>(LinkKind::kSerial)},
     {"can", static_cast<int>(LinkKind::kCan)},
+    {"can_log", static_cast<int>(LinkKind::kCanLog)},
+};
+
+constexpr EnumName kHandEyeNames[] = {
+    {"none", static_cast<int>(HandEyeKind::kNone)},
+    {"base", static_cast<int>(HandEyeKind::kBase)},
+    {"flange", static_cast<int>(HandEyeKind::kFlange)},
 };
 
 constexpr EnumName kTriggerNames[] = {
@@ -146,6 +153,23 @@ constexpr KeySpec kLinkKeys[] = {
     numberKey<&K::canBaseId>("can_base_id", 0, 2047, "CAN id",
                              "can: 11-bit base identifier of pickline's messages (0x300)",
                              "free block in the robot's DBC"),
+    boolKey<&K::canFd>("can_fd", "can, can_log: CAN FD, one frame per message; else classic CAN",
+                       "classic CAN: every controller speaks it"),
+    pathKey<&K::canLogPath>("can_log_path",
+                            "can_log: candump-format file the CAN frames go to (\"-\": standard "
+                            "output); required with can_log",
+                            "candump -l format (can-utils)"),
+    numberKey<&K::writeTimeout_ms>("write_timeout_ms", 0, 1000, "ms",
+                                   "a message the link cannot take in this time is dropped and "
+                                   "counted; the frame loop never waits longer",
+                                   "well under a 33 ms frame"),
+    numberKey<&K::heartbeat_ms>("heartbeat_ms", 0, 60000, "ms", "HEARTBEAT period; 0: none",
+                                "1 Hz, a controller's usual watchdog"),
+    stringKey<&K::profiles>("profiles", 255,
+                            "more profiles SELECT_PROFILE may switch to, comma-separated "
+                            "(\"inspect,litchi_branch\"); configured at start-up with "
+                            "pipeline.profile",
+                            "only pipeline.profile"),
 };
 
 using G = GpioConfig;
@@ -167,6 +191,26 @@ constexpr KeySpec kOutputKeys[] = {
                                "every frame while developing"),
 };
 
+using H = HandEyeConfig;
+constexpr const char* kHandEyeCal = "hand-eye calibration of the robot; identity until calibrated";
+constexpr KeySpec kHandEyeKeys[] = {
+    enumKey<&H::to>("to", kHandEyeNames,
+                    "frame the transform maps camera points into: base (camera fixed to the "
+                    "robot base) or flange (camera on the arm); none: camera frame only",
+                    "camera frame only until calibrated"),
+    numberKey<&H::qw>("qw", -1, 1, "", "rotation camera -> target frame, unit quaternion w",
+                      kHandEyeCal),
+    numberKey<&H::qx>("qx", -1, 1, "", "quaternion x", kHandEyeCal),
+    numberKey<&H::qy>("qy", -1, 1, "", "quaternion y", kHandEyeCal),
+    numberKey<&H::qz>("qz", -1, 1, "", "quaternion z", kHandEyeCal),
+    numberKey<&H::x_mm>("x_mm", -10000, 10000, "mm", "camera origin in the target frame, x",
+                        kHandEyeCal),
+    numberKey<&H::y_mm>("y_mm", -10000, 10000, "mm", "camera origin in the target frame, y",
+                        kHandEyeCal),
+    numberKey<&H::z_mm>("z_mm", -10000, 10000, "mm", "camera origin in the target frame, z",
+                        kHandEyeCal),
+};
+
 constexpr KeySpec kTriggerKeys[] = {
     enumKey<&Config::trigger>("mode", kTriggerNames,
                               "what starts a frame: free_run, the GPIO trigger line, or a "
@@ -185,6 +229,8 @@ constexpr SectionSpec kSections[] = {
     sectionOf<GpioConfig>("gpio", "Trigger, ready and fault lines (libgpiod)", kGpioKeys),
     sectionOf<OutputConfig>("output", "Files and console reports", kOutputKeys),
     sectionOf<Config>("trigger", "What starts a frame", kTriggerKeys),
+    sectionOf<HandEyeConfig>("hand_eye", "Camera to robot transform for base-frame targets",
+                             kHandEyeKeys),
 };
 
 }  // namespace
@@ -200,6 +246,7 @@ std::size_t bindBuiltinSections(Config& config, std::span<SectionBinding> out) {
         bindSection(kSections[2], config.registration), bindSection(kSections[3], config.pipeline),
         bindSection(kSections[4], config.link),         bindSection(kSections[5], config.gpio),
         bindSection(kSections[6], config.output),       bindSection(kSections[7], config),
+        bindSection(kSections[8], config.handEye),
     };
     if (out.size() < all.size()) {
         return 0;
@@ -212,7 +259,8 @@ std::size_t bindBuiltinSections(Config& config, std::span<SectionBinding> out) {
 
 std::array<const void*, kBuiltinSectionCount> builtinSectionObjects(const Config& config) {
     return {&config.camera, &config.limits, &config.registration, &config.pipeline,
-            &config.link,   &config.gpio,   &config.output,       &config};
+            &config.link,   &config.gpio,   &config.output,       &config,
+            &config.handEye};
 }
 
 }  // namespace pickline

@@ -18,7 +18,8 @@ namespace pickline {
 enum class CameraSourceKind : std::uint8_t { kReplay, kV4l2, kLibcamera };
 enum class ColourFormatKind : std::uint8_t { kYuyv, kRgb3 };  // v4l2 colour node pixel format
 enum class SegmenterKind : std::uint8_t { kTruth, kDnn, kGmm };
-enum class LinkKind : std::uint8_t { kNone, kSerial, kCan };
+enum class LinkKind : std::uint8_t { kNone, kSerial, kCan, kCanLog };
+enum class HandEyeKind : std::uint8_t { kNone, kBase, kFlange };
 enum class TriggerKind : std::uint8_t { kFreeRun, kGpio, kCommand };
 
 struct CameraConfig {
@@ -77,6 +78,24 @@ struct LinkConfig {
     int serialBaud = 115200;
     std::string canInterface = "can0";
     std::uint32_t canBaseId = 0x300;  // 11-bit base identifier of pickline's messages
+    bool canFd = false;               // can, can_log: one CAN FD frame per message
+    std::string canLogPath;           // can_log: candump-format file ("-": standard output)
+    int writeTimeout_ms = 5;          // a message the link cannot take in this time is dropped (counted)
+    int heartbeat_ms = 1000;          // HEARTBEAT period; 0: none
+    std::string profiles;             // more profiles SELECT_PROFILE may switch to ("a,b"), besides pipeline.profile
+};
+
+// The hand-eye transform: targets go to the controller in the camera frame and, when set, also
+// in the frame this maps into (PL_REF_BASE): p_to = R(q) * p_camera + t.
+struct HandEyeConfig {
+    HandEyeKind to = HandEyeKind::kNone;  // none, base (camera fixed to the robot base), flange (on the arm)
+    double qw = 1.0;                      // rotation camera -> target frame, unit quaternion
+    double qx = 0.0;
+    double qy = 0.0;
+    double qz = 0.0;
+    double x_mm = 0.0;                    // translation: the camera origin in the target frame
+    double y_mm = 0.0;
+    double z_mm = 0.0;
 };
 
 struct GpioConfig {
@@ -107,6 +126,7 @@ struct Config {
     LinkConfig link;
     GpioConfig gpio;
     OutputConfig output;
+    HandEyeConfig handEye;
     TriggerKind trigger = TriggerKind::kFreeRun;
     std::string sourceName;         // the file it came from, for messages
     std::vector<ConfigOrigin> origins;  // file line or flag of every key that was set

@@ -215,10 +215,10 @@ SectionBinding bindSection(const SectionSpec& spec, T& object) {
     return SectionBinding{&spec, &object, &schema_detail::kTypeTag<T>};
 }
 
-inline constexpr std::size_t kBuiltinSectionCount = 8;
+inline constexpr std::size_t kBuiltinSectionCount = 9;
 
 // The sections of Config, in the order of the reference: camera, limits, registration, pipeline,
-// link, gpio, output, trigger.
+// link, gpio, output, trigger, hand_eye.
 std::span<const SectionSpec> builtinSections();
 // builtinSections() bound to the members of `config`; returns kBuiltinSectionCount, or 0 when
 // `out` is too small.

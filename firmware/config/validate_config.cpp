@@ -1,6 +1,7 @@
 // validateConfig: the checks between keys, run after command-line overrides. Each message points
 // at the key that makes the requirement ("camera.source at line 3 says replay, so ...") or at the
 // flag that set it; a key left at its default points at the file.
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <string>
@@ -123,6 +124,23 @@ Status checkLink(const Config& c) {
         return fail(ErrorCode::kNotFound, c, "link.kind",
                     "missing required key link.can_interface (link.kind = \"can\")");
     }
+    if (c.link.kind == LinkKind::kCanLog && c.link.canLogPath.empty()) {
+        return fail(ErrorCode::kNotFound, c, "link.kind",
+                    "missing required key link.can_log_path (link.kind = \"can_log\"), or pass "
+                    "--candump-out FILE");
+    }
+    return {};
+}
+
+Status checkHandEye(const Config& c) {
+    const HandEyeConfig& h = c.handEye;
+    const double norm = std::sqrt(h.qw * h.qw + h.qx * h.qx + h.qy * h.qy + h.qz * h.qz);
+    if (h.to != HandEyeKind::kNone && std::fabs(norm - 1.0) > 1e-3) {
+        return fail(ErrorCode::kInvalidArgument, c, "hand_eye.qw",
+                    "hand_eye quaternion (qw %g, qx %g, qy %g, qz %g) has norm %.6f; a rotation "
+                    "needs a unit quaternion (within 0.001)",
+                    h.qw, h.qx, h.qy, h.qz, norm);
+    }
     return {};
 }
 
@@ -165,6 +183,11 @@ Status checkTrigger(const Config& c) {
         return fail(ErrorCode::kInvalidArgument, c, "trigger.mode",
                     "trigger.mode = \"command\" needs a link (link.kind = \"serial\" or \"can\")");
     }
+    if (c.trigger == TriggerKind::kCommand && c.link.kind == LinkKind::kCanLog) {
+        return fail(ErrorCode::kInvalidArgument, c, "trigger.mode",
+                    "trigger.mode = \"command\" needs a link that carries commands; link.kind = "
+                    "\"can_log\" only writes a log");
+    }
     return {};
 }
 
@@ -177,6 +200,7 @@ Status validateConfig(const Config& config) {
     PICKLINE_TRY(checkLink(config));
     PICKLINE_TRY(checkGpio(config));
     PICKLINE_TRY(checkTrigger(config));
+    PICKLINE_TRY(checkHandEye(config));
     return {};
 }
 

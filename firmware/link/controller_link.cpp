@@ -21,6 +21,13 @@ const char* linkBackendName(LinkBackend backend) noexcept {
     return "unknown";
 }
 
+void ControllerLink::sendAnswers() noexcept {
+    for (const pl_message& answer : intake_.answers()) {
+        if (!send(answer)) break;  // counted by send(); the rest would fail the same way
+    }
+    intake_.clearAnswers();
+}
+
 namespace {
 
 std::int64_t monotonicMicros() noexcept {
@@ -75,17 +82,9 @@ public:
             pl_message m{};
             std::uint8_t seq = 0;
             const int rc = pl_serial_decoder_push(&decoder_, bytes[i], &m, &seq);
-            if (rc < 0) {
-                ++stats_.receiveErrors;
-            } else if (rc == 1) {
-                if (m.type == PL_MSG_COMMAND) {
-                    ++stats_.commandsReceived;
-                    if (handler != nullptr) handler(context, m.u.command, seq);
-                } else {
-                    ++stats_.receiveErrors;  // the controller only sends commands
-                }
-            }
+            intake_.take(rc, m, seq, handler, context, stats_);
         }
+        sendAnswers();
         return {};
     }
 
@@ -113,6 +112,22 @@ CanFrame toCanFrame(const pl_can_frame& f) noexcept {
     std::memcpy(out.data, f.data, f.length);
     return out;
 }
+
+}  // namespace
+
+int decodeCanFrame(pl_can_decoder& decoder, const CanFrame& in, pl_message& out,
+                   std::uint8_t& seq) noexcept {
+    // pickline's identifiers are 11-bit: an extended frame is another node's, whatever its number.
+    if (in.extended) return 0;
+    pl_can_frame f{};
+    f.id = in.id;
+    f.fd = in.fd ? 1 : 0;
+    f.length = in.length > sizeof f.data ? static_cast<std::uint8_t>(sizeof f.data) : in.length;
+    std::memcpy(f.data, in.data, f.length);
+    return pl_can_decoder_push(&decoder, &f, &out, &seq);
+}
+
+namespace {
 
 class CanLink final : public ControllerLink {
 public:
@@ -146,28 +161,23 @@ public:
     }
 
     Status poll(CommandHandler handler, void* context, int timeout_ms) noexcept override {
+        Status status;
         for (int budget = 64; budget > 0; --budget) {
             CanFrame in;
             auto r = socket_.receive(in, timeout_ms);
             stats_.peerLost = socket_.stats().busOff;
-            if (!r) return std::unexpected(r.error());
-            if (*r == CanIo::kWouldBlock) return {};
+            if (!r) {
+                status = std::unexpected(r.error());
+                break;
+            }
+            if (*r == CanIo::kWouldBlock) break;
             timeout_ms = 0;
-            pl_can_frame f{};
-            f.id = in.id;
-            f.fd = in.fd ? 1 : 0;
-            f.length = in.length;
-            std::memcpy(f.data, in.data, in.length);
             pl_message m{};
             std::uint8_t seq = 0;
-            const int rc = pl_can_decoder_push(&decoder_, &f, &m, &seq);
-            if (rc < 0) ++stats_.receiveErrors;
-            if (rc == 1 && m.type == PL_MSG_COMMAND) {
-                ++stats_.commandsReceived;
-                if (handler != nullptr) handler(context, m.u.command, seq);
-            }
+            intake_.take(decodeCanFrame(decoder_, in, m, seq), m, seq, handler, context, stats_);
         }
-        return {};
+        sendAnswers();
+        return status;
     }
 
 private:

@@ -1,6 +1,8 @@
 // The link to the end-effector controller: pickline's messages out, the controller's commands in,
 // over a serial line, a SocketCAN bus, or a candump-format log where there is no bus.
-// Opening may allocate; send() and poll() never do.
+// Opening may allocate; send() and poll() never do. Every incoming message passes the
+// CommandIntake (command_intake.hpp): only valid commands reach the handler, the rest are counted
+// and answered.
 #pragma once
 
 #include <cstdint>
@@ -8,6 +10,8 @@
 #include <string>
 
 #include "algorithms/core/error.hpp"
+#include "drivers/link/can_frame.hpp"
+#include "firmware/link/command_intake.hpp"
 #include "firmware/protocol/pickline_protocol.h"
 
 namespace pickline {
@@ -25,34 +29,33 @@ struct LinkOptions {
     int writeTimeout_ms = 20;          // a send that cannot complete in this time fails (counted)
 };
 
-struct LinkStats {
-    std::uint64_t messagesSent = 0;
-    std::uint64_t sendFailures = 0;    // each also reported as a fault by the caller
-    std::uint64_t commandsReceived = 0;
-    std::uint64_t receiveErrors = 0;   // broken frames from the controller (CRC, framing, values)
-    bool peerLost = false;             // serial peer gone / CAN bus-off
-};
-
-// Called for each command that arrives; `context` is the caller's.
-using CommandHandler = void (*)(void* context, const pl_command& command, std::uint8_t seq);
-
 class ControllerLink {
 public:
     virtual ~ControllerLink() = default;
     virtual const char* name() const noexcept = 0;
     virtual Status send(const pl_message& message) noexcept = 0;
-    // Reads what has arrived (waiting at most timeout_ms), calling `handler` per command.
+    // Reads what has arrived (waiting at most timeout_ms), calling `handler` per valid command,
+    // then sends the answers to the invalid ones (a failed answer counts in sendFailures).
     virtual Status poll(CommandHandler handler, void* context, int timeout_ms) noexcept = 0;
     // Tries to reopen a lost device; a no-op for backends that cannot lose theirs.
     virtual Status reconnect() noexcept { return {}; }
     const LinkStats& stats() const noexcept { return stats_; }
 
 protected:
+    // Sends and clears the answers the intake queued during a poll.
+    void sendAnswers() noexcept;
+
     LinkStats stats_;
+    CommandIntake intake_;
 };
 
 Expected<std::unique_ptr<ControllerLink>> openControllerLink(const LinkOptions& options);
 
 const char* linkBackendName(LinkBackend backend) noexcept;
+
+// One received CAN frame into the protocol decoder, as CanLink does it: extended (29-bit) frames
+// are not pickline's and give 0; the result is pl_can_decoder_push's.
+int decodeCanFrame(pl_can_decoder& decoder, const CanFrame& in, pl_message& out,
+                   std::uint8_t& seq) noexcept;
 
 }  // namespace pickline

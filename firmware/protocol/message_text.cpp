@@ -1,6 +1,7 @@
 #include "firmware/protocol/message_text.hpp"
 
 #include <cstdio>
+#include <cstring>
 
 namespace pickline {
 
@@ -43,6 +44,13 @@ const char* profileName(std::uint8_t profile) noexcept {
     return profile < sizeof kNames / sizeof kNames[0] ? kNames[profile] : "unknown";
 }
 
+std::uint8_t profileIdOf(const char* name) noexcept {
+    for (std::uint8_t id = 1; id <= PL_PROFILE_INSPECT; ++id) {
+        if (std::strcmp(name, profileName(id)) == 0) return id;
+    }
+    return PL_PROFILE_NONE;
+}
+
 namespace {
 
 const char* refName(std::uint8_t ref) noexcept {
@@ -76,9 +84,12 @@ std::size_t describeMessage(const pl_message& m, char* out, std::size_t capacity
         case PL_MSG_HEARTBEAT: {
             const pl_heartbeat& h = m.u.heartbeat;
             static const char* const kStates[] = {"starting", "running", "paused", "fault"};
-            n = std::snprintf(out, capacity, "HEARTBEAT uptime=%.3fs state=%s profile=%s frames=%u fault=%s",
+            n = std::snprintf(out, capacity,
+                              "HEARTBEAT uptime=%.3fs state=%s profile=%s processed=%u captured=%u errors=%u "
+                              "dropped=%u fault=%s faults=0x%04x",
                               h.uptime_ms / 1000.0, h.state < 4 ? kStates[h.state] : "unknown",
-                              profileName(h.profile), h.frames_processed, faultCodeName(h.active_fault));
+                              profileName(h.profile), h.frames_processed, h.frames_captured, h.frame_errors,
+                              h.frames_dropped, faultCodeName(h.active_fault), h.fault_bits);
             break;
         }
         case PL_MSG_FRAME: {

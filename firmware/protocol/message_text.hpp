@@ -16,5 +16,7 @@ const char* messageTypeName(std::uint8_t type) noexcept;
 const char* faultCodeName(std::uint16_t code) noexcept;
 const char* commandName(std::uint8_t command) noexcept;
 const char* profileName(std::uint8_t profile) noexcept;
+// The pl_profile number of a profile name; PL_PROFILE_NONE for a name the protocol does not know.
+std::uint8_t profileIdOf(const char* name) noexcept;
 
 }  // namespace pickline

@@ -31,10 +31,34 @@ static void zero(uint8_t* p, size_t n) {
 }
 
 /* Groups per type, indexed by pl_msg_type. */
-static const uint8_t kGroups[PL_MSG_TYPE_COUNT] = {2, 1, 1, 2, 3, 6, 4, 5};
+static const uint8_t kGroups[PL_MSG_TYPE_COUNT] = {2, 1, 1, 4, 3, 6, 4, 5};
 
 size_t pl_message_groups(uint8_t type) {
     return type < PL_MSG_TYPE_COUNT ? kGroups[type] : 0u;
+}
+
+/* Bytes used per type (the layouts below); the rest of the last group is reserved. */
+static const uint8_t kUsedBytes[PL_MSG_TYPE_COUNT] = {12, 4, 4, 24, 14, 34, 23, 26};
+
+size_t pl_message_used_bytes(uint8_t type) {
+    return type < PL_MSG_TYPE_COUNT ? kUsedBytes[type] : 0u;
+}
+
+pl_ack_result pl_command_check(const pl_command* c) {
+    switch (c->command) {
+        case PL_CMD_SELECT_PROFILE:
+            return c->arg >= PL_PROFILE_LITCHI_BRANCH && c->arg <= PL_PROFILE_INSPECT
+                       ? PL_ACK_OK
+                       : PL_ACK_BAD_ARGUMENT;
+        case PL_CMD_TRIGGER:
+        case PL_CMD_PAUSE:
+        case PL_CMD_RESUME:
+        case PL_CMD_CLEAR_FAULTS:
+        case PL_CMD_PING:
+            return c->arg == 0u ? PL_ACK_OK : PL_ACK_BAD_ARGUMENT;
+        default:
+            return PL_ACK_UNKNOWN_COMMAND;
+    }
 }
 
 int pl_encode_payload(const pl_message* m, uint8_t* out, size_t capacity) {
@@ -71,6 +95,10 @@ int pl_encode_payload(const pl_message* m, uint8_t* out, size_t capacity) {
             g[0][5] = m->u.heartbeat.profile;
             put32(g[1], m->u.heartbeat.frames_processed);
             put16(g[1] + 4, m->u.heartbeat.active_fault);
+            put32(g[2], m->u.heartbeat.frames_captured);
+            put16(g[2] + 4, m->u.heartbeat.frame_errors);
+            put32(g[3], m->u.heartbeat.frames_dropped);
+            put16(g[3] + 4, m->u.heartbeat.fault_bits);
             break;
         case PL_MSG_FRAME:
             put32(g[0], m->u.frame.frame_id);
@@ -129,6 +157,9 @@ int pl_decode_payload(uint8_t type, const uint8_t* in, size_t length, pl_message
     size_t i;
     if (groups == 0) return PL_E_TYPE;
     if (length != groups * PL_GROUP_BYTES) return PL_E_LENGTH;
+    for (i = kUsedBytes[type]; i < length; ++i) {
+        if (in[i] != 0u) return PL_E_VALUE;
+    }
     for (i = 0; i < PL_MAX_GROUPS; ++i) g[i] = in + (i < groups ? i : 0) * PL_GROUP_BYTES;
     m->type = type;
     switch (type) {
@@ -158,6 +189,10 @@ int pl_decode_payload(uint8_t type, const uint8_t* in, size_t length, pl_message
             m->u.heartbeat.profile = g[0][5];
             m->u.heartbeat.frames_processed = get32(g[1]);
             m->u.heartbeat.active_fault = get16(g[1] + 4);
+            m->u.heartbeat.frames_captured = get32(g[2]);
+            m->u.heartbeat.frame_errors = get16(g[2] + 4);
+            m->u.heartbeat.frames_dropped = get32(g[3]);
+            m->u.heartbeat.fault_bits = get16(g[3] + 4);
             if (m->u.heartbeat.state > PL_STATE_FAULT) return PL_E_VALUE;
             break;
         case PL_MSG_FRAME:

@@ -43,7 +43,7 @@ typedef enum {
     PL_MSG_FAULT = 0x00,      /* pickline -> controller, offset 0: highest CAN priority */
     PL_MSG_COMMAND = 0x01,    /* controller -> pickline */
     PL_MSG_ACK = 0x02,        /* pickline -> controller: answer to a command */
-    PL_MSG_HEARTBEAT = 0x03,  /* pickline -> controller, periodic */
+    PL_MSG_HEARTBEAT = 0x03,  /* pickline -> controller, periodic (link.heartbeat_ms) */
     PL_MSG_FRAME = 0x04,      /* pickline -> controller: one per processed frame, before its targets */
     PL_MSG_LINE = 0x05,       /* picking line */
     PL_MSG_FRUIT = 0x06,      /* fruit pose */
@@ -142,7 +142,14 @@ typedef struct {
     uint8_t profile;      /* pl_profile */
     uint32_t frames_processed;
     uint16_t active_fault; /* the most severe active pl_fault_code, 0 none */
+    uint32_t frames_captured;
+    uint16_t frame_errors;   /* frames that failed (saturates) */
+    uint32_t frames_dropped; /* frames lost because the ring was full */
+    uint16_t fault_bits;     /* bit c set while fault code c is active (PL_FAULT_BIT) */
 } pl_heartbeat;
+
+/* The fault_bits bit of a fault code, as an unsigned int (codes 1..15). */
+#define PL_FAULT_BIT(code) (1u << (code))
 
 typedef struct {
     uint32_t frame_id;
@@ -220,7 +227,21 @@ typedef enum {
 /* Groups a message type occupies (0 for an unknown type). */
 size_t pl_message_groups(uint8_t type);
 
-/* Payload <-> message. Encode returns bytes written (groups * 6) or a negative pl_result. */
+/* Payload bytes a message type uses (0 for an unknown type); the bytes after them, to the end of
+ * its last group, are reserved: encoders write zero and decoders refuse anything else. */
+size_t pl_message_used_bytes(uint8_t type);
+
+/* Checks a decoded command against the commands of this protocol version. PL_ACK_OK, or
+ * PL_ACK_UNKNOWN_COMMAND for a code it does not define, or PL_ACK_BAD_ARGUMENT for an argument
+ * outside its range: SELECT_PROFILE takes a pl_profile from LITCHI_BRANCH to INSPECT, every
+ * other command takes 0. Commands carry only these integers: no length, index, address or path
+ * that a receiver could be made to follow. */
+pl_ack_result pl_command_check(const pl_command* command);
+
+/* Payload <-> message. Encode returns bytes written (groups * 6) or a negative pl_result.
+ * Decode refuses a wrong length (PL_E_LENGTH), a nonzero reserved byte or a field out of its
+ * range (PL_E_VALUE); it does not judge command codes (pl_command_check does, so that the
+ * receiver can answer a well-formed but unknown command with its token). */
 int pl_encode_payload(const pl_message* msg, uint8_t* out, size_t capacity);
 int pl_decode_payload(uint8_t type, const uint8_t* in, size_t length, pl_message* out);
 

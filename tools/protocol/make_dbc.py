@@ -28,7 +28,9 @@ MESSAGES = [
         [("command", 0, 8, False, 1, ""), ("result", 1, 8, False, 1, ""), ("token", 2, 16, False, 1, "")]]),
     ("HEARTBEAT", 0x03, [
         [("uptime_ms", 0, 32, False, 1, "ms"), ("state", 4, 8, False, 1, ""), ("profile", 5, 8, False, 1, "")],
-        [("frames_processed", 0, 32, False, 1, ""), ("active_fault", 4, 16, False, 1, "")]]),
+        [("frames_processed", 0, 32, False, 1, ""), ("active_fault", 4, 16, False, 1, "")],
+        [("frames_captured", 0, 32, False, 1, ""), ("frame_errors", 4, 16, False, 1, "")],
+        [("frames_dropped", 0, 32, False, 1, ""), ("fault_bits", 4, 16, False, 1, "")]]),
     ("FRAME", 0x04, [
         [("frame_id", 0, 32, False, 1, ""), ("status", 4, 8, False, 1, ""), ("profile", 5, 8, False, 1, "")],
         [("t_ms", 0, 32, False, 1, "ms"), ("line_count", 4, 8, False, 1, ""), ("fruit_count", 5, 8, False, 1, "")],

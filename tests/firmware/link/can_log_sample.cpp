@@ -59,7 +59,20 @@ int main(int argc, char** argv) {
     fruit.approach = Eigen::Vector3f(0.6f, 0.0f, -0.8f);
     fruit.branchId = 2;
     fruit.confidence = 0.93f;
-    const pl_message fm = encodeFruit(fruit, 2000u, 0, nullptr);
+    // The same fruit in the camera frame and, through a hand-eye transform (90 degrees about z,
+    // then 0.4 m up and 0.25 m along y), in the robot base frame.
+    RigidTransform baseFromCamera;
+    baseFromCamera.rotation << 0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0;
+    baseFromCamera.translation_mm = Eigen::Vector3d(0.0, 250.0, 400.0);
+    const RigidTransform* const refs[] = {nullptr, &baseFromCamera};
+    for (const RigidTransform* t : refs) {
+    const pl_message fm = encodeFruit(fruit, 2000u, 0, t);
+    if (t != nullptr && (fm.u.fruit.ref != PL_REF_BASE || fm.u.fruit.centre.x != 444 || fm.u.fruit.centre.y != 2833 ||
+                         fm.u.fruit.centre.z != 11777)) {
+        std::fprintf(stderr, "base-frame fruit at (%d, %d, %d) 0.1 mm, ref %u; expected (444, 2833, 11777), ref 1\n",
+                     fm.u.fruit.centre.x, fm.u.fruit.centre.y, fm.u.fruit.centre.z, fm.u.fruit.ref);
+        return 1;
+    }
     if (!(*link)->send(fm)) return 1;
     {
         const pl_fruit& f = fm.u.fruit;
@@ -72,11 +85,12 @@ int main(int argc, char** argv) {
                       f.approach.z * 1e-4, f.frame_id, f.index, f.ref, f.radius * 0.1, f.branch, f.confidence / 255.0, f.flags);
         expect("FRUIT", buf);
     }
+    }
     pl_message hb{};
     hb.type = PL_MSG_HEARTBEAT;
-    hb.u.heartbeat = {123456u, PL_STATE_RUNNING, PL_PROFILE_LITCHI_BRANCH, 42u, PL_FAULT_NONE};
+    hb.u.heartbeat = {123456u, PL_STATE_RUNNING, PL_PROFILE_LITCHI_BRANCH, 42u, PL_FAULT_NONE, 45u, 2u, 1u, 0x0410u};
     if (!(*link)->send(hb)) return 1;
-    expect("HEARTBEAT", "\"uptime_ms\": 123456, \"state\": 1, \"profile\": 1, \"frames_processed\": 42, \"active_fault\": 0");
+    expect("HEARTBEAT", "\"uptime_ms\": 123456, \"state\": 1, \"profile\": 1, \"frames_processed\": 42, \"active_fault\": 0, \"frames_captured\": 45, \"frame_errors\": 2, \"frames_dropped\": 1, \"fault_bits\": 1040");
     pl_message fault{};
     fault.type = PL_MSG_FAULT;
     fault.u.fault = {PL_FAULT_CAMERA_TIMEOUT, 1, 2, 3, 77u, 110};

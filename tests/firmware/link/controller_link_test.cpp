@@ -22,14 +22,14 @@ namespace {
 pl_message heartbeat(std::uint32_t frames) {
     pl_message m{};
     m.type = PL_MSG_HEARTBEAT;
-    m.u.heartbeat = {1000u, PL_STATE_RUNNING, PL_PROFILE_LITCHI_BRANCH, frames, PL_FAULT_NONE};
+    m.u.heartbeat = {1000u, PL_STATE_RUNNING, PL_PROFILE_LITCHI_BRANCH, frames, PL_FAULT_NONE, frames, 0u, 0u, 0u};
     return m;
 }
 
-std::vector<std::uint8_t> commandFrame(std::uint8_t code, std::uint16_t token) {
+std::vector<std::uint8_t> commandFrame(std::uint8_t code, std::uint16_t token, std::uint8_t arg = 0) {
     pl_message m{};
     m.type = PL_MSG_COMMAND;
-    m.u.command = {code, 0, token};
+    m.u.command = {code, arg, token};
     std::vector<std::uint8_t> out(PL_SERIAL_MAX_FRAME);
     const int n = pl_serial_encode(&m, 1, out.data(), out.size());
     out.resize(static_cast<std::size_t>(n));
@@ -114,6 +114,79 @@ TEST(SerialLink, CommandsThroughGarbageAndFloodsAreRecovered) {
     EXPECT_EQ(r.commands[1].command, PL_CMD_RESUME);
     EXPECT_EQ(r.commands[1].token, 3);
     EXPECT_GE((*link)->stats().receiveErrors, 3u);
+}
+
+TEST(SerialLink, RefusedCommandsAreAnsweredOverTheLine) {
+    Controller ctl;
+    LinkOptions o;
+    o.backend = LinkBackend::kSerial;
+    o.serialDevice = ctl.slaveName;
+    auto link = openControllerLink(o);
+    ASSERT_TRUE(link);
+    std::vector<std::uint8_t> stream;
+    for (const auto& f : {commandFrame(0x42, 7), commandFrame(PL_CMD_SELECT_PROFILE, 8, 200),
+                          commandFrame(PL_CMD_PING, 9)}) {
+        stream.insert(stream.end(), f.begin(), f.end());
+    }
+    ASSERT_TRUE(ctl.port.writeAll(stream, 1000));
+    Received r;
+    for (int i = 0; i < 50 && r.commands.size() < 1; ++i) ASSERT_TRUE((*link)->poll(collect, &r, 50));
+    ASSERT_EQ(r.commands.size(), 1u);  // only the valid PING reaches the handler
+    EXPECT_EQ(r.commands[0].token, 9);
+    EXPECT_EQ((*link)->stats().commandsRejected, 2u);
+    // The controller reads two ACKs with the refused tokens and the reasons.
+    pl_serial_decoder d;
+    pl_serial_decoder_init(&d);
+    std::vector<pl_ack> acks;
+    std::array<std::uint8_t, 256> buf{};
+    for (int tries = 0; tries < 20 && acks.size() < 2; ++tries) {
+        auto n = ctl.port.read(buf, 200);
+        ASSERT_TRUE(n);
+        for (std::size_t i = 0; i < *n; ++i) {
+            pl_message m{};
+            std::uint8_t seq = 0;
+            if (pl_serial_decoder_push(&d, buf[i], &m, &seq) == 1 && m.type == PL_MSG_ACK) acks.push_back(m.u.ack);
+        }
+    }
+    ASSERT_EQ(acks.size(), 2u);
+    EXPECT_EQ(acks[0].token, 7);
+    EXPECT_EQ(acks[0].result, PL_ACK_UNKNOWN_COMMAND);
+    EXPECT_EQ(acks[1].token, 8);
+    EXPECT_EQ(acks[1].result, PL_ACK_BAD_ARGUMENT);
+}
+
+TEST(CommandIntake, AnswersAreBoundedPerPoll) {
+    CommandIntake intake;
+    LinkStats stats;
+    int handled = 0;
+    auto handler = [](void* ctx, const pl_command&, std::uint8_t) { ++*static_cast<int*>(ctx); };
+    pl_message bad{};
+    bad.type = PL_MSG_COMMAND;
+    bad.u.command = {0x99, 0, 1};
+    for (int i = 0; i < 10; ++i) intake.take(1, bad, 0, handler, &handled, stats);
+    intake.take(PL_E_CRC, pl_message{}, 0, handler, &handled, stats);
+    pl_message ping{};
+    ping.type = PL_MSG_COMMAND;
+    ping.u.command = {PL_CMD_PING, 0, 2};
+    intake.take(1, ping, 0, handler, &handled, stats);
+    pl_message notACommand{};
+    notACommand.type = PL_MSG_FRAME;  // the controller never sends these
+    intake.take(1, notACommand, 0, handler, &handled, stats);
+    intake.take(0, ping, 0, handler, &handled, stats);  // nothing decoded yet: ignored
+    EXPECT_EQ(handled, 1);
+    EXPECT_EQ(stats.commandsReceived, 1u);
+    EXPECT_EQ(stats.commandsRejected, 10u);
+    EXPECT_EQ(stats.receiveErrors, 2u);
+    EXPECT_EQ(intake.answers().size(), CommandIntake::kMaxAnswers);
+    EXPECT_EQ(stats.answersDropped, 10u - CommandIntake::kMaxAnswers + 2u);  // the faults found no room either
+    intake.clearAnswers();
+    intake.take(PL_E_FRAMING, pl_message{}, 0, handler, &handled, stats);
+    intake.take(PL_E_CRC, pl_message{}, 0, handler, &handled, stats);
+    ASSERT_EQ(intake.answers().size(), 1u);  // one fault per poll, its count brought up to date
+    EXPECT_EQ(intake.answers()[0].type, PL_MSG_FAULT);
+    EXPECT_EQ(intake.answers()[0].u.fault.code, PL_FAULT_BAD_COMMAND);
+    EXPECT_EQ(intake.answers()[0].u.fault.count, 4u);
+    EXPECT_EQ(intake.answers()[0].u.fault.detail, static_cast<std::uint16_t>(-PL_E_FRAMING));
 }
 
 TEST(SerialLink, SendAndPollDoNotAllocate) {

@@ -34,7 +34,7 @@ std::vector<pl_message> examples() {
     out.push_back(m);
     m = {};
     m.type = PL_MSG_HEARTBEAT;
-    m.u.heartbeat = {3600000u, PL_STATE_RUNNING, PL_PROFILE_LITCHI_BRANCH, 99999u, PL_FAULT_NONE};
+    m.u.heartbeat = {3600000u, PL_STATE_RUNNING, PL_PROFILE_LITCHI_BRANCH, 99999u, PL_FAULT_NONE, 100002u, 3u, 7u, 0x0010u};
     out.push_back(m);
     m = {};
     m.type = PL_MSG_FRAME;
@@ -322,6 +322,50 @@ TEST(ProtocolCan, FdLengths) {
     EXPECT_EQ(pl_can_fd_length(38), 48);
     EXPECT_EQ(pl_can_fd_length(64), 64);
     EXPECT_EQ(pl_can_fd_length(65), 0);
+}
+
+}  // namespace
+}  // namespace pickline
+
+namespace pickline {
+namespace {
+
+TEST(Protocol, CommandCheckKnowsEveryCommandAndItsArgument) {
+    for (std::uint8_t code : {PL_CMD_TRIGGER, PL_CMD_PAUSE, PL_CMD_RESUME, PL_CMD_CLEAR_FAULTS, PL_CMD_PING}) {
+        pl_command c{code, 0, 1};
+        EXPECT_EQ(pl_command_check(&c), PL_ACK_OK) << int{code};
+        c.arg = 1;
+        EXPECT_EQ(pl_command_check(&c), PL_ACK_BAD_ARGUMENT) << int{code};
+    }
+    pl_command select{PL_CMD_SELECT_PROFILE, PL_PROFILE_LITCHI_BRANCH, 0};
+    EXPECT_EQ(pl_command_check(&select), PL_ACK_OK);
+    select.arg = PL_PROFILE_INSPECT;
+    EXPECT_EQ(pl_command_check(&select), PL_ACK_OK);
+    select.arg = PL_PROFILE_NONE;
+    EXPECT_EQ(pl_command_check(&select), PL_ACK_BAD_ARGUMENT);
+    select.arg = PL_PROFILE_INSPECT + 1;
+    EXPECT_EQ(pl_command_check(&select), PL_ACK_BAD_ARGUMENT);
+    for (int code : {0, 7, 0x80, 0xFF}) {
+        const pl_command c{static_cast<std::uint8_t>(code), 0, 0};
+        EXPECT_EQ(pl_command_check(&c), PL_ACK_UNKNOWN_COMMAND) << code;
+    }
+}
+
+TEST(Protocol, ReservedBytesMustBeZero) {
+    for (std::uint8_t type = 0; type < PL_MSG_TYPE_COUNT; ++type) {
+        const std::size_t bytes = pl_message_groups(type) * PL_GROUP_BYTES;
+        const std::size_t used = pl_message_used_bytes(type);
+        ASSERT_LE(used, bytes) << int{type};
+        ASSERT_GT(used, bytes - PL_GROUP_BYTES) << int{type};  // only the last group has slack
+        std::vector<std::uint8_t> payload(bytes, 0);
+        for (std::size_t i = used; i < bytes; ++i) {
+            payload.assign(bytes, 0);
+            payload[i] = 1;
+            pl_message m{};
+            EXPECT_EQ(pl_decode_payload(type, payload.data(), payload.size(), &m), PL_E_VALUE)
+                << int{type} << " byte " << i;
+        }
+    }
 }
 
 }  // namespace

@@ -1,0 +1,349 @@
+// The frame loop's control half (frame_loop.hpp): commands from the controller, trigger modes,
+// heartbeat, faults and the GPIO lines, and the link's health. Pipeline thread only.
+#include <cstdarg>
+#include <cstdio>
+#include <cstring>
+
+#include "firmware/app/frame_loop.hpp"
+#include "firmware/app/monotonic_clock.hpp"
+#include "firmware/app/text_buffer.hpp"
+#include "firmware/protocol/message_text.hpp"
+
+namespace pickline {
+
+namespace {
+
+// A link that failed is tried again after this long; meanwhile its messages are dropped.
+constexpr std::int64_t kLinkRetryNs = 100'000'000;
+// Link failures reach the console at most this often.
+constexpr std::int64_t kLinkReportNs = 1'000'000'000;
+// Triggers the loop keeps while frames are on their way; more are answered BUSY.
+constexpr std::uint32_t kMaxPendingTriggers = 8;
+
+std::uint8_t severityOf(std::uint16_t code) noexcept {
+    switch (code) {
+        case PL_FAULT_CAMERA_LOST:
+        case PL_FAULT_LINK_WRITE:
+        case PL_FAULT_LINK_BUS_OFF:
+        case PL_FAULT_CONFIG:
+        case PL_FAULT_MODEL: return 2;
+        default: return 1;
+    }
+}
+
+std::uint16_t saturate16(std::uint64_t v) noexcept {
+    return static_cast<std::uint16_t>(v > 0xFFFF ? 0xFFFF : v);
+}
+
+std::uint32_t saturate32(std::uint64_t v) noexcept {
+    return static_cast<std::uint32_t>(v > 0xFFFFFFFFu ? 0xFFFFFFFFu : v);
+}
+
+}  // namespace
+
+void FrameLoop::resetControl() noexcept {
+    paused_ = false;
+    triggers_ = 0;
+    triggerAt_ns_ = 0;
+    ready_ = faultLine_ = linesSet_ = false;
+    faultBits_ = 0;
+    std::memset(faultCounts_, 0, sizeof faultCounts_);
+    lastFrameId_ = 0;
+    start_ns_ = monotonicNs();
+    nextHeartbeat_ns_ = start_ns_;
+    seenReceiveErrors_ =
+        options_.link != nullptr ? options_.link->stats().receiveErrors + options_.link->stats().commandsRejected : 0;
+    control_ = {};
+    linkDown_ = false;
+    retryAt_ns_ = lastReport_ns_ = 0;
+    failuresUnreported_ = failuresThisOutage_ = 0;
+    lastLinkFault_ = 0;
+    linkError_[0] = '\0';
+}
+
+bool FrameLoop::mayProcess() const noexcept {
+    if (paused_) return false;
+    return options_.trigger == TriggerKind::kFreeRun || triggers_ > 0;
+}
+
+// A live source keeps its rate: frames nobody asked for go back to the capture at once, so the
+// one a trigger takes is fresh. A replay keeps them in order for the triggers to come.
+void FrameLoop::skipStale() noexcept {
+    if (!options_.dropWhenFull) return;
+    std::uint32_t index = 0;
+    while (ring_.filled().pop(index)) {
+        skipped_.fetch_add(1, std::memory_order_relaxed);
+        ring_.empty().push(index);
+    }
+}
+
+void FrameLoop::abandonWaiting() noexcept {
+    std::uint32_t index = 0;
+    while (ring_.filled().pop(index)) {
+        skipped_.fetch_add(1, std::memory_order_relaxed);
+        ring_.empty().push(index);
+    }
+}
+
+void FrameLoop::setReady(bool ready) noexcept {
+    if (options_.gpio == nullptr || (linesSet_ && ready == ready_)) return;
+    ready_ = ready;
+    (void)options_.gpio->setReady(ready);  // a failing line cannot stop the loop; the fault line says
+}
+
+void FrameLoop::updateFaultLine() noexcept {
+    const bool fault = faultBits_ != 0;
+    if (options_.gpio == nullptr || (linesSet_ && fault == faultLine_)) return;
+    faultLine_ = fault;
+    (void)options_.gpio->setFault(fault);
+}
+
+pl_heartbeat FrameLoop::heartbeat() const noexcept {
+    const FrameCounts n = counts();
+    pl_heartbeat h{};
+    h.uptime_ms = saturate32(static_cast<std::uint64_t>((monotonicNs() - start_ns_) / 1000000));
+    std::uint16_t worst = 0;
+    for (std::uint16_t c = 1; c < 16; ++c) {
+        if ((faultBits_ & PL_FAULT_BIT(c)) != 0 && (worst == 0 || severityOf(c) > severityOf(worst))) worst = c;
+    }
+    h.state = paused_ ? PL_STATE_PAUSED : (worst != 0 && severityOf(worst) >= 2 ? PL_STATE_FAULT : PL_STATE_RUNNING);
+    h.profile = profileIds_[active_];
+    h.frames_processed = saturate32(n.processed);
+    h.active_fault = worst;
+    h.frames_captured = saturate32(n.captured);
+    h.frame_errors = saturate16(n.errors);
+    h.frames_dropped = saturate32(n.dropped);
+    h.fault_bits = faultBits_;
+    return h;
+}
+
+void FrameLoop::serviceControl() noexcept {
+    if (!linesSet_) {
+        setReady(!paused_);
+        updateFaultLine();
+        linesSet_ = true;
+    }
+    const std::int64_t now = monotonicNs();
+    ControllerLink* link = options_.link;
+    if (link != nullptr && (!linkDown_ || now >= retryAt_ns_)) {
+        auto polled = link->poll(&FrameLoop::onCommand, this, 0);
+        if (!polled) {
+            // A controller that hung up: its commands are gone until the link comes back.
+            if (!linkDown_) ++control_.linkOutages;
+            linkDown_ = true;
+            retryAt_ns_ = now + kLinkRetryNs;
+            std::snprintf(linkError_, sizeof linkError_, "%s", polled.error().message());
+        }
+        // The link's intake has answered broken frames (one FAULT per poll) and refused
+        // commands (a NACK each) already; the loop counts them and latches the fault.
+        const LinkStats& ls = link->stats();
+        const std::uint64_t bad = ls.receiveErrors + ls.commandsRejected;
+        if (bad != seenReceiveErrors_) {
+            control_.badCommands += bad - seenReceiveErrors_;
+            seenReceiveErrors_ = bad;
+            faultBits_ = static_cast<std::uint16_t>(faultBits_ | PL_FAULT_BIT(PL_FAULT_BAD_COMMAND));
+            if (faultCounts_[PL_FAULT_BAD_COMMAND] < 0xFFFF) ++faultCounts_[PL_FAULT_BAD_COMMAND];
+            updateFaultLine();
+        }
+    }
+    if (options_.trigger == TriggerKind::kGpio && options_.gpio != nullptr) {
+        auto edge = options_.gpio->waitTrigger(0);
+        if (edge && *edge == TriggerWait::kTriggered && !paused_ && triggers_ < kMaxPendingTriggers) {
+            if (triggers_++ == 0) triggerAt_ns_ = now;
+        }
+    }
+    if (link != nullptr && options_.heartbeat_ms > 0 && now >= nextHeartbeat_ns_) {
+        nextHeartbeat_ns_ = now + static_cast<std::int64_t>(options_.heartbeat_ms) * 1000000;
+        pl_message m{};
+        m.type = PL_MSG_HEARTBEAT;
+        m.u.heartbeat = heartbeat();
+        if (sendToLink(m)) ++control_.heartbeats;
+    }
+    reportLink(now, false);
+}
+
+void FrameLoop::onCommand(void* self, const pl_command& command, std::uint8_t) {
+    static_cast<FrameLoop*>(self)->handleCommand(command);
+}
+
+void FrameLoop::handleCommand(const pl_command& c) noexcept {
+    switch (c.command) {
+        case PL_CMD_TRIGGER:
+            if (options_.trigger != TriggerKind::kCommand || paused_) {
+                answer(c, PL_ACK_REFUSED);  // free_run or gpio mode, or paused: not acted on
+                return;
+            }
+            if (triggers_ >= kMaxPendingTriggers) {
+                answer(c, PL_ACK_BUSY);
+                return;
+            }
+            if (triggers_++ == 0) triggerAt_ns_ = monotonicNs();
+            answer(c, PL_ACK_OK);
+            return;
+        case PL_CMD_SELECT_PROFILE:
+            for (int i = 0; i < profileCount_; ++i) {
+                if (profileIds_[i] == c.arg && c.arg != PL_PROFILE_NONE) {
+                    active_ = i;
+                    answer(c, PL_ACK_OK);
+                    return;
+                }
+            }
+            answer(c, PL_ACK_BAD_ARGUMENT);
+            raiseFault(PL_FAULT_BAD_COMMAND, lastFrameId_, c.arg);
+            return;
+        case PL_CMD_PAUSE:
+            paused_ = true;
+            triggers_ = 0;
+            setReady(false);
+            answer(c, PL_ACK_OK);
+            return;
+        case PL_CMD_RESUME:
+            paused_ = false;
+            setReady(true);
+            answer(c, PL_ACK_OK);
+            return;
+        case PL_CMD_CLEAR_FAULTS:
+            clearFaults();
+            answer(c, PL_ACK_OK);
+            return;
+        case PL_CMD_PING:
+            answer(c, PL_ACK_OK);
+            return;
+        default:
+            ++control_.badCommands;
+            answer(c, PL_ACK_UNKNOWN_COMMAND);
+            raiseFault(PL_FAULT_BAD_COMMAND, lastFrameId_, c.command);
+            return;
+    }
+}
+
+void FrameLoop::answer(const pl_command& c, std::uint8_t result) noexcept {
+    if (result == PL_ACK_OK) {
+        ++control_.commands;
+    } else if (result != PL_ACK_UNKNOWN_COMMAND) {
+        ++control_.refused;
+    }
+    pl_message m{};
+    m.type = PL_MSG_ACK;
+    m.u.ack.command = c.command;
+    m.u.ack.result = result;
+    m.u.ack.token = c.token;
+    (void)sendToLink(m);
+}
+
+void FrameLoop::raiseFault(std::uint16_t code, std::uint32_t frameId, std::uint16_t detail) noexcept {
+    if (code >= 16) return;
+    faultBits_ = static_cast<std::uint16_t>(faultBits_ | PL_FAULT_BIT(code));
+    if (faultCounts_[code] < 0xFFFF) ++faultCounts_[code];
+    updateFaultLine();
+    pl_message m{};
+    m.type = PL_MSG_FAULT;
+    m.u.fault.code = code;
+    m.u.fault.active = 1;
+    m.u.fault.severity = severityOf(code);
+    m.u.fault.count = faultCounts_[code];
+    m.u.fault.frame_id = frameId;
+    m.u.fault.detail = detail;
+    (void)sendToLink(m);
+}
+
+void FrameLoop::clearFaults() noexcept {
+    for (std::uint16_t c = 1; c < 16; ++c) {
+        if ((faultBits_ & PL_FAULT_BIT(c)) == 0) continue;
+        pl_message m{};
+        m.type = PL_MSG_FAULT;
+        m.u.fault.code = c;
+        m.u.fault.active = 0;
+        m.u.fault.severity = severityOf(c);
+        m.u.fault.count = faultCounts_[c];
+        m.u.fault.frame_id = lastFrameId_;
+        faultBits_ = static_cast<std::uint16_t>(faultBits_ & ~PL_FAULT_BIT(c));
+        (void)sendToLink(m);
+    }
+    updateFaultLine();
+}
+
+bool FrameLoop::sendToLink(const pl_message& message) noexcept {
+    ControllerLink* link = options_.link;
+    if (link == nullptr) return false;
+    const std::int64_t now = monotonicNs();
+    if (linkDown_ && now < retryAt_ns_) {
+        ++control_.linkFailures;
+        ++failuresUnreported_;
+        ++failuresThisOutage_;
+        return false;
+    }
+    if (linkDown_ && link->stats().peerLost) {
+        auto reopened = link->reconnect();
+        if (!reopened) {
+            retryAt_ns_ = now + kLinkRetryNs;
+            ++control_.linkFailures;
+            ++failuresUnreported_;
+            ++failuresThisOutage_;
+            std::snprintf(linkError_, sizeof linkError_, "%s", reopened.error().message());
+            return false;
+        }
+    }
+    auto sent = link->send(message);
+    if (!sent) {
+        if (!linkDown_) ++control_.linkOutages;
+        linkDown_ = true;
+        retryAt_ns_ = now + kLinkRetryNs;
+        ++control_.linkFailures;
+        ++failuresUnreported_;
+        ++failuresThisOutage_;
+        lastLinkFault_ = link->stats().peerLost && std::strcmp(link->name(), "can") == 0 ? PL_FAULT_LINK_BUS_OFF
+                                                                                          : PL_FAULT_LINK_WRITE;
+        faultBits_ = static_cast<std::uint16_t>(faultBits_ | PL_FAULT_BIT(lastLinkFault_));
+        if (faultCounts_[lastLinkFault_] < 0xFFFF) ++faultCounts_[lastLinkFault_];
+        updateFaultLine();
+        std::snprintf(linkError_, sizeof linkError_, "%s", sent.error().message());
+        reportLink(now, false);
+        return false;
+    }
+    if (linkDown_) {
+        // Back: tell the controller what it missed, then carry on.
+        linkDown_ = false;
+        const std::uint64_t lost = failuresThisOutage_;
+        failuresThisOutage_ = 0;
+        reportLink(now, true);
+        writeText("pickline: link %s is back; %llu messages were lost while it was down\n", link->name(),
+                  static_cast<unsigned long long>(lost));
+        pl_message f{};
+        f.type = PL_MSG_FAULT;
+        f.u.fault.code = lastLinkFault_ != 0 ? lastLinkFault_ : std::uint16_t{PL_FAULT_LINK_WRITE};
+        f.u.fault.active = 1;
+        f.u.fault.severity = 2;
+        f.u.fault.count = faultCounts_[f.u.fault.code];
+        f.u.fault.frame_id = lastFrameId_;
+        f.u.fault.detail = saturate16(lost);
+        (void)link->send(f);  // if this one fails too, the next send finds the link down again
+    }
+    return true;
+}
+
+void FrameLoop::reportLink(std::int64_t now_ns, bool force) noexcept {
+    if (failuresUnreported_ == 0 || (!force && now_ns - lastReport_ns_ < kLinkReportNs && lastReport_ns_ != 0)) {
+        return;
+    }
+    writeText("pickline: link %s: %llu messages not sent (%llu in all): %s\n",
+              options_.link != nullptr ? options_.link->name() : "none",
+              static_cast<unsigned long long>(failuresUnreported_),
+              static_cast<unsigned long long>(control_.linkFailures), linkError_);
+    failuresUnreported_ = 0;
+    lastReport_ns_ = now_ns;
+}
+
+void FrameLoop::writeText(const char* format, ...) noexcept {
+    if (options_.consoleFd < 0) return;
+    char text[Error::kMaxMessage + 160];
+    va_list args;
+    va_start(args, format);
+    const int n = std::vsnprintf(text, sizeof text, format, args);
+    va_end(args);
+    if (n <= 0) return;
+    const std::size_t size = static_cast<std::size_t>(n) < sizeof text ? static_cast<std::size_t>(n) : sizeof text - 1;
+    writeAll(options_.consoleFd, text, size);
+}
+
+}  // namespace pickline

@@ -1,0 +1,393 @@
+// The frame loop's control half (loop_control.cpp): commands from the controller answered with
+// ACK/NACK, the trigger modes, pause and resume, the heartbeat, the ready and fault lines,
+// targets in the base frame, and link failures reported while the loop goes on.
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "drivers/replay/replay_source.hpp"
+#include "firmware/app/frame_loop.hpp"
+#include "firmware/app/profiles/inspect_profile.hpp"
+#include "tests/drivers/replay/replay_fixture.hpp"
+#include "tests/support/alloc_guard.hpp"
+
+namespace pickline {
+namespace {
+
+// A controller at the other end: commands go in through the link's own intake, every message
+// pickline sends is kept (capacity reserved, so sending allocates nothing).
+class FakeLink final : public ControllerLink {
+public:
+    FakeLink() {
+        sent.reserve(4096);
+        inbox.reserve(64);
+    }
+    const char* name() const noexcept override { return "fake"; }
+    Status send(const pl_message& message) noexcept override {
+        if (failSends) {
+            ++stats_.sendFailures;
+            return PICKLINE_FAIL(ErrorCode::kIo, "fake link: write failed");
+        }
+        ++stats_.messagesSent;
+        if (sent.size() < sent.capacity()) sent.push_back(message);
+        return {};
+    }
+    Status poll(CommandHandler handler, void* context, int) noexcept override {
+        for (const pl_command& c : inbox) {
+            pl_message m{};
+            m.type = PL_MSG_COMMAND;
+            m.u.command = c;
+            intake_.take(1, m, 0, handler, context, stats_);
+        }
+        inbox.clear();
+        for (int i = 0; i < garbage; ++i) intake_.take(PL_E_CRC, pl_message{}, 0, handler, context, stats_);
+        garbage = 0;
+        sendAnswers();
+        return {};
+    }
+
+    void command(std::uint8_t code, std::uint8_t arg, std::uint16_t token) {
+        inbox.push_back(pl_command{code, arg, token});
+    }
+    std::vector<pl_message> ofType(std::uint8_t type) const {
+        std::vector<pl_message> out;
+        for (const pl_message& m : sent) {
+            if (m.type == type) out.push_back(m);
+        }
+        return out;
+    }
+    pl_ack lastAck() const {
+        const auto acks = ofType(PL_MSG_ACK);
+        return acks.empty() ? pl_ack{0xFF, 0xFF, 0} : acks.back().u.ack;
+    }
+
+    std::vector<pl_message> sent;
+    std::vector<pl_command> inbox;
+    int garbage = 0;
+    bool failSends = false;
+};
+
+// One fruit per frame at a fixed camera-frame point, for the base-frame messages.
+class OneFruitProfile final : public Profile {
+public:
+    const char* name() const noexcept override { return "citrus_fruit"; }
+    unsigned outputs() const noexcept override { return kTargetFruits; }
+    bool needsLabels() const noexcept override { return false; }
+    Status configure(const Config&, const Calibration&, Arena&) override { return {}; }
+    Status process(const RgbdFrame&, ConstLabelView, FrameTargets& targets, StageTimer& timer) noexcept override {
+        FruitPose f;
+        f.id = 0;
+        f.centre_mm = Eigen::Vector3f(100.0f, -20.0f, 800.0f);
+        f.radius_mm = 30.0f;
+        f.confidence = 1.0f;
+        (void)targets.fruits.push(f);
+        timer.record("fruit", 1);
+        return {};
+    }
+};
+
+class LoopControlTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        spec_.frames = 6;
+        test::writeReplayFixture(dir_.path(), spec_);
+        options_.link = &link_;
+        options_.gpio = &gpio_;
+        options_.dropWhenFull = false;
+        options_.ringSlots = 8;  // every frame of the replay fits
+        options_.heartbeat_ms = 0;
+    }
+    void TearDown() override {
+        if (consoleFd_ >= 0) ::close(consoleFd_);
+    }
+    void start(std::vector<Profile*> profiles = {}) {
+        if (profiles.empty()) profiles = {&inspect_};
+        ReplayOptions ro;
+        ro.maxPngBytes = 1u << 20;
+        auto s = ReplaySource::open(dir_.path(), ro);
+        ASSERT_TRUE(s) << s.error().message();
+        source_ = std::move(*s);
+        consoleFd_ = ::open(dir_.file("console.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        options_.consoleFd = consoleFd_;
+        loop_ = std::make_unique<FrameLoop>();
+        Arena sizing = Arena::sizing();
+        ASSERT_TRUE(loop_->configure(config_, options_, *source_, profiles, sizing));
+        auto a = Arena::create(sizing.used());
+        ASSERT_TRUE(a);
+        arena_ = std::make_unique<Arena>(std::move(*a));
+        auto c = loop_->configure(config_, options_, *source_, profiles, *arena_);
+        ASSERT_TRUE(c) << c.error().message();
+    }
+    void captureAll() {
+        while (loop_->captureStep(1000) == CaptureStep::kHandedOver) {
+        }
+    }
+    int processAll() {
+        int n = 0;
+        while (loop_->processStep()) ++n;
+        return n;
+    }
+    std::string console() { return test::readTextFile(dir_.file("console.txt")); }
+
+    test::TempDir dir_;
+    test::ReplayFixtureSpec spec_;
+    Config config_;
+    FrameLoopOptions options_;
+    InspectProfile inspect_;
+    FakeLink link_;
+    FakeGpioLines gpio_;
+    std::unique_ptr<ReplaySource> source_;
+    std::unique_ptr<FrameLoop> loop_;
+    std::unique_ptr<Arena> arena_;
+    int consoleFd_ = -1;
+};
+
+TEST_F(LoopControlTest, EveryCommandIsAnsweredWithItsToken) {
+    start();
+    link_.command(PL_CMD_PING, 0, 0x1234);
+    loop_->serviceControl();
+    EXPECT_EQ(link_.lastAck().command, PL_CMD_PING);
+    EXPECT_EQ(link_.lastAck().result, PL_ACK_OK);
+    EXPECT_EQ(link_.lastAck().token, 0x1234);
+
+    link_.command(PL_CMD_PAUSE, 0, 1);
+    loop_->serviceControl();
+    EXPECT_TRUE(loop_->paused());
+    EXPECT_EQ(link_.lastAck().result, PL_ACK_OK);
+    link_.command(PL_CMD_RESUME, 0, 2);
+    loop_->serviceControl();
+    EXPECT_FALSE(loop_->paused());
+    EXPECT_EQ(link_.lastAck().token, 2);
+
+    // A trigger in free-run mode is not acted on: refused, with its token.
+    link_.command(PL_CMD_TRIGGER, 0, 3);
+    loop_->serviceControl();
+    EXPECT_EQ(link_.lastAck().result, PL_ACK_REFUSED);
+    EXPECT_EQ(link_.lastAck().token, 3);
+
+    // Unknown codes and bad arguments are refused by the intake before the loop sees them.
+    link_.command(0x7E, 0, 4);
+    loop_->serviceControl();
+    EXPECT_EQ(link_.lastAck().result, PL_ACK_UNKNOWN_COMMAND);
+    EXPECT_EQ(link_.lastAck().token, 4);
+    link_.command(PL_CMD_PAUSE, 9, 5);
+    loop_->serviceControl();
+    EXPECT_EQ(link_.lastAck().result, PL_ACK_BAD_ARGUMENT);
+    EXPECT_FALSE(loop_->paused());
+
+    EXPECT_EQ(loop_->controlCounts().commands, 3u);  // ping, pause, resume
+    EXPECT_EQ(loop_->controlCounts().refused, 1u);   // the free-run trigger
+    EXPECT_EQ(loop_->controlCounts().badCommands, 2u);  // the unknown code, the bad argument
+    EXPECT_NE(loop_->faultBits() & PL_FAULT_BIT(PL_FAULT_BAD_COMMAND), 0u);
+    EXPECT_EQ(link_.ofType(PL_MSG_ACK).size(), 6u);
+}
+
+TEST_F(LoopControlTest, SelectProfileSwitchesBetweenConfiguredProfiles) {
+    OneFruitProfile fruit;
+    start({&inspect_, &fruit});
+    EXPECT_STREQ(loop_->activeProfile().name(), "inspect");
+    link_.command(PL_CMD_SELECT_PROFILE, PL_PROFILE_CITRUS_FRUIT, 10);
+    loop_->serviceControl();
+    EXPECT_EQ(link_.lastAck().result, PL_ACK_OK);
+    EXPECT_STREQ(loop_->activeProfile().name(), "citrus_fruit");
+    EXPECT_EQ(loop_->heartbeat().profile, PL_PROFILE_CITRUS_FRUIT);
+    // A protocol profile this pickline did not configure: a bad argument, the profile stays.
+    link_.command(PL_CMD_SELECT_PROFILE, PL_PROFILE_LITCHI_BRANCH, 11);
+    loop_->serviceControl();
+    EXPECT_EQ(link_.lastAck().result, PL_ACK_BAD_ARGUMENT);
+    EXPECT_STREQ(loop_->activeProfile().name(), "citrus_fruit");
+    captureAll();
+    ASSERT_GT(processAll(), 0);
+    const auto frames = link_.ofType(PL_MSG_FRAME);
+    ASSERT_FALSE(frames.empty());
+    EXPECT_EQ(frames.back().u.frame.profile, PL_PROFILE_CITRUS_FRUIT);
+    EXPECT_EQ(frames.back().u.frame.fruit_count, 1);
+}
+
+TEST_F(LoopControlTest, CommandTriggerTakesOneFramePerTrigger) {
+    options_.trigger = TriggerKind::kCommand;
+    start();
+    captureAll();
+    loop_->serviceControl();
+    EXPECT_EQ(processAll(), 0);  // no trigger yet: the replay frames wait in the ring
+    EXPECT_EQ(loop_->waiting(), 6u);
+    link_.command(PL_CMD_TRIGGER, 0, 1);
+    link_.command(PL_CMD_TRIGGER, 0, 2);
+    loop_->serviceControl();
+    EXPECT_EQ(link_.lastAck().result, PL_ACK_OK);
+    EXPECT_EQ(processAll(), 2);
+    EXPECT_EQ(loop_->counts().processed, 2u);
+    EXPECT_EQ(loop_->waiting(), 4u);
+    // Paused, a trigger is refused and nothing is processed.
+    link_.command(PL_CMD_PAUSE, 0, 3);
+    link_.command(PL_CMD_TRIGGER, 0, 4);
+    loop_->serviceControl();
+    EXPECT_EQ(link_.lastAck().result, PL_ACK_REFUSED);
+    EXPECT_EQ(processAll(), 0);
+    // More triggers than the loop keeps are answered BUSY.
+    link_.command(PL_CMD_RESUME, 0, 5);
+    for (std::uint16_t t = 0; t < 9; ++t) link_.command(PL_CMD_TRIGGER, 0, static_cast<std::uint16_t>(100 + t));
+    loop_->serviceControl();
+    EXPECT_EQ(link_.lastAck().result, PL_ACK_BUSY);
+    EXPECT_EQ(link_.lastAck().token, 108);
+    EXPECT_EQ(processAll(), 4);  // the frames left
+    loop_->abandonWaiting();
+    EXPECT_EQ(loop_->counts().skipped, 0u);
+}
+
+TEST_F(LoopControlTest, LiveTriggerSkipsFramesGrabbedBeforeIt) {
+    options_.trigger = TriggerKind::kGpio;
+    options_.dropWhenFull = true;  // a camera: frames grabbed before the trigger are stale
+    start();
+    ASSERT_EQ(loop_->captureStep(1000), CaptureStep::kHandedOver);
+    ASSERT_EQ(loop_->captureStep(1000), CaptureStep::kHandedOver);
+    loop_->serviceControl();
+    EXPECT_FALSE(loop_->processStep());  // no trigger: stale frames go back to the capture
+    EXPECT_EQ(loop_->counts().skipped, 2u);
+    ASSERT_EQ(loop_->captureStep(1000), CaptureStep::kHandedOver);  // grabbed before the edge
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    gpio_.injectTrigger();
+    loop_->serviceControl();
+    EXPECT_TRUE(loop_->processStep());   // the stale one is skipped ...
+    EXPECT_EQ(loop_->counts().processed, 0u);
+    EXPECT_EQ(loop_->counts().skipped, 3u);
+    ASSERT_EQ(loop_->captureStep(1000), CaptureStep::kHandedOver);
+    EXPECT_TRUE(loop_->processStep());   // ... and the one after the edge is processed
+    EXPECT_EQ(loop_->counts().processed, 1u);
+    EXPECT_FALSE(loop_->processStep());  // one edge, one frame
+}
+
+TEST_F(LoopControlTest, ReadyAndFaultLinesFollowTheLoop) {
+    test::writeTextFile(dir_.file("frames/000001.depth.png"), "garbage");
+    start();
+    loop_->serviceControl();
+    EXPECT_TRUE(gpio_.ready());
+    EXPECT_FALSE(gpio_.fault());
+    captureAll();
+    processAll();
+    EXPECT_TRUE(gpio_.ready());
+    EXPECT_TRUE(gpio_.fault());  // frame 1 failed: a bad-frame fault is latched
+    EXPECT_NE(loop_->faultBits() & PL_FAULT_BIT(PL_FAULT_BAD_FRAME), 0u);
+    EXPECT_EQ(loop_->heartbeat().active_fault, PL_FAULT_BAD_FRAME);
+    link_.command(PL_CMD_PAUSE, 0, 1);
+    loop_->serviceControl();
+    EXPECT_FALSE(gpio_.ready());
+    EXPECT_EQ(loop_->heartbeat().state, PL_STATE_PAUSED);
+    link_.command(PL_CMD_CLEAR_FAULTS, 0, 2);
+    link_.command(PL_CMD_RESUME, 0, 3);
+    loop_->serviceControl();
+    EXPECT_FALSE(gpio_.fault());
+    EXPECT_TRUE(gpio_.ready());
+    EXPECT_EQ(loop_->faultBits(), 0u);
+    // The clear is told to the controller: a FAULT with active = 0 for the code.
+    const auto faults = link_.ofType(PL_MSG_FAULT);
+    ASSERT_GE(faults.size(), 2u);
+    EXPECT_EQ(faults.back().u.fault.code, PL_FAULT_BAD_FRAME);
+    EXPECT_EQ(faults.back().u.fault.active, 0);
+}
+
+TEST_F(LoopControlTest, HeartbeatCarriesTheCounts) {
+    options_.heartbeat_ms = 1;
+    start();
+    captureAll();
+    processAll();
+    loop_->serviceControl();
+    std::this_thread::sleep_for(std::chrono::milliseconds(3));
+    loop_->serviceControl();
+    const auto beats = link_.ofType(PL_MSG_HEARTBEAT);
+    ASSERT_GE(beats.size(), 2u);
+    const pl_heartbeat& h = beats.back().u.heartbeat;
+    EXPECT_EQ(h.state, PL_STATE_RUNNING);
+    EXPECT_EQ(h.profile, PL_PROFILE_INSPECT);
+    EXPECT_EQ(h.frames_captured, 6u);
+    EXPECT_EQ(h.frames_processed, 6u);
+    EXPECT_EQ(h.frame_errors, 0u);
+    EXPECT_EQ(h.frames_dropped, 0u);
+    EXPECT_GT(h.uptime_ms + 1, 0u);
+    EXPECT_EQ(loop_->controlCounts().heartbeats, beats.size());
+}
+
+TEST_F(LoopControlTest, TargetsGoInTheCameraAndTheBaseFrame) {
+    RigidTransform baseFromCamera;
+    baseFromCamera.rotation = Eigen::Matrix3d::Identity();
+    baseFromCamera.translation_mm = Eigen::Vector3d(0.0, 500.0, 1000.0);
+    options_.baseFromCamera = &baseFromCamera;
+    OneFruitProfile fruit;
+    start({&fruit});
+    ASSERT_EQ(loop_->captureStep(1000), CaptureStep::kHandedOver);
+    ASSERT_TRUE(loop_->processStep());
+    const auto fruits = link_.ofType(PL_MSG_FRUIT);
+    ASSERT_EQ(fruits.size(), 2u);
+    EXPECT_EQ(fruits[0].u.fruit.ref & 0x7F, PL_REF_CAMERA);
+    EXPECT_EQ(fruits[0].u.fruit.centre.z, 8000);  // 0.1 mm
+    EXPECT_EQ(fruits[1].u.fruit.ref & 0x7F, PL_REF_BASE);
+    EXPECT_EQ(fruits[1].u.fruit.centre.x, 1000);
+    EXPECT_EQ(fruits[1].u.fruit.centre.y, 4800);
+    EXPECT_EQ(fruits[1].u.fruit.centre.z, 18000);
+}
+
+TEST_F(LoopControlTest, BrokenControllerFramesRaiseABadCommandFault) {
+    start();
+    link_.garbage = 3;
+    loop_->serviceControl();
+    EXPECT_EQ(loop_->controlCounts().badCommands, 3u);
+    EXPECT_NE(loop_->faultBits() & PL_FAULT_BIT(PL_FAULT_BAD_COMMAND), 0u);
+    // The intake answers once per poll, however many frames were broken.
+    const auto faults = link_.ofType(PL_MSG_FAULT);
+    ASSERT_EQ(faults.size(), 1u);
+    EXPECT_EQ(faults[0].u.fault.code, PL_FAULT_BAD_COMMAND);
+    EXPECT_EQ(faults[0].u.fault.count, 3u);
+    EXPECT_TRUE(gpio_.fault());
+}
+
+TEST_F(LoopControlTest, LinkWriteFailuresAreFaultsAndTheLoopGoesOn) {
+    start();
+    link_.failSends = true;
+    captureAll();
+    EXPECT_EQ(processAll(), 6);  // every frame processed although nothing could be sent
+    loop_->serviceControl();
+    EXPECT_EQ(loop_->counts().processed, 6u);
+    EXPECT_GE(loop_->controlCounts().linkFailures, 6u);
+    EXPECT_EQ(loop_->controlCounts().linkOutages, 1u);
+    EXPECT_NE(loop_->faultBits() & PL_FAULT_BIT(PL_FAULT_LINK_WRITE), 0u);
+    EXPECT_TRUE(gpio_.fault());
+    EXPECT_NE(console().find("pickline: link fake: "), std::string::npos) << console();
+    EXPECT_NE(console().find("fake link: write failed"), std::string::npos) << console();
+    // The link comes back: after the retry wait the controller hears what it missed.
+    link_.failSends = false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(120));
+    link_.command(PL_CMD_PING, 0, 77);
+    loop_->serviceControl();
+    const auto faults = link_.ofType(PL_MSG_FAULT);
+    ASSERT_FALSE(faults.empty());
+    EXPECT_EQ(faults.front().u.fault.code, PL_FAULT_LINK_WRITE);
+    EXPECT_GE(faults.front().u.fault.detail, 6u);
+    EXPECT_EQ(link_.lastAck().token, 77);
+    EXPECT_NE(console().find("pickline: link fake is back"), std::string::npos) << console();
+}
+
+TEST_F(LoopControlTest, ServingTheControllerAllocatesNothing) {
+    options_.heartbeat_ms = 1;
+    options_.trigger = TriggerKind::kCommand;
+    start();
+    captureAll();
+    test::AllocationGuard guard;
+    for (int i = 0; i < 6; ++i) {
+        link_.command(PL_CMD_TRIGGER, 0, static_cast<std::uint16_t>(i));
+        link_.command(PL_CMD_PING, 0, 0);
+        link_.command(0x55, 0, 0);
+        loop_->serviceControl();
+        processAll();
+    }
+    EXPECT_EQ(guard.total(), 0u);
+    EXPECT_EQ(loop_->counts().processed, 6u);
+}
+
+}  // namespace
+}  // namespace pickline
