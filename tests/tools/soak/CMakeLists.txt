@@ -1,0 +1,19 @@
+# The soak script: its RSS check on recorded samples (a leak must fail it, a flat run pass), and a
+# short soak of the built pickline on a bundled scene that fails when RSS grows.
+if(NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME Soak.FlatSamplesPass
+           COMMAND /usr/bin/python3 tools/soak/pickline-soak --analyse tests/tools/soak/flat_rss.csv
+                   --max-growth-kib 256
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  add_test(NAME Soak.GrowingSamplesFail
+           COMMAND /usr/bin/python3 tools/soak/pickline-soak --analyse tests/tools/soak/growing_rss.csv
+                   --max-growth-kib 256
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Soak.GrowingSamplesFail PROPERTIES WILL_FAIL TRUE)
+  add_test(NAME Soak.ShortRunKeepsRssFlat
+           COMMAND /usr/bin/python3 tools/soak/pickline-soak --pickline $<TARGET_FILE:pickline>
+                   --replay scenes/citrus-d435i --profile inspect --frames 500 --interval-s 0.2
+                   --max-growth-kib 512 --out ${CMAKE_CURRENT_BINARY_DIR}/short
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Soak.ShortRunKeepsRssFlat PROPERTIES TIMEOUT 300)
+endif()
