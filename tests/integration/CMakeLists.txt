@@ -2,7 +2,7 @@
 # cross build the executable runs through the same emulator as the tests themselves.
 pickline_test(pickline_integration_tests
   SOURCES pickline_run_test.cpp
-  LIBS pickline_replay_fixture nlohmann_json::nlohmann_json)
+  LIBS pickline_replay_fixture pickline::protocol nlohmann_json::nlohmann_json)
 add_dependencies(pickline_integration_tests pickline)
 set(PICKLINE_RUN_EMULATOR "")
 if(CMAKE_CROSSCOMPILING_EMULATOR)

@@ -1,4 +1,6 @@
 // Runs the built `pickline` on replay folders and checks exit codes, targets and profile files.
+#include <poll.h>
+#include <pty.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -15,6 +17,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "firmware/protocol/pickline_protocol.h"
 #include "tests/drivers/replay/replay_fixture.hpp"
 
 namespace pickline {
@@ -196,6 +199,98 @@ TEST_F(PicklineRunTest, V4l2WithoutItsCalibrationFailsNamingTheKey) {
     const RunResult r = run({"--config", config_});
     EXPECT_NE(r.exitCode, 0) << r.out << r.err;
     EXPECT_NE(r.err.find("camera.calibration_file: "), std::string::npos) << r.err;
+}
+
+// The controller's end of a serial link over a pseudo-terminal: commands out, messages in.
+struct PtyController {
+    int master = -1;
+    int slave = -1;
+    std::string slaveName;
+    pl_serial_decoder decoder{};
+    std::vector<pl_message> received;
+    std::uint8_t seq = 0;
+
+    PtyController() {
+        char name[256];
+        if (::openpty(&master, &slave, name, nullptr, nullptr) == 0) slaveName = name;
+        pl_serial_decoder_init(&decoder);
+    }
+    ~PtyController() {
+        if (master >= 0) ::close(master);
+        if (slave >= 0) ::close(slave);
+    }
+    void command(std::uint8_t code, std::uint16_t token) {
+        pl_message m{};
+        m.type = PL_MSG_COMMAND;
+        m.u.command = {code, 0, token};
+        std::uint8_t frame[PL_SERIAL_MAX_FRAME];
+        const int n = pl_serial_encode(&m, seq++, frame, sizeof frame);
+        ASSERT_GT(n, 0);
+        ASSERT_EQ(::write(master, frame, static_cast<std::size_t>(n)), n);
+    }
+    // Reads until `done` holds or `timeout_ms` passes.
+    template <typename Done>
+    bool readUntil(Done done, int timeout_ms) {
+        for (int waited = 0; !done() && waited < timeout_ms; waited += 20) {
+            pollfd p{master, POLLIN, 0};
+            if (::poll(&p, 1, 20) <= 0) continue;
+            std::uint8_t buf[512];
+            const ssize_t n = ::read(master, buf, sizeof buf);
+            for (ssize_t i = 0; i < n; ++i) {
+                pl_message m{};
+                std::uint8_t s = 0;
+                if (pl_serial_decoder_push(&decoder, buf[i], &m, &s) == 1) received.push_back(m);
+            }
+        }
+        return done();
+    }
+    std::size_t count(std::uint8_t type) const {
+        std::size_t n = 0;
+        for (const pl_message& m : received) n += m.type == type ? 1 : 0;
+        return n;
+    }
+};
+
+TEST_F(PicklineRunTest, CommandTriggerOverASerialLinkTakesOneFramePerTrigger) {
+    spec_.frames = 4;
+    writeScene();
+    PtyController ctl;
+    ASSERT_FALSE(ctl.slaveName.empty());
+    test::writeTextFile(config_, "[pipeline]\nprofile = \"inspect\"\nsegmenter = \"truth\"\n"
+                                 "[link]\nkind = \"serial\"\nserial_device = \"" + ctl.slaveName +
+                                     "\"\nheartbeat_ms = 50\n[trigger]\nmode = \"command\"\n");
+    const std::string t = dir_.file("targets.jsonl");
+    const pid_t pid = start({"--config", config_, "--replay", replay_, "--targets-out", t});
+    ASSERT_GT(pid, 0);
+    // The first heartbeat says the line is open (and raw); then the controller asks for frames.
+    ASSERT_TRUE(ctl.readUntil([&] { return ctl.count(PL_MSG_HEARTBEAT) > 0; }, 10000));
+    ctl.command(PL_CMD_PING, 11);
+    ctl.command(PL_CMD_TRIGGER, 12);
+    ctl.command(PL_CMD_TRIGGER, 13);
+    ctl.command(0x66, 14);  // unknown: answered, not acted on
+    const bool got = ctl.readUntil([&] { return ctl.count(PL_MSG_FRAME) >= 2 && ctl.count(PL_MSG_ACK) >= 4; }, 10000);
+    // No third trigger: no third frame, however long the controller listens.
+    ctl.readUntil([] { return false; }, 300);
+    ASSERT_EQ(::kill(pid, SIGTERM), 0);
+    const RunResult r = finish(pid);
+    ASSERT_TRUE(got) << r.out << r.err;
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    EXPECT_EQ(ctl.count(PL_MSG_FRAME), 2u);
+    std::vector<pl_ack> acks;
+    for (const pl_message& m : ctl.received) {
+        if (m.type == PL_MSG_ACK) acks.push_back(m.u.ack);
+    }
+    ASSERT_EQ(acks.size(), 4u);
+    EXPECT_EQ(acks[0].token, 11);
+    EXPECT_EQ(acks[1].token, 12);
+    EXPECT_EQ(acks[2].token, 13);
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(acks[static_cast<std::size_t>(i)].result, PL_ACK_OK);
+    EXPECT_EQ(acks[3].token, 14);
+    EXPECT_EQ(acks[3].result, PL_ACK_UNKNOWN_COMMAND);
+    EXPECT_EQ(targets(t).size(), 2u);
+    EXPECT_NE(r.out.find("trigger command"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("4 frames captured, 2 processed"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("2 frames skipped"), std::string::npos) << r.out;
 }
 
 TEST_F(PicklineRunTest, FramesFlagStopsAfterN) {
