@@ -224,9 +224,14 @@ void FrameLoop::writeLines(const FrameSlot& slot, const char* error) noexcept {
 void FrameLoop::sendToController(const FrameSlot& slot, const char* error) noexcept {
     const auto frameId = static_cast<std::uint32_t>(slot.frame.frameId < 0 ? 0 : slot.frame.frameId);
     lastFrameId_ = frameId;
+    // A camera that vanished (ErrorCode::kDevice from the source) is an error-level fault, a bad
+    // frame or a failed profile a warning.
+    const std::uint16_t code = slot.outcome != GrabOutcome::kError ? std::uint16_t{PL_FAULT_PIPELINE}
+                               : slot.error && slot.error->code() == ErrorCode::kDevice
+                                   ? std::uint16_t{PL_FAULT_CAMERA_LOST}
+                                   : std::uint16_t{PL_FAULT_BAD_FRAME};
     if (error != nullptr) {
         // The fault is latched for the heartbeat and the fault line, and sent after FRAME.
-        const std::uint16_t code = slot.outcome == GrabOutcome::kError ? PL_FAULT_BAD_FRAME : PL_FAULT_PIPELINE;
         faultBits_ = static_cast<std::uint16_t>(faultBits_ | PL_FAULT_BIT(code));
         if (faultCounts_[code] < 0xFFFF) ++faultCounts_[code];
         updateFaultLine();
@@ -250,9 +255,9 @@ void FrameLoop::sendToController(const FrameSlot& slot, const char* error) noexc
     if (error != nullptr) {
         pl_message f{};
         f.type = PL_MSG_FAULT;
-        f.u.fault.code = slot.outcome == GrabOutcome::kError ? PL_FAULT_BAD_FRAME : PL_FAULT_PIPELINE;
+        f.u.fault.code = code;
         f.u.fault.active = 1;
-        f.u.fault.severity = 1;
+        f.u.fault.severity = faultSeverity(code);
         f.u.fault.count = faultCounts_[f.u.fault.code];
         f.u.fault.frame_id = frameId;
         (void)sendToLink(f);

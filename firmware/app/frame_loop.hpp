@@ -107,6 +107,9 @@ public:
     std::uint16_t faultBits() const noexcept { return faultBits_; }
     pl_heartbeat heartbeat() const noexcept;
     ControlCounts controlCounts() const noexcept { return control_; }
+    // 2 (error) for faults that stop the harvest (camera lost, link down, configuration, model),
+    // 1 (warning) for the rest.
+    static std::uint8_t faultSeverity(std::uint16_t code) noexcept;
 
     FrameCounts counts() const noexcept;
     std::uint64_t timeouts() const noexcept { return timeouts_.load(std::memory_order_relaxed); }

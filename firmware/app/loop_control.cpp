@@ -20,7 +20,9 @@ constexpr std::int64_t kLinkReportNs = 1'000'000'000;
 // Triggers the loop keeps while frames are on their way; more are answered BUSY.
 constexpr std::uint32_t kMaxPendingTriggers = 8;
 
-std::uint8_t severityOf(std::uint16_t code) noexcept {
+}  // namespace
+
+std::uint8_t FrameLoop::faultSeverity(std::uint16_t code) noexcept {
     switch (code) {
         case PL_FAULT_CAMERA_LOST:
         case PL_FAULT_LINK_WRITE:
@@ -30,6 +32,10 @@ std::uint8_t severityOf(std::uint16_t code) noexcept {
         default: return 1;
     }
 }
+
+namespace {
+
+std::uint8_t severityOf(std::uint16_t code) noexcept { return FrameLoop::faultSeverity(code); }
 
 std::uint16_t saturate16(std::uint64_t v) noexcept {
     return static_cast<std::uint16_t>(v > 0xFFFF ? 0xFFFF : v);

@@ -92,6 +92,23 @@ public:
     }
 };
 
+// A replay whose camera can be unplugged: grab() then fails as a live source does.
+class UnpluggableSource final : public CameraSource {
+public:
+    explicit UnpluggableSource(CameraSource& inner) : inner_(inner) {}
+    const char* description() const noexcept override { return "unpluggable"; }
+    Expected<CameraFormat> configure(Arena& arena) noexcept override { return inner_.configure(arena); }
+    GrabResult grab(RgbdFrame& frame, int timeout_ms) noexcept override {
+        if (!unplugged) return inner_.grab(frame, timeout_ms);
+        frame.status = FrameStatus::kError;
+        return GrabResult::failed(Error::make(ErrorCode::kDevice, "v4l2: camera lost, reconnecting in 100 ms"));
+    }
+    bool unplugged = false;
+
+private:
+    CameraSource& inner_;
+};
+
 class LoopControlTest : public ::testing::Test {
 protected:
     void SetUp() override {
@@ -113,15 +130,16 @@ protected:
         auto s = ReplaySource::open(dir_.path(), ro);
         ASSERT_TRUE(s) << s.error().message();
         source_ = std::move(*s);
+        unpluggable_ = std::make_unique<UnpluggableSource>(*source_);
         consoleFd_ = ::open(dir_.file("console.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
         options_.consoleFd = consoleFd_;
         loop_ = std::make_unique<FrameLoop>();
         Arena sizing = Arena::sizing();
-        ASSERT_TRUE(loop_->configure(config_, options_, *source_, profiles, sizing));
+        ASSERT_TRUE(loop_->configure(config_, options_, *unpluggable_, profiles, sizing));
         auto a = Arena::create(sizing.used());
         ASSERT_TRUE(a);
         arena_ = std::make_unique<Arena>(std::move(*a));
-        auto c = loop_->configure(config_, options_, *source_, profiles, *arena_);
+        auto c = loop_->configure(config_, options_, *unpluggable_, profiles, *arena_);
         ASSERT_TRUE(c) << c.error().message();
     }
     void captureAll() {
@@ -143,6 +161,7 @@ protected:
     FakeLink link_;
     FakeGpioLines gpio_;
     std::unique_ptr<ReplaySource> source_;
+    std::unique_ptr<UnpluggableSource> unpluggable_;
     std::unique_ptr<FrameLoop> loop_;
     std::unique_ptr<Arena> arena_;
     int consoleFd_ = -1;
@@ -290,6 +309,29 @@ TEST_F(LoopControlTest, ReadyAndFaultLinesFollowTheLoop) {
     ASSERT_GE(faults.size(), 2u);
     EXPECT_EQ(faults.back().u.fault.code, PL_FAULT_BAD_FRAME);
     EXPECT_EQ(faults.back().u.fault.active, 0);
+}
+
+TEST_F(LoopControlTest, UnpluggedCameraIsAnErrorLevelFaultAndTheLoopGoesOn) {
+    start();
+    ASSERT_EQ(loop_->captureStep(1000), CaptureStep::kHandedOver);
+    ASSERT_TRUE(loop_->processStep());
+    unpluggable_->unplugged = true;
+    ASSERT_EQ(loop_->captureStep(1000), CaptureStep::kHandedOver);  // an error frame, not the end
+    ASSERT_TRUE(loop_->processStep());
+    EXPECT_EQ(loop_->counts().errors, 1u);
+    EXPECT_NE(loop_->faultBits() & PL_FAULT_BIT(PL_FAULT_CAMERA_LOST), 0u);
+    EXPECT_EQ(loop_->heartbeat().state, PL_STATE_FAULT);
+    EXPECT_EQ(loop_->heartbeat().active_fault, PL_FAULT_CAMERA_LOST);
+    const auto faults = link_.ofType(PL_MSG_FAULT);
+    ASSERT_EQ(faults.size(), 1u);
+    EXPECT_EQ(faults[0].u.fault.code, PL_FAULT_CAMERA_LOST);
+    EXPECT_EQ(faults[0].u.fault.severity, 2);
+    EXPECT_TRUE(gpio_.fault());
+    unpluggable_->unplugged = false;  // back: frames are processed again
+    ASSERT_EQ(loop_->captureStep(1000), CaptureStep::kHandedOver);
+    ASSERT_TRUE(loop_->processStep());
+    EXPECT_EQ(loop_->counts().processed, 3u);
+    EXPECT_EQ(loop_->counts().errors, 1u);
 }
 
 TEST_F(LoopControlTest, HeartbeatCarriesTheCounts) {
