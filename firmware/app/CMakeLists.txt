@@ -6,9 +6,11 @@ file(GLOB PICKLINE_APP_PROFILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pr
 # Segmenters likewise: one file each in segmenters/ plus one line in segmenter_list.inc.
 file(GLOB PICKLINE_APP_SEGMENTERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/segmenters/*.cpp)
 add_library(pickline_app STATIC
+  camera_factory.cpp
   command_line.cpp
   frame_loop.cpp
   frame_ring.cpp
+  loop_control.cpp
   pickline_app.cpp
   profile_registry.cpp
   profile_settings.cpp
@@ -21,7 +23,7 @@ add_library(pickline_app STATIC
 add_library(pickline::app ALIAS pickline_app)
 pickline_target_defaults(pickline_app)
 target_link_libraries(pickline_app PUBLIC pickline::replay pickline::camera pickline::config pickline::core
-                      pickline::litchi_branch pickline::segmentation pickline::controller_link pickline::target_encoding
+                      pickline::litchi_branch pickline::segmentation pickline::controller_link pickline::target_encoding pickline::gpio
                       Threads::Threads)
 
 add_executable(pickline main.cpp)

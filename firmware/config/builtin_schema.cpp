@@ -15,6 +15,11 @@ constexpr EnumName kSourceNames[] = {
     {"libcamera", static_cast<int>(CameraSourceKind::kLibcamera)},
 };
 
+constexpr EnumName kColourFormatNames[] = {
+    {"yuyv", static_cast<int>(ColourFormatKind::kYuyv)},
+    {"rgb3", static_cast<int>(ColourFormatKind::kRgb3)},
+};
+
 constexpr EnumName kSegmenterNames[] = {
     {"truth", static_cast<int>(SegmenterKind::kTruth)},
     {"dnn", static_cast<int>(SegmenterKind::kDnn)},
@@ -25,6 +30,13 @@ constexpr EnumName kLinkNames[] = {
     {"none", static_cast<int>(LinkKind::kNone)},
     {"serial", static_cast<int>(LinkKind::kSerial)},
     {"can", static_cast<int>(LinkKind::kCan)},
+    {"can_log", static_cast<int>(LinkKind::kCanLog)},
+};
+
+constexpr EnumName kHandEyeNames[] = {
+    {"none", static_cast<int>(HandEyeKind::kNone)},
+    {"base", static_cast<int>(HandEyeKind::kBase)},
+    {"flange", static_cast<int>(HandEyeKind::kFlange)},
 };
 
 constexpr EnumName kTriggerNames[] = {
@@ -37,6 +49,8 @@ constexpr const char* kDesign = "DESIGN.md";
 constexpr const char* kReplayFormat = "REPLAY-FORMAT.md";
 constexpr const char* kLitchiRange = "litchi paper Sec. II-B-1 (working range 550-1200 mm)";
 constexpr const char* kSensors = "Kinect v2 1920x1080 colour, 512x424 depth; D435i 1280x720 depth";
+constexpr const char* kD435i = "RealSense D435i (D400 series datasheet: 848x480 best depth, 30 fps)";
+constexpr const char* kCameras = "docs/cameras.md";
 constexpr const char* kBudget = "arena budget of one ARM board";
 constexpr const char* kBoard = "board wiring; -1: not wired";
 
@@ -54,6 +68,35 @@ constexpr KeySpec kCameraKeys[] = {
     numberKey<&C::frameTimeout_ms>("frame_timeout_ms", 10, 60000, "ms",
                                    "a frame later than this is a capture timeout",
                                    "30 frames at 30 fps"),
+    pathKey<&C::calibrationFile>("calibration_file",
+                                 "v4l2, libcamera: the camera pair's calibration.json (replay format); "
+                                 "required for v4l2",
+                                 kReplayFormat),
+    numberKey<&C::depthWidth>("depth_width", 16, 4096, "px", "v4l2: depth mode width", kD435i),
+    numberKey<&C::depthHeight>("depth_height", 16, 4096, "px", "v4l2: depth mode height", kD435i),
+    numberKey<&C::colourWidth>("colour_width", 16, 8192, "px",
+                               "v4l2, libcamera: colour mode width (even for yuyv)", kD435i),
+    numberKey<&C::colourHeight>("colour_height", 16, 8192, "px", "v4l2, libcamera: colour mode height",
+                                kD435i),
+    numberKey<&C::fps>("fps", 1, 300, "Hz", "v4l2: frame rate asked of both nodes", kD435i),
+    enumKey<&C::colourFormat>("colour_format", kColourFormatNames,
+                              "v4l2: colour node pixel format (yuyv is converted to RGB, BT.601)",
+                              "UVC colour default"),
+    numberKey<&C::bufferCount>("buffer_count", 2, 16, "buffers",
+                               "v4l2, libcamera: driver buffers per node (mmap ring)", kCameras),
+    numberKey<&C::pairingTolerance_us>("pairing_tolerance_us", 0, 1000000, "us",
+                                       "v4l2: most a depth and a colour timestamp may differ to pair; "
+                                       "below half the frame period",
+                                       "a quarter of a 30 fps period"),
+    numberKey<&C::reconnectMin_ms>("reconnect_min_ms", 1, 60000, "ms",
+                                   "v4l2: first wait before reconnecting a vanished camera", kCameras),
+    numberKey<&C::reconnectMax_ms>("reconnect_max_ms", 1, 600000, "ms",
+                                   "v4l2: longest wait between reconnect attempts (back-off doubles)",
+                                   kCameras),
+    numberKey<&C::depthUnit_mm>("depth_unit_mm", 0.001, 100.0, "mm",
+                                "v4l2: millimetres per Z16 depth count", kD435i),
+    stringKey<&C::libcameraId>("libcamera_id", 255, "libcamera: camera id; empty: the first camera",
+                               kCameras),
 };
 
 using L = LimitsConfig;
@@ -110,6 +153,23 @@ constexpr KeySpec kLinkKeys[] = {
     numberKey<&K::canBaseId>("can_base_id", 0, 2047, "CAN id",
                              "can: 11-bit base identifier of pickline's messages (0x300)",
                              "free block in the robot's DBC"),
+    boolKey<&K::canFd>("can_fd", "can, can_log: CAN FD, one frame per message; else classic CAN",
+                       "classic CAN: every controller speaks it"),
+    pathKey<&K::canLogPath>("can_log_path",
+                            "can_log: candump-format file the CAN frames go to (\"-\": standard "
+                            "output); required with can_log",
+                            "candump -l format (can-utils)"),
+    numberKey<&K::writeTimeout_ms>("write_timeout_ms", 0, 1000, "ms",
+                                   "a message the link cannot take in this time is dropped and "
+                                   "counted; the frame loop never waits longer",
+                                   "well under a 33 ms frame"),
+    numberKey<&K::heartbeat_ms>("heartbeat_ms", 0, 60000, "ms", "HEARTBEAT period; 0: none",
+                                "1 Hz, a controller's usual watchdog"),
+    stringKey<&K::profiles>("profiles", 255,
+                            "more profiles SELECT_PROFILE may switch to, comma-separated "
+                            "(\"inspect,litchi_branch\"); configured at start-up with "
+                            "pipeline.profile",
+                            "only pipeline.profile"),
 };
 
 using G = GpioConfig;
@@ -131,6 +191,26 @@ constexpr KeySpec kOutputKeys[] = {
                                "every frame while developing"),
 };
 
+using H = HandEyeConfig;
+constexpr const char* kHandEyeCal = "hand-eye calibration of the robot; identity until calibrated";
+constexpr KeySpec kHandEyeKeys[] = {
+    enumKey<&H::to>("to", kHandEyeNames,
+                    "frame the transform maps camera points into: base (camera fixed to the "
+                    "robot base) or flange (camera on the arm); none: camera frame only",
+                    "camera frame only until calibrated"),
+    numberKey<&H::qw>("qw", -1, 1, "", "rotation camera -> target frame, unit quaternion w",
+                      kHandEyeCal),
+    numberKey<&H::qx>("qx", -1, 1, "", "quaternion x", kHandEyeCal),
+    numberKey<&H::qy>("qy", -1, 1, "", "quaternion y", kHandEyeCal),
+    numberKey<&H::qz>("qz", -1, 1, "", "quaternion z", kHandEyeCal),
+    numberKey<&H::x_mm>("x_mm", -10000, 10000, "mm", "camera origin in the target frame, x",
+                        kHandEyeCal),
+    numberKey<&H::y_mm>("y_mm", -10000, 10000, "mm", "camera origin in the target frame, y",
+                        kHandEyeCal),
+    numberKey<&H::z_mm>("z_mm", -10000, 10000, "mm", "camera origin in the target frame, z",
+                        kHandEyeCal),
+};
+
 constexpr KeySpec kTriggerKeys[] = {
     enumKey<&Config::trigger>("mode", kTriggerNames,
                               "what starts a frame: free_run, the GPIO trigger line, or a "
@@ -149,6 +229,8 @@ constexpr SectionSpec kSections[] = {
     sectionOf<GpioConfig>("gpio", "Trigger, ready and fault lines (libgpiod)", kGpioKeys),
     sectionOf<OutputConfig>("output", "Files and console reports", kOutputKeys),
     sectionOf<Config>("trigger", "What starts a frame", kTriggerKeys),
+    sectionOf<HandEyeConfig>("hand_eye", "Camera to robot transform for base-frame targets",
+                             kHandEyeKeys),
 };
 
 }  // namespace
@@ -164,6 +246,7 @@ std::size_t bindBuiltinSections(Config& config, std::span<SectionBinding> out) {
         bindSection(kSections[2], config.registration), bindSection(kSections[3], config.pipeline),
         bindSection(kSections[4], config.link),         bindSection(kSections[5], config.gpio),
         bindSection(kSections[6], config.output),       bindSection(kSections[7], config),
+        bindSection(kSections[8], config.handEye),
     };
     if (out.size() < all.size()) {
         return 0;
@@ -176,7 +259,8 @@ std::size_t bindBuiltinSections(Config& config, std::span<SectionBinding> out) {
 
 std::array<const void*, kBuiltinSectionCount> builtinSectionObjects(const Config& config) {
     return {&config.camera, &config.limits, &config.registration, &config.pipeline,
-            &config.link,   &config.gpio,   &config.output,       &config};
+            &config.link,   &config.gpio,   &config.output,       &config,
+            &config.handEye};
 }
 
 }  // namespace pickline

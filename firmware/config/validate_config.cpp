@@ -1,6 +1,7 @@
 // validateConfig: the checks between keys, run after command-line overrides. Each message points
 // at the key that makes the requirement ("camera.source at line 3 says replay, so ...") or at the
 // flag that set it; a key left at its default points at the file.
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <string>
@@ -37,6 +38,39 @@ std::unexpected<Error> fail(ErrorCode code, const Config& config, std::string_vi
     return std::unexpected(Error::make(code, "%s: %s", where(config, key).c_str(), problem));
 }
 
+Status checkV4l2(const Config& c) {
+    const CameraConfig& k = c.camera;
+    if (k.depthDevice == k.colourDevice) {
+        return fail(ErrorCode::kInvalidArgument, c, "camera.colour_device",
+                    "camera.depth_device and camera.colour_device are both %s; a UVC RGB-D camera has "
+                    "one node for each (v4l2-ctl --list-devices)",
+                    k.depthDevice.c_str());
+    }
+    if (k.calibrationFile.empty()) {
+        return fail(ErrorCode::kNotFound, c, "camera.source",
+                    "missing required key camera.calibration_file (camera.source = \"v4l2\"); name the "
+                    "camera pair's calibration.json");
+    }
+    if (k.colourFormat == ColourFormatKind::kYuyv && k.colourWidth % 2 != 0) {
+        return fail(ErrorCode::kInvalidArgument, c, "camera.colour_width",
+                    "camera.colour_width = %d is odd; yuyv carries pixel pairs", k.colourWidth);
+    }
+    if (k.reconnectMin_ms > k.reconnectMax_ms) {
+        return fail(ErrorCode::kOutOfRange, c, "camera.reconnect_min_ms",
+                    "camera.reconnect_min_ms (%d ms) must not exceed camera.reconnect_max_ms (%d ms)",
+                    k.reconnectMin_ms, k.reconnectMax_ms);
+    }
+    // Past half a period a frame could pair with the wrong neighbour (frame_pairing.hpp).
+    const long long halfPeriod_us = 500000LL / k.fps;
+    if (k.pairingTolerance_us >= halfPeriod_us) {
+        return fail(ErrorCode::kOutOfRange, c, "camera.pairing_tolerance_us",
+                    "camera.pairing_tolerance_us = %d must be below half the frame period (%lld us at "
+                    "%d fps)",
+                    k.pairingTolerance_us, halfPeriod_us, k.fps);
+    }
+    return {};
+}
+
 Status checkCamera(const Config& c) {
     if (c.camera.source == CameraSourceKind::kReplay && c.camera.replayDir.empty()) {
         return fail(ErrorCode::kNotFound, c, "camera.source",
@@ -47,6 +81,9 @@ Status checkCamera(const Config& c) {
         (c.camera.depthDevice.empty() || c.camera.colourDevice.empty())) {
         return fail(ErrorCode::kNotFound, c, "camera.source",
                     "camera.source = \"v4l2\" needs camera.depth_device and camera.colour_device");
+    }
+    if (c.camera.source == CameraSourceKind::kV4l2) {
+        PICKLINE_TRY(checkV4l2(c));
     }
     return {};
 }
@@ -86,6 +123,23 @@ Status checkLink(const Config& c) {
     if (c.link.kind == LinkKind::kCan && c.link.canInterface.empty()) {
         return fail(ErrorCode::kNotFound, c, "link.kind",
                     "missing required key link.can_interface (link.kind = \"can\")");
+    }
+    if (c.link.kind == LinkKind::kCanLog && c.link.canLogPath.empty()) {
+        return fail(ErrorCode::kNotFound, c, "link.kind",
+                    "missing required key link.can_log_path (link.kind = \"can_log\"), or pass "
+                    "--candump-out FILE");
+    }
+    return {};
+}
+
+Status checkHandEye(const Config& c) {
+    const HandEyeConfig& h = c.handEye;
+    const double norm = std::sqrt(h.qw * h.qw + h.qx * h.qx + h.qy * h.qy + h.qz * h.qz);
+    if (h.to != HandEyeKind::kNone && std::fabs(norm - 1.0) > 1e-3) {
+        return fail(ErrorCode::kInvalidArgument, c, "hand_eye.qw",
+                    "hand_eye quaternion (qw %g, qx %g, qy %g, qz %g) has norm %.6f; a rotation "
+                    "needs a unit quaternion (within 0.001)",
+                    h.qw, h.qx, h.qy, h.qz, norm);
     }
     return {};
 }
@@ -129,6 +183,11 @@ Status checkTrigger(const Config& c) {
         return fail(ErrorCode::kInvalidArgument, c, "trigger.mode",
                     "trigger.mode = \"command\" needs a link (link.kind = \"serial\" or \"can\")");
     }
+    if (c.trigger == TriggerKind::kCommand && c.link.kind == LinkKind::kCanLog) {
+        return fail(ErrorCode::kInvalidArgument, c, "trigger.mode",
+                    "trigger.mode = \"command\" needs a link that carries commands; link.kind = "
+                    "\"can_log\" only writes a log");
+    }
     return {};
 }
 
@@ -141,6 +200,7 @@ Status validateConfig(const Config& config) {
     PICKLINE_TRY(checkLink(config));
     PICKLINE_TRY(checkGpio(config));
     PICKLINE_TRY(checkTrigger(config));
+    PICKLINE_TRY(checkHandEye(config));
     return {};
 }
 
