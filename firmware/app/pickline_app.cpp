@@ -101,9 +101,7 @@ Status chooseSourceAndProfile(Program& p) {
                              c.pipeline.profile.c_str(), known.c_str());
     }
     p.profile = p.profileEntry->make(p.settings);
-    auto segmenter = makeSegmenter(c, p.settings);
-    if (!segmenter) return std::unexpected(segmenter.error());
-    p.segmenter = std::move(*segmenter);
+    // The camera first: on a board, a missing or misconfigured camera is the first thing to fix.
     auto source = makeCameraSource(c);
     if (!source) return std::unexpected(source.error());
     p.source = std::move(*source);
@@ -141,15 +139,20 @@ Status makeSelectableProfiles(Program& p) {
                                  FrameLoop::kMaxProfiles);
         }
         p.moreProfiles.push_back(entry->make(p.settings));
-        Profile* made = p.moreProfiles.back().get();
-        if (p.config.pipeline.segmenter != SegmenterKind::kTruth && made->needsLabels()) {
-            return PICKLINE_FAIL(ErrorCode::kInvalidArgument,
-                                 "link.profiles: profile %s needs a label map and segmenter %s is not "
-                                 "wired into the frame loop yet", made->name(),
-                                 segmenterName(p.config.pipeline.segmenter));
-        }
-        p.profiles.push_back(made);
+        p.profiles.push_back(p.moreProfiles.back().get());
     }
+    return {};
+}
+
+// The segmenter, when some profile reads a label map (a profile without one, such as inspect,
+// runs whatever the segmenter setting).
+Status makeSegmenterIfNeeded(Program& p) {
+    bool needed = false;
+    for (const Profile* q : p.profiles) needed = needed || q->needsLabels();
+    if (!needed) return {};
+    auto segmenter = makeSegmenter(p.config, p.settings);
+    if (!segmenter) return std::unexpected(segmenter.error());
+    p.segmenter = std::move(*segmenter);
     return {};
 }
 
@@ -402,6 +405,7 @@ int runPickline(int argc, const char* const* argv) {
     if (auto s = validateConfig(p.config); !s) return startupError(s.error());
     if (auto s = chooseSourceAndProfile(p); !s) return startupError(s.error());
     if (auto s = makeSelectableProfiles(p); !s) return startupError(s.error());
+    if (auto s = makeSegmenterIfNeeded(p); !s) return startupError(s.error());
     fillLoopOptions(p);
     if (auto s = makeHandEye(p); !s) return startupError(s.error());
     if (!p.config.output.targetsOut.empty()) {
