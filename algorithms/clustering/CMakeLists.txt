@@ -1,7 +1,9 @@
-# pickline::clustering: grid index, DBSCAN and the litchi paper's adaptive DBSCAN (Sec. II-B-3).
+# pickline::clustering: grid index, DBSCAN and the litchi paper's adaptive DBSCAN (Sec. II-B-3),
+# Euclidean clustering (guava paper Sec. 2.2.2).
 add_library(pickline_clustering STATIC
   adaptive_dbscan.cpp
   dbscan.cpp
+  euclidean_clustering.cpp
   grid_index.cpp)
 add_library(pickline::clustering ALIAS pickline_clustering)
 pickline_target_defaults(pickline_clustering)

@@ -22,7 +22,8 @@ host_pkgs=(cmake ninja-build g++ pkg-config file socat
   libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
   libopencv-contrib-dev
   python3-can python3-canmatrix
-  python3-sklearn)
+  python3-sklearn
+  libpcl-dev)
 arm_pkgs=(g++-aarch64-linux-gnu crossbuild-essential-arm64 qemu-user
   libopencv-core-dev:arm64 libopencv-imgproc-dev:arm64 libopencv-dnn-dev:arm64
   libgpiod-dev:arm64 libtomlplusplus-dev:arm64 libspng-dev:arm64
