@@ -4,3 +4,9 @@ add_library(pickline::litchi_branch ALIAS pickline_litchi_branch)
 pickline_target_defaults(pickline_litchi_branch)
 target_link_libraries(pickline_litchi_branch PUBLIC pickline::registration pickline::morphology
                       pickline::skeleton pickline::clustering pickline::fitting pickline::core)
+
+add_library(pickline_guava_pose STATIC guava_pose/guava_pose_pipeline.cpp)
+add_library(pickline::guava_pose ALIAS pickline_guava_pose)
+pickline_target_defaults(pickline_guava_pose)
+target_link_libraries(pickline_guava_pose PUBLIC pickline::registration pickline::skeleton
+                      pickline::clustering pickline::fitting pickline::core)

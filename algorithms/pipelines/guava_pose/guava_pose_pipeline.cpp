@@ -1,0 +1,263 @@
+#include "algorithms/pipelines/guava_pose/guava_pose_pipeline.hpp"
+
+#include <cmath>
+
+#include "algorithms/core/labels.hpp"
+
+namespace pickline::pipelines {
+
+namespace {
+
+Expected<LabelView> carveLabelMap(Arena& arena, int width, int height, const char* name) noexcept {
+    const auto pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+    auto span = arena.allocate<std::uint8_t>(pixels, name);
+    if (!span) return std::unexpected(span.error());
+    return LabelView::packed(span->data(), width, height);
+}
+
+template <typename T>
+Status carve(Arena& arena, std::size_t count, const char* name, std::span<T>& out) noexcept {
+    auto span = arena.allocate<T>(count, name);
+    if (!span) return std::unexpected(span.error());
+    out = *span;
+    return {};
+}
+
+// Half the larger silhouette extent (x or y) of the cluster: the radius seen from the camera.
+double silhouetteRadius(const fitting::PointSubset& points) noexcept {
+    double lo[2] = {0.0, 0.0};
+    double hi[2] = {0.0, 0.0};
+    for (std::size_t k = 0; k < points.index.size(); ++k) {
+        const Eigen::Vector3d p = points.at(k);
+        for (int a = 0; a < 2; ++a) {
+            if (k == 0 || p(a) < lo[a]) lo[a] = p(a);
+            if (k == 0 || p(a) > hi[a]) hi[a] = p(a);
+        }
+    }
+    const double wx = hi[0] - lo[0];
+    const double wy = hi[1] - lo[1];
+    return 0.5 * (wx > wy ? wx : wy);
+}
+
+}  // namespace
+
+Status GuavaPosePipeline::configure(const GuavaPoseParams& params, const CameraModel& depthCamera,
+                                    const CameraModel& colourCamera,
+                                    const RigidTransform& colourFromDepth, Arena& arena) noexcept {
+    if (params.maxFruitPoints == 0 || params.maxBranchPoints == 0 || params.maxFruits == 0 ||
+        params.maxSegments == 0) {
+        return PICKLINE_FAIL(ErrorCode::kOutOfRange, "guava pose: every capacity must be at least 1");
+    }
+    if (!(params.minRadius_mm >= 0.0) || !(params.maxRadius_mm > params.minRadius_mm) ||
+        !(params.sphereInlier_mm > 0.0) || !(params.maxBranchDistance_mm > 0.0)) {
+        return PICKLINE_FAIL(ErrorCode::kOutOfRange,
+                             "guava pose: radius limits %g..%g mm, sphere inlier %g mm and branch "
+                             "distance %g mm must be positive and increasing",
+                             params.minRadius_mm, params.maxRadius_mm, params.sphereInlier_mm,
+                             params.maxBranchDistance_mm);
+    }
+    params_ = params;
+    PICKLINE_TRY(registration_.configure(params.registration, depthCamera, colourCamera,
+                                         colourFromDepth, arena));
+    const int w = depthCamera.intrinsics.width;
+    const int h = depthCamera.intrinsics.height;
+    auto mask = carveLabelMap(arena, w, h, "guava_pose.mask");
+    if (!mask) return std::unexpected(mask.error());
+    mask_ = *mask;
+    auto skeleton = carveLabelMap(arena, w, h, "guava_pose.skeleton");
+    if (!skeleton) return std::unexpected(skeleton.error());
+    skeleton_ = *skeleton;
+
+    auto fruitCloud = PointCloud::create(arena, params.maxFruitPoints, "guava_pose.fruit_points");
+    if (!fruitCloud) return std::unexpected(fruitCloud.error());
+    fruitCloud_ = *fruitCloud;
+    PICKLINE_TRY(carve(arena, params.maxFruitPoints, "guava_pose.fruit_labels", fruitLabels_));
+    PICKLINE_TRY(carve(arena, params.maxFruitPoints, "guava_pose.cluster_order", clusterOrder_));
+    PICKLINE_TRY(carve(arena, params.maxFruits + 1, "guava_pose.cluster_start", clusterStart_));
+    PICKLINE_TRY(carve(arena, params.maxFruits, "guava_pose.cluster_fill", clusterFill_));
+    PICKLINE_TRY(clustering_.configure(params.maxFruitPoints, arena));
+    fitting::RansacSphereParams sphere;
+    sphere.iterations = params.sphereIterations;
+    sphere.inlierThreshold_mm = params.sphereInlier_mm;
+    sphere.minRadius_mm = params.minRadius_mm;
+    sphere.maxRadius_mm = params.maxRadius_mm;
+    sphere.maxPoints = params.maxFruitPoints;
+    PICKLINE_TRY(ransacSphere_.configure(sphere, arena));
+
+    PICKLINE_TRY(thinning_.configure(params.thinning, w, h, arena));
+    auto branchCloud = PointCloud::create(arena, params.maxBranchPoints, "guava_pose.branch_points");
+    if (!branchCloud) return std::unexpected(branchCloud.error());
+    branchCloud_ = *branchCloud;
+    fitting::RansacSegmentsParams segments = params.segments;
+    segments.maxPoints = params.maxBranchPoints;
+    segments.maxSegments = params.maxSegments;
+    PICKLINE_TRY(segmenter_.configure(segments, arena));
+    PICKLINE_TRY(carve(arena, params.maxSegments, "guava_pose.segments", segments_));
+    segmentCount_ = 0;
+    return {};
+}
+
+void GuavaPosePipeline::makeMask(std::uint8_t label) noexcept {
+    const ConstLabelView aligned = registration_.alignedLabels();
+    for (int y = 0; y < aligned.height(); ++y) {
+        const std::uint8_t* in = aligned.row(y);
+        std::uint8_t* out = mask_.row(y);
+        for (int x = 0; x < aligned.width(); ++x) out[x] = in[x] == label ? 1 : 0;
+    }
+}
+
+// Counting sort of the point indices by cluster (index order kept within a cluster).
+void GuavaPosePipeline::groupClusters(std::uint32_t clusterCount) noexcept {
+    for (std::uint32_t c = 0; c <= clusterCount; ++c) clusterStart_[c] = 0;
+    const std::size_t n = fruitCloud_.size();
+    for (std::size_t i = 0; i < n; ++i) {
+        if (fruitLabels_[i] >= 0) ++clusterStart_[static_cast<std::size_t>(fruitLabels_[i]) + 1];
+    }
+    for (std::uint32_t c = 0; c < clusterCount; ++c) {
+        clusterStart_[c + 1] += clusterStart_[c];
+        clusterFill_[c] = clusterStart_[c];
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        if (fruitLabels_[i] < 0) continue;
+        clusterOrder_[clusterFill_[static_cast<std::size_t>(fruitLabels_[i])]++] = static_cast<std::uint32_t>(i);
+    }
+}
+
+FruitPose GuavaPosePipeline::centreOf(std::uint32_t cluster, std::uint32_t& fallbacks) noexcept {
+    const std::uint32_t begin = clusterStart_[cluster];
+    const std::uint32_t end = clusterStart_[cluster + 1];
+    const fitting::PointSubset points{fruitCloud_.x(), fruitCloud_.y(), fruitCloud_.z(),
+                                      std::span<const std::uint32_t>(clusterOrder_).subspan(begin, end - begin)};
+    FruitPose fruit;
+    fruit.id = static_cast<std::int32_t>(cluster);
+    bool fitted = false;
+    fitting::Sphere sphere;
+    if (params_.centre == FruitCentreMethod::kSphereFit) {
+        auto s = fitting::fitSphereLeastSquares(points);
+        if (s) {
+            sphere = *s;
+            fitted = true;
+        }
+    } else if (params_.centre == FruitCentreMethod::kRansacSphere) {
+        auto s = ransacSphere_.fit(points, random_);
+        if (s) {
+            sphere = s->sphere;
+            fitted = true;
+        }
+    }
+    fitted = fitted && sphere.radius_mm >= params_.minRadius_mm && sphere.radius_mm <= params_.maxRadius_mm;
+    if (fitted) {
+        fruit.centre_mm = sphere.centre_mm.cast<float>();
+        fruit.radius_mm = static_cast<float>(sphere.radius_mm);
+        fruit.confidence = static_cast<float>(fitting::sphereInlierShare(points, sphere, params_.sphereInlier_mm));
+        return fruit;
+    }
+    if (params_.centre != FruitCentreMethod::kBoundingBox) ++fallbacks;
+    fruit.centre_mm = fitting::meanCentre(points).cast<float>();
+    fruit.radius_mm = static_cast<float>(silhouetteRadius(points));
+    fruit.flags = kFruitPoseRadiusEstimated;
+    fruit.confidence = 0.0f;
+    return fruit;
+}
+
+void GuavaPosePipeline::attachBranch(FruitPose& fruit) const noexcept {
+    const Eigen::Vector3d c = fruit.centre_mm.cast<double>();
+    double bestDistance = 0.0;
+    std::int32_t best = -1;
+    Eigen::Vector3d nearest = Eigen::Vector3d::Zero();
+    for (std::uint32_t k = 0; k < segmentCount_; ++k) {
+        const fitting::Segment3& s = segments_[k];
+        const Eigen::Vector3d n = params_.branchDistance == MotherBranchDistance::kLine
+                                      ? s.nearestOnLine(c)
+                                      : s.nearestOnSegment(c);
+        const double d = (c - n).norm();
+        if (best < 0 || d < bestDistance) {
+            best = static_cast<std::int32_t>(k);
+            bestDistance = d;
+            nearest = n;
+        }
+    }
+    if (best >= 0 && bestDistance <= params_.maxBranchDistance_mm && bestDistance > 0.0) {
+        fruit.branchId = best;
+        fruit.approach = ((c - nearest) / bestDistance).cast<float>();
+        return;
+    }
+    fruit.branchId = -1;
+    fruit.flags = static_cast<std::uint8_t>(fruit.flags | kFruitPoseNoBranch);
+    const double range = c.norm();
+    fruit.approach = range > 0.0 ? Eigen::Vector3f((-c / range).cast<float>()) : Eigen::Vector3f(0.0f, 0.0f, -1.0f);
+}
+
+Expected<GuavaPoseReport> GuavaPosePipeline::process(ConstDepthView depth, ConstLabelView colourLabels,
+                                                     std::span<FruitPose> fruits,
+                                                     const StageHooks& hooks) noexcept {
+    GuavaPoseReport report;
+    segmentCount_ = 0;
+    random_ = Random(params_.seed);
+    {
+        HookedStage stage(hooks, "registration");
+        auto r = registration_.process(depth, colourLabels);
+        if (!r) return std::unexpected(r.error());
+        report.registration = *r;
+    }
+    {
+        HookedStage stage(hooks, "fruit_points");
+        makeMask(kLabelFruit);
+        auto p = registration::maskToPoints(mask_, registration_.xyz(), fruitCloud_);
+        if (!p) return std::unexpected(p.error());
+        report.fruitPoints = *p;
+    }
+    {
+        HookedStage stage(hooks, "fruit_clusters");
+        auto c = clustering_.process(fruitCloud_, params_.clustering, fruitLabels_);
+        if (!c) return std::unexpected(c.error());
+        report.clustering = *c;
+    }
+    {
+        HookedStage stage(hooks, "thinning");
+        makeMask(kLabelTwig);
+        PICKLINE_TRY(thinning_.process(mask_, skeleton_));
+    }
+    {
+        HookedStage stage(hooks, "branch_points");
+        auto p = registration::maskToPoints(skeleton_, registration_.xyz(), branchCloud_);
+        if (!p) return std::unexpected(p.error());
+        report.branchPoints = *p;
+        report.skeletonPixels = p->maskPixels;
+    }
+    {
+        HookedStage stage(hooks, "segments");
+        auto s = segmenter_.detect(branchCloud_, random_, segments_);
+        if (!s) return std::unexpected(s.error());
+        report.segments = *s;
+        segmentCount_ = s->segments;
+    }
+    {
+        HookedStage stage(hooks, "poses");
+        // Clusters beyond the capacity keep their points but get no pose (counted).
+        std::uint32_t clusters = report.clustering.clusterCount;
+        if (clusters > params_.maxFruits) {
+            report.overflow += clusters - static_cast<std::uint32_t>(params_.maxFruits);
+            clusters = static_cast<std::uint32_t>(params_.maxFruits);
+            for (std::size_t i = 0; i < fruitCloud_.size(); ++i) {
+                if (fruitLabels_[i] >= static_cast<std::int32_t>(clusters)) fruitLabels_[i] = clustering::kNoise;
+            }
+        }
+        groupClusters(clusters);
+        for (std::uint32_t c = 0; c < clusters; ++c) {
+            FruitPose fruit = centreOf(c, report.fallbacks);
+            attachBranch(fruit);
+            if (report.fruits >= fruits.size()) {
+                ++report.overflow;
+                continue;
+            }
+            report.noBranch += (fruit.flags & kFruitPoseNoBranch) != 0 ? 1u : 0u;
+            fruits[report.fruits++] = fruit;
+        }
+    }
+    report.partial = report.fruitPoints.overflow > 0 || report.branchPoints.overflow > 0 ||
+                     report.segments.overflow > 0 || report.overflow > 0;
+    return report;
+}
+
+}  // namespace pickline::pipelines
