@@ -4,3 +4,5 @@ PICKLINE_PROFILE("inspect", makeInspectProfile,
                  "valid depth, depth min/median/max in the working range, label histogram")
 PICKLINE_PROFILE("litchi_branch", makeLitchiBranchProfile,
                  "litchi fruit-bearing branches: one 3D picking line per branch (litchi paper)")
+PICKLINE_PROFILE("guava_pose", makeGuavaPoseProfile,
+                 "guava fruits: centre, radius and approach pose to the mother branch (guava paper)")

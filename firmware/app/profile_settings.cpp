@@ -3,9 +3,10 @@
 namespace pickline {
 
 std::vector<SectionBinding> bindProfileSections(ProfileSettings& settings) {
-    return {bindSection(litchiBranchSection(), settings.litchiBranch)};
+    return {bindSection(litchiBranchSection(), settings.litchiBranch),
+            bindSection(guavaPoseSection(), settings.guavaPose)};
 }
 
-std::vector<const SectionSpec*> profileSections() { return {&litchiBranchSection()}; }
+std::vector<const SectionSpec*> profileSections() { return {&litchiBranchSection(), &guavaPoseSection()}; }
 
 }  // namespace pickline

@@ -5,6 +5,7 @@
 
 #include <vector>
 
+#include "firmware/app/profiles/guava_pose_settings.hpp"
 #include "firmware/app/profiles/litchi_branch_settings.hpp"
 #include "firmware/config/config_schema.hpp"
 
@@ -12,6 +13,7 @@ namespace pickline {
 
 struct ProfileSettings {
     LitchiBranchSettings litchiBranch;
+    GuavaPoseSettings guavaPose;
 };
 
 // Start-up only.

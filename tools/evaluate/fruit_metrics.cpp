@@ -25,6 +25,15 @@ double shareWithin(const std::vector<double>& values, double limit) {
     return static_cast<double>(inside) / static_cast<double>(values.size());
 }
 
+// The fruit's mother branch is listed in the frame with visible_px 0.
+bool motherBranchHidden(const TruthFrame& truth, const TruthFruit& fruit) {
+    if (!fruit.branch) return false;
+    for (const TruthBranch& b : truth.branches) {
+        if (b.id == *fruit.branch) return b.visible_px <= 0;
+    }
+    return false;
+}
+
 }  // namespace
 
 double FruitScorer::gateFor(const TruthFruit& truth) const {
@@ -64,7 +73,14 @@ void FruitScorer::addFrame(const TruthFrame& truth, const TargetsFrame* predicte
         fm.error_mm = p.centre_mm - t.centre_mm;
         fm.distance_mm = m.cost;
         if (p.radius_mm) fm.diameterError_mm = 2.0 * (*p.radius_mm - t.radius_mm);
-        if (p.pose && t.pose) fm.poseError_deg = vectorAngle_deg(*p.pose, *t.pose);
+        if (p.pose && t.pose) {
+            if (motherBranchHidden(truth, t)) {
+                ++poseHiddenBranch_;
+            } else {
+                fm.poseError_deg = vectorAngle_deg(*p.pose, *t.pose);
+            }
+        }
+        fm.noBranch = p.branch && *p.branch < 0;
         matches_.push_back(fm);
     }
     counts_.truePositives += matched.size();
@@ -95,7 +111,9 @@ FruitReport FruitScorer::report() const {
         distance.push_back(m.distance_mm);
         if (m.diameterError_mm) diameter.push_back(*m.diameterError_mm);
         if (m.poseError_deg) pose.push_back(*m.poseError_deg);
+        r.matchedWithoutBranch += m.noBranch ? 1u : 0u;
     }
+    r.poseHiddenBranch = poseHiddenBranch_;
     r.errorX_mm = summarize(x);
     r.errorY_mm = summarize(y);
     r.errorZ_mm = summarize(z);

@@ -5,7 +5,8 @@
 // at most the gate: the true fruit's radius by default (the predicted centre lies inside the true
 // fruit), or a fixed distance when one is given. Most pairs first, least total distance second.
 // Leftover predictions matched the same way to hidden fruits are ignored; the rest are false
-// positives (duplicates when inside the gate of a matched fruit). Tool code: may allocate.
+// positives (duplicates when inside the gate of a matched fruit). The pose of a matched fruit is
+// scored when both carry one and the true mother branch is not hidden. Tool code: may allocate.
 #pragma once
 
 #include <cstdint>
@@ -28,7 +29,8 @@ struct FruitMatch {
     Eigen::Vector3d error_mm = Eigen::Vector3d::Zero();  // predicted - true centre, per axis
     double distance_mm = 0.0;
     std::optional<double> diameterError_mm;  // 2 (r_predicted - r_true), when a radius is given
-    std::optional<double> poseError_deg;     // guava eq. 6, when both carry a pose
+    std::optional<double> poseError_deg;     // guava eq. 6, when both carry a pose (see below)
+    bool noBranch = false;                   // the prediction has no mother branch (branch -1)
 };
 
 struct FruitReport {
@@ -44,6 +46,13 @@ struct FruitReport {
     double poseWithin25 = 0.0;
     double poseWithin35 = 0.0;
     double poseWithin45 = 0.0;
+    // Matched fruits whose true mother branch is in the frame but hidden (visible_px 0): their
+    // pose is not scored, as the guava paper measures poses only where the branch is visible
+    // (Sec. 3.2).
+    std::size_t poseHiddenBranch = 0;
+    // Matched fruits predicted without a mother branch (branch -1, the firmware's "no branch"
+    // flag); their pose (the reversed viewing ray) is scored like any other.
+    std::size_t matchedWithoutBranch = 0;
     std::vector<FruitMatch> matches;
 };
 
@@ -60,6 +69,7 @@ private:
 
     double gate_mm_;
     DetectionCounts counts_;
+    std::size_t poseHiddenBranch_ = 0;
     std::vector<FruitMatch> matches_;
 };
 

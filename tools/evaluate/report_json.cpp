@@ -63,6 +63,8 @@ json fruits(const FruitReport& r) {
     out["pose_within_deg"] = {{"25", number(r.poseWithin25)},
                               {"35", number(r.poseWithin35)},
                               {"45", number(r.poseWithin45)}};
+    out["matched_without_branch"] = r.matchedWithoutBranch;
+    out["pose_unscored_hidden_branch"] = r.poseHiddenBranch;
     json matches = json::array();
     for (const FruitMatch& m : r.matches) {
         matches.push_back({{"frame", m.frame},
@@ -71,7 +73,8 @@ json fruits(const FruitReport& r) {
                            {"error_mm", {m.error_mm.x(), m.error_mm.y(), m.error_mm.z()}},
                            {"distance_mm", number(m.distance_mm)},
                            {"diameter_error_mm", optionalNumber(m.diameterError_mm)},
-                           {"pose_error_deg", optionalNumber(m.poseError_deg)}});
+                           {"pose_error_deg", optionalNumber(m.poseError_deg)},
+                           {"no_branch", m.noBranch}});
     }
     out["matches"] = std::move(matches);
     return out;

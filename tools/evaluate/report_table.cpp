@@ -64,6 +64,8 @@ void fruitSection(std::string& out, const FruitReport& r) {
     medianRow(out, "pose error (guava eq. 6-7, MAD)", r.poseError_deg, "deg");
     add(out, "  pose error within 25/35/45 deg: %s / %s / %s\n", fixed(r.poseWithin25, 3).c_str(),
         fixed(r.poseWithin35, 3).c_str(), fixed(r.poseWithin45, 3).c_str());
+    add(out, "  matched without a mother branch %zu, pose not scored (mother branch hidden) %zu\n",
+        r.matchedWithoutBranch, r.poseHiddenBranch);
 }
 
 void segmentationSection(std::string& out, const EvaluationReport& report) {

@@ -70,6 +70,33 @@ TEST(FruitMetrics, KnownPoseAnglesGiveMedeAndMad) {
     EXPECT_EQ(r.diameterError_mm.count, 0u);  // no radius predicted
 }
 
+// Guava paper Sec. 3.2: no ground-truth pose where the mother branch is invisible. A fruit whose
+// branch is listed hidden is matched but its pose not scored; one predicted without a branch
+// (branch -1) is scored and counted.
+TEST(FruitMetrics, HiddenMotherBranchIsNotScoredAndNoBranchIsCounted) {
+    TruthFrame t;
+    t.branches.push_back(test::trueBranch(1, V(0, 0, 700), V(100, 0, 700), 100));
+    t.branches.push_back(test::trueBranch(2, V(0, 0, 900), V(100, 0, 900), 0));
+    TargetsFrame p;
+    for (int i = 0; i < 3; ++i) {
+        const V centre(150.0 * i, 60.0, 800.0);
+        TruthFruit f = trueFruit(i, centre, 30.0, 100, V(0, 0, 1));
+        f.branch = i == 2 ? 2 : 1;
+        t.fruits.push_back(f);
+        PredictedFruit q = predictedFruit(i, centre, 30.0, tilted(10.0 * (i + 1)));
+        q.branch = i == 1 ? -1 : 0;
+        p.fruits.push_back(q);
+    }
+    FruitScorer scorer(0.0);
+    scorer.addFrame(t, &p);
+    const FruitReport r = scorer.report();
+    ASSERT_EQ(r.counts.truePositives, 3u);
+    EXPECT_EQ(r.poseError_deg.count, 2u);  // fruits 0 and 1; fruit 2's branch is hidden
+    EXPECT_NEAR(r.poseError_deg.median, 15.0, 1e-9);
+    EXPECT_EQ(r.poseHiddenBranch, 1u);
+    EXPECT_EQ(r.matchedWithoutBranch, 1u);
+}
+
 TEST(FruitMetrics, GateIsTheTrueRadiusUnlessFixed) {
     TruthFrame t;
     t.fruits.push_back(trueFruit(1, V(0, 0, 800), 15.0));
