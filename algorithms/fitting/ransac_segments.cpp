@@ -24,6 +24,24 @@ inline float lineDistance2(float px, float py, float pz, float ax, float ay, flo
 
 }  // namespace
 
+std::uint32_t RansacSegments::iterationsNeeded(std::uint32_t best, std::uint32_t n,
+                                               std::uint32_t limit) const noexcept {
+    if (!(params_.confidence > 0.0)) return limit;
+    // Smallest k with (1 - w^2)^k <= 1 - confidence, w = best / n: the chance that k two-point
+    // draws all missed a line with this many inliers. Repeated products, no log, so the count is
+    // the same on every machine.
+    const double w = static_cast<double>(best) / static_cast<double>(n);
+    const double miss = 1.0 - w * w;
+    const double allowed = 1.0 - params_.confidence;
+    double p = 1.0;
+    std::uint32_t k = 0;
+    while (p > allowed && k < limit) {
+        p *= miss;
+        ++k;
+    }
+    return k;
+}
+
 Eigen::Vector3d Segment3::nearestOnSegment(const Eigen::Vector3d& q) const noexcept {
     const double length = (p1_mm - p0_mm).dot(direction);
     double t = (q - p0_mm).dot(direction);
@@ -45,6 +63,11 @@ Status RansacSegments::configure(const RansacSegmentsParams& params, Arena& aren
         return PICKLINE_FAIL(ErrorCode::kOutOfRange,
                              "ransac segments: %u iterations and %u min inliers (need >= 1 and >= 2)",
                              params.iterations, params.minInliers);
+    }
+    if (!(params.confidence >= 0.0) || !(params.confidence < 1.0)) {
+        return PICKLINE_FAIL(ErrorCode::kOutOfRange,
+                             "ransac segments: confidence %g must be in [0, 1) (0: all iterations)",
+                             params.confidence);
     }
     if (!(params.maxGap_mm >= 0.0f) || !std::isfinite(params.maxGap_mm)) {
         return PICKLINE_FAIL(ErrorCode::kOutOfRange, "ransac segments: gap %g mm must be 0 or positive",
@@ -257,7 +280,9 @@ Expected<RansacSegmentsResult> RansacSegments::detect(const PointCloud& cloud, R
     while (n > params_.minInliers) {
         std::uint32_t best = 0;
         float bx = 0.0f, by = 0.0f, bz = 0.0f, btx = 0.0f, bty = 0.0f, btz = 0.0f;
-        for (std::uint32_t it = 0; it < params_.iterations; ++it) {
+        std::uint32_t limit = params_.iterations;
+        std::uint32_t it = 0;
+        for (; it < limit; ++it) {
             const std::uint32_t i1 = random.below(n);
             const std::uint32_t i2 = random.below(n);
             const float dx = x_[i1] - x_[i2];
@@ -278,8 +303,10 @@ Expected<RansacSegmentsResult> RansacSegments::detect(const PointCloud& cloud, R
                 btx = tx;
                 bty = ty;
                 btz = tz;
+                limit = iterationsNeeded(best, n, limit);
             }
         }
+        result.candidates += it;
         if (best <= params_.minInliers) break;
         if (result.segments == capacity) {
             ++result.overflow;  // the output is full: the rest stays undetected

@@ -9,7 +9,11 @@
 //           otherwise detection stops (also when its largest gap-free run, below, is too short);
 //   Step 3  Step 2 again until the set is empty (or too small for a candidate).
 //
-// Best = the first candidate with the most inliers. A segment is refitted to its inliers by PCA
+// Best = the first candidate with the most inliers. With a `confidence` the draws of one segment
+// stop early, the usual RANSAC rule: after k draws a line holding a share w of the remaining
+// points has been missed with probability (1 - w^2)^k; once that is below 1 - confidence for the
+// best line so far, `iterations` is only the ceiling (pipeline choice: the paper's 4000 draws per
+// segment cost about 4000 x points distance tests). A segment is refitted to its inliers by PCA
 // when `refit` (pipeline choice: the two sampled points fix the direction only to within the
 // threshold) and clipped to the extent of its inliers' projections on the line. Inliers are
 // first cut at gaps: their projections are binned maxGap_mm wide and only the run of consecutive
@@ -42,6 +46,8 @@ struct RansacSegmentsParams {
     std::uint32_t iterations = 4000;   // guava paper Sec. 2.2.3 Step 2: N = 4000
     std::uint32_t minInliers = 40;     // guava paper Sec. 2.2.3 Step 2: "larger than" 40
     bool refit = true;                 // PCA on the inliers; pipeline choice
+    double confidence = 0.999;         // stop drawing once a better line would have been drawn
+                                       // with this probability; 0 draws all `iterations` (the paper)
     float maxGap_mm = 40.0f;           // a segment is its inliers' largest run along the line
                                        // without a gap over this; 0 keeps all (the paper); pipeline choice
     Eigen::Vector3d up{0.0, -1.0, 0.0};  // REPLAY-FORMAT.md: "up" for the robot is -y
@@ -65,6 +71,7 @@ struct RansacSegmentsResult {
     std::uint32_t pointsLeft = 0;      // not in any segment
     std::uint32_t overflow = 0;        // segments refused by a full output
     std::uint64_t distanceTests = 0;   // work done, for tuning
+    std::uint64_t candidates = 0;      // two-point candidates drawn
 };
 
 class RansacSegments {
@@ -83,6 +90,8 @@ private:
                                float tz, std::uint32_t best, std::uint64_t& tests) const noexcept;
     Segment3 makeSegment(std::uint32_t n, float ax, float ay, float az, float tx, float ty,
                          float tz) noexcept;
+    std::uint32_t iterationsNeeded(std::uint32_t best, std::uint32_t n,
+                                   std::uint32_t limit) const noexcept;
     double projection(std::uint32_t i, const Eigen::Vector3d& origin,
                       const Eigen::Vector3d& direction) const noexcept {
         return (static_cast<double>(x_[i]) - origin.x()) * direction.x() +

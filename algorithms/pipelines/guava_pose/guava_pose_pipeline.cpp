@@ -8,6 +8,9 @@ namespace pickline::pipelines {
 
 namespace {
 
+// Marks a merged root's new id in parent_ while the other entries still name their root.
+constexpr std::uint32_t kRootMark = 0x80000000u;
+
 Expected<LabelView> carveLabelMap(Arena& arena, int width, int height, const char* name) noexcept {
     const auto pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
     auto span = arena.allocate<std::uint8_t>(pixels, name);
@@ -39,6 +42,21 @@ double silhouetteRadius(const fitting::PointSubset& points) noexcept {
     return 0.5 * (wx > wy ? wx : wy);
 }
 
+// Mean cosine between the sphere's outward normal at each point and the direction to the camera:
+// about 2/3 for the visible cap of a fruit, near 0 for an arc of points that only fits a sphere
+// edge-on (a fruit's silhouette traced on the leaf behind it by misregistered labels).
+double facingShare(const fitting::PointSubset& points, const fitting::Sphere& sphere) noexcept {
+    const std::size_t n = points.index.size();
+    if (n == 0 || !(sphere.radius_mm > 0.0)) return 0.0;
+    double sum = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+        const Eigen::Vector3d p = points.at(k);
+        const double range = p.norm();
+        if (range > 0.0) sum += -(p - sphere.centre_mm).dot(p) / (range * sphere.radius_mm);
+    }
+    return sum / static_cast<double>(n);
+}
+
 }  // namespace
 
 Status GuavaPosePipeline::configure(const GuavaPoseParams& params, const CameraModel& depthCamera,
@@ -49,12 +67,14 @@ Status GuavaPosePipeline::configure(const GuavaPoseParams& params, const CameraM
         return PICKLINE_FAIL(ErrorCode::kOutOfRange, "guava pose: every capacity must be at least 1");
     }
     if (!(params.minRadius_mm >= 0.0) || !(params.maxRadius_mm > params.minRadius_mm) ||
-        !(params.sphereInlier_mm > 0.0) || !(params.maxBranchDistance_mm > 0.0)) {
+        !(params.sphereInlier_mm > 0.0) || !(params.maxBranchDistance_mm > 0.0) ||
+        !(params.mergeFraction >= 0.0) || !(params.minConfidence >= 0.0 && params.minConfidence <= 1.0)) {
         return PICKLINE_FAIL(ErrorCode::kOutOfRange,
                              "guava pose: radius limits %g..%g mm, sphere inlier %g mm and branch "
-                             "distance %g mm must be positive and increasing",
+                             "distance %g mm must be positive and increasing, merge fraction %g not "
+                             "negative, minimum confidence %g within 0..1",
                              params.minRadius_mm, params.maxRadius_mm, params.sphereInlier_mm,
-                             params.maxBranchDistance_mm);
+                             params.maxBranchDistance_mm, params.mergeFraction, params.minConfidence);
     }
     params_ = params;
     PICKLINE_TRY(registration_.configure(params.registration, depthCamera, colourCamera,
@@ -75,6 +95,8 @@ Status GuavaPosePipeline::configure(const GuavaPoseParams& params, const CameraM
     PICKLINE_TRY(carve(arena, params.maxFruitPoints, "guava_pose.cluster_order", clusterOrder_));
     PICKLINE_TRY(carve(arena, params.maxFruits + 1, "guava_pose.cluster_start", clusterStart_));
     PICKLINE_TRY(carve(arena, params.maxFruits, "guava_pose.cluster_fill", clusterFill_));
+    PICKLINE_TRY(carve(arena, params.maxFruits, "guava_pose.candidates", candidates_));
+    PICKLINE_TRY(carve(arena, params.maxFruits, "guava_pose.parent", parent_));
     PICKLINE_TRY(clustering_.configure(params.maxFruitPoints, arena));
     fitting::RansacSphereParams sphere;
     sphere.iterations = params.sphereIterations;
@@ -149,7 +171,9 @@ FruitPose GuavaPosePipeline::centreOf(std::uint32_t cluster, std::uint32_t& fall
     if (fitted) {
         fruit.centre_mm = sphere.centre_mm.cast<float>();
         fruit.radius_mm = static_cast<float>(sphere.radius_mm);
-        fruit.confidence = static_cast<float>(fitting::sphereInlierShare(points, sphere, params_.sphereInlier_mm));
+        const bool facing = facingShare(points, sphere) >= params_.minFacing;
+        fruit.confidence =
+            facing ? static_cast<float>(fitting::sphereInlierShare(points, sphere, params_.sphereInlier_mm)) : 0.0f;
         return fruit;
     }
     if (params_.centre != FruitCentreMethod::kBoundingBox) ++fallbacks;
@@ -158,6 +182,52 @@ FruitPose GuavaPosePipeline::centreOf(std::uint32_t cluster, std::uint32_t& fall
     fruit.flags = kFruitPoseRadiusEstimated;
     fruit.confidence = 0.0f;
     return fruit;
+}
+
+std::uint32_t GuavaPosePipeline::rootOf(std::uint32_t c) noexcept {
+    while (parent_[c] != c) {
+        parent_[c] = parent_[parent_[c]];
+        c = parent_[c];
+    }
+    return c;
+}
+
+// Joins clusters whose fitted spheres nearly coincide, relabels the points with the merged ids
+// (in order of their lowest cluster) and groups them again. Returns the merged cluster count.
+std::uint32_t GuavaPosePipeline::mergeFragments(std::uint32_t clusters) noexcept {
+    if (!(params_.mergeFraction > 0.0)) return clusters;
+    bool any = false;
+    for (std::uint32_t c = 0; c < clusters; ++c) parent_[c] = c;
+    for (std::uint32_t i = 0; i < clusters; ++i) {
+        const FruitPose& a = candidates_[i];
+        if ((a.flags & kFruitPoseRadiusEstimated) != 0) continue;
+        for (std::uint32_t j = i + 1; j < clusters; ++j) {
+            const FruitPose& b = candidates_[j];
+            if ((b.flags & kFruitPoseRadiusEstimated) != 0) continue;
+            const double larger = static_cast<double>(a.radius_mm > b.radius_mm ? a.radius_mm : b.radius_mm);
+            const double d = (a.centre_mm - b.centre_mm).cast<double>().norm();
+            if (d >= params_.mergeFraction * larger) continue;
+            const std::uint32_t ri = rootOf(i);
+            const std::uint32_t rj = rootOf(j);
+            if (ri == rj) continue;
+            parent_[ri > rj ? ri : rj] = ri < rj ? ri : rj;
+            any = true;
+        }
+    }
+    if (!any) return clusters;
+    // Every cluster straight to its root, the set's lowest cluster; then, in cluster order, roots
+    // take the next id and the others their (earlier) root's.
+    for (std::uint32_t c = 0; c < clusters; ++c) parent_[c] = rootOf(c);
+    std::uint32_t next = 0;
+    for (std::uint32_t c = 0; c < clusters; ++c) {
+        parent_[c] = parent_[c] == c ? kRootMark | next++ : parent_[parent_[c]];
+    }
+    for (std::size_t i = 0; i < fruitCloud_.size(); ++i) {
+        if (fruitLabels_[i] < 0) continue;
+        fruitLabels_[i] = static_cast<std::int32_t>(parent_[static_cast<std::size_t>(fruitLabels_[i])] & ~kRootMark);
+    }
+    groupClusters(next);
+    return next;
 }
 
 void GuavaPosePipeline::attachBranch(FruitPose& fruit) const noexcept {
@@ -244,13 +314,29 @@ Expected<GuavaPoseReport> GuavaPosePipeline::process(ConstDepthView depth, Const
             }
         }
         groupClusters(clusters);
+        std::uint32_t fallbacks = 0;
+        for (std::uint32_t c = 0; c < clusters; ++c) candidates_[c] = centreOf(c, fallbacks);
+        const std::uint32_t merged = mergeFragments(clusters);
+        if (merged != clusters) {
+            report.merged = clusters - merged;
+            clusters = merged;
+            fallbacks = 0;
+            for (std::uint32_t c = 0; c < clusters; ++c) candidates_[c] = centreOf(c, fallbacks);
+        }
+        report.fallbacks = fallbacks;
+        const bool sphere = params_.centre != FruitCentreMethod::kBoundingBox;
         for (std::uint32_t c = 0; c < clusters; ++c) {
-            FruitPose fruit = centreOf(c, report.fallbacks);
-            attachBranch(fruit);
+            FruitPose fruit = candidates_[c];
+            if (sphere && static_cast<double>(fruit.confidence) < params_.minConfidence) {
+                ++report.rejected;
+                continue;
+            }
             if (report.fruits >= fruits.size()) {
                 ++report.overflow;
                 continue;
             }
+            fruit.id = static_cast<std::int32_t>(report.fruits);
+            attachBranch(fruit);
             report.noBranch += (fruit.flags & kFruitPoseNoBranch) != 0 ? 1u : 0u;
             fruits[report.fruits++] = fruit;
         }

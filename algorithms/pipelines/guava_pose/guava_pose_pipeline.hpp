@@ -9,6 +9,8 @@
 //   thinning       Zhang-Suen skeleton of the aligned twig mask (Sec. 2.2.3 thins the branch map)
 //   branch_points  3D points of the skeleton
 //   segments       RANSAC multiple 3D line segments, 15 mm / 4000 / 40 (Sec. 2.2.3)
+//   merge          clusters whose fitted spheres nearly coincide are fragments of one fruit that a
+//                  leaf or twig in front cut apart: merged and fitted again (pipeline choice)
 //   poses          mother branch = nearest segment (eq. 3), pose = unit vector from its nearest
 //                  point to the fruit centre (Sec. 2.2.4)
 //
@@ -19,7 +21,11 @@
 // back to the mean and the radius is estimated from the cluster's spread (kFruitPoseRadiusEstimated).
 //
 // Confidence: the share of the cluster's points within sphereInlier_mm of the fitted sphere's
-// surface (a measure of how sphere-like the cluster is); 0 for a fruit whose centre fell back.
+// surface (a measure of how sphere-like the cluster is); 0 for a fruit whose centre fell back, and
+// 0 when the points do not face the camera on the fitted sphere (mean cosine between its outward
+// normal and the direction to the camera below minFacing: an arc of points fitted edge-on).
+// With a sphere method, clusters below minConfidence are not reported (fruit-labelled pixels on a
+// leaf or branch behind a fruit's edge make such clusters); the bounding-box method reports all.
 //
 // The RANSAC generator is re-seeded with `seed` on every frame, so a frame's targets do not depend
 // on the frames before it. configure() carves every buffer; process() never allocates.
@@ -67,6 +73,10 @@ struct GuavaPoseParams {
     double maxRadius_mm = 90.0;
     double sphereInlier_mm = 5.0;                  // confidence and RANSAC inlier distance
     std::uint32_t sphereIterations = 200;          // RANSAC sphere candidates
+    double mergeFraction = 0.6;                    // fragments whose centres are closer than this
+                                                   // times the larger radius are one fruit; 0: never
+    double minConfidence = 0.9;                    // sphere methods: fewer on the sphere is no fruit
+    double minFacing = 0.3;                        // a sphere whose points are not on its camera side
     skeleton::ZhangSuenParams thinning;
     std::size_t maxBranchPoints = 16384;           // capacity: skeleton points per frame
     fitting::RansacSegmentsParams segments;        // 15 mm / 4000 / 40, capacities set here
@@ -82,6 +92,8 @@ struct GuavaPoseReport {
     clustering::EuclideanClusteringResult clustering;
     std::uint32_t fruits = 0;            // poses written
     std::uint32_t fallbacks = 0;         // centres that fell back to the mean
+    std::uint32_t merged = 0;            // clusters merged into another one (fragments of a fruit)
+    std::uint32_t rejected = 0;          // clusters below minConfidence: not a fruit
     std::uint32_t noBranch = 0;          // poses without a mother branch
     std::uint32_t skeletonPixels = 0;
     registration::MaskPointsStats branchPoints;
@@ -119,6 +131,8 @@ private:
     void makeMask(std::uint8_t label) noexcept;
     void groupClusters(std::uint32_t clusterCount) noexcept;
     FruitPose centreOf(std::uint32_t cluster, std::uint32_t& fallbacks) noexcept;
+    std::uint32_t mergeFragments(std::uint32_t clusters) noexcept;
+    std::uint32_t rootOf(std::uint32_t c) noexcept;
     void attachBranch(FruitPose& fruit) const noexcept;
 
     GuavaPoseParams params_{};
@@ -134,6 +148,8 @@ private:
     std::span<std::uint32_t> clusterStart_;  // maxFruits + 1 offsets into clusterOrder_
     std::span<std::uint32_t> clusterFill_;
     std::span<std::uint32_t> clusterOrder_;  // point indices grouped by cluster, index order within
+    std::span<FruitPose> candidates_;        // one per cluster, before merging
+    std::span<std::uint32_t> parent_;        // union-find over clusters, then the merged ids
     PointCloud branchCloud_;
     std::span<fitting::Segment3> segments_;
     std::uint32_t segmentCount_ = 0;

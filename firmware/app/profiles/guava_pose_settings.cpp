@@ -39,6 +39,18 @@ constexpr KeySpec kKeys[] = {
                                    "about the depth noise at 1 m"),
     numberKey<&S::sphereIterations>("sphere_iterations", 1, 100000, "",
                                     "RANSAC sphere: 4-point candidates per fruit", "pipeline choice"),
+    numberKey<&S::mergeFraction>("merge_fraction", 0, 2, "",
+                                  "clusters whose sphere centres are closer than this times the larger "
+                                  "radius are fragments of one fruit and are merged; 0 never merges",
+                                  "pipeline choice: touching guavas are two radii apart"),
+    numberKey<&S::minConfidence>("min_confidence", 0, 1, "",
+                                 "sphere methods: clusters with a smaller share of points on the fitted "
+                                 "sphere are not reported as fruits",
+                                 "pipeline choice: fruit pixels on the leaf or branch behind an edge"),
+    numberKey<&S::minFacing>("min_facing", -1, 1, "",
+                             "sphere methods: a fit whose points are not on its camera side (mean cosine "
+                             "of normal and view direction below this) has confidence 0",
+                             "pipeline choice: a visible cap gives about 2/3, an arc fitted edge-on about 0"),
     numberKey<&S::maxBranchPoints>("max_branch_points", 16, 1000000, "points",
                                    "3D skeleton points a frame may hold; more are dropped and reported",
                                    "pipeline choice"),
@@ -53,6 +65,14 @@ constexpr KeySpec kKeys[] = {
                                      "guava paper Sec. 2.2.3 Step 2: 40"),
     boolKey<&S::segmentRefit>("segment_refit", "refit each segment to its inliers by PCA",
                               "pipeline choice; the paper keeps the two-point line"),
+    numberKey<&S::segmentConfidence>("segment_confidence", 0, 0.999999, "",
+                                      "RANSAC line segments: stop drawing once a line with more "
+                                      "inliers would have been drawn with this probability; 0 draws all",
+                                      "pipeline choice (the usual RANSAC stopping rule); 0 is the paper's fixed N"),
+    numberKey<&S::segmentMaxGap_mm>("segment_max_gap_mm", 0, 10000, "mm",
+                                    "RANSAC line segments: a segment ends where its inliers leave a gap "
+                                    "longer than this along the line; 0 keeps all inliers",
+                                    "pipeline choice; the paper keeps all inliers"),
     numberKey<&S::maxSegments>("max_segments", 1, 4096, "", "line segments per frame",
                                "pipeline choice"),
     numberKey<&S::seed>("seed", 0, 4294967295.0, "", "seed of the RANSAC generator, every frame",
@@ -85,11 +105,16 @@ pipelines::GuavaPoseParams guavaPoseParams(const Config& config, const GuavaPose
     p.maxRadius_mm = s.maxRadius_mm;
     p.sphereInlier_mm = s.sphereInlier_mm;
     p.sphereIterations = s.sphereIterations;
+    p.mergeFraction = s.mergeFraction;
+    p.minConfidence = s.minConfidence;
+    p.minFacing = s.minFacing;
     p.maxBranchPoints = s.maxBranchPoints;
     p.segments.inlierThreshold_mm = static_cast<float>(s.segmentInlier_mm);
     p.segments.iterations = s.segmentIterations;
     p.segments.minInliers = s.segmentMinInliers;
     p.segments.refit = s.segmentRefit;
+    p.segments.confidence = s.segmentConfidence;
+    p.segments.maxGap_mm = static_cast<float>(s.segmentMaxGap_mm);
     p.maxSegments = s.maxSegments;
     p.seed = s.seed;
     p.branchDistance = s.branchDistance;

@@ -20,11 +20,16 @@ struct GuavaPoseSettings {
     double maxRadius_mm = 90.0;
     double sphereInlier_mm = 5.0;
     std::uint32_t sphereIterations = 200;
+    double mergeFraction = 0.6;
+    double minConfidence = 0.9;
+    double minFacing = 0.3;
     std::uint32_t maxBranchPoints = 16384;
     double segmentInlier_mm = 15.0;           // guava paper Sec. 2.2.3 Step 1
     std::uint32_t segmentIterations = 4000;   // guava paper Sec. 2.2.3 Step 2
     std::uint32_t segmentMinInliers = 40;     // guava paper Sec. 2.2.3 Step 2
     bool segmentRefit = true;
+    double segmentConfidence = 0.999;         // early stop of the draws; 0: all of them
+    double segmentMaxGap_mm = 40.0;           // segments end at gaps longer than this; 0: none
     std::uint32_t maxSegments = 64;
     std::uint32_t seed = 1;
     pipelines::MotherBranchDistance branchDistance = pipelines::MotherBranchDistance::kSegment;

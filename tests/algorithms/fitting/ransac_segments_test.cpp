@@ -99,6 +99,30 @@ TEST(RansacSegments, FindsKnownSegmentsAmongOutliers) {
     EXPECT_EQ(labelled + r->pointsLeft, f.cloud.size());
 }
 
+// The early stop draws far fewer candidates and finds the same branches; confidence 0 draws all
+// 4000 for every segment and for the round that finds none.
+TEST(RansacSegments, EarlyStopFindsTheSameBranches) {
+    for (double confidence : {0.0, 0.999}) {
+        Fixture f;
+        ASSERT_TRUE(f.configure({.confidence = confidence}));
+        makeScene(kBranches, 2.0, 1.0, 100, 11, f.cloud);
+        Random random(5);
+        auto r = f.ransac.detect(f.cloud, random, f.out);
+        ASSERT_TRUE(r);
+        ASSERT_GE(r->segments, 4u);
+        for (const TrueSegment& t : kBranches) {
+            const Segment3* s = closest(f.out, r->segments, t);
+            EXPECT_LT(angleDeg(s->direction, t.b - t.a), 3.0) << "confidence " << confidence;
+            EXPECT_LT((s->nearestOnLine(t.a) - t.a).norm(), 5.0) << "confidence " << confidence;
+        }
+        if (confidence == 0.0) {
+            EXPECT_EQ(r->candidates, 4000u * (r->segments + 1u));
+        } else {
+            EXPECT_LT(r->candidates, 1000u * (r->segments + 1u));
+        }
+    }
+}
+
 // Two collinear pieces 120 mm apart are two segments, not one across the gap; with no gap limit
 // (the paper) they are one.
 TEST(RansacSegments, GapsSplitCollinearPieces) {
@@ -194,6 +218,7 @@ TEST(RansacSegments, RejectsBadParametersAndCapacity) {
     EXPECT_FALSE(f.ransac.configure({.inlierThreshold_mm = 0.0f}, f.arena));
     EXPECT_FALSE(f.ransac.configure({.iterations = 0}, f.arena));
     EXPECT_FALSE(f.ransac.configure({.maxGap_mm = -1.0f}, f.arena));
+    EXPECT_FALSE(f.ransac.configure({.confidence = 1.0}, f.arena));
     RansacSegments small;
     ASSERT_TRUE(small.configure({.maxPoints = 10}, f.arena));
     makeScene(kBranches, 2.0, 1.0, 0, 5, f.cloud);

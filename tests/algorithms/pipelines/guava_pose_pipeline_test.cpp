@@ -192,6 +192,54 @@ TEST(GuavaPosePipeline, BoundingBoxCentresAndPoses) {
     expectScene(f, Truth{}, FruitCentreMethod::kBoundingBox);
 }
 
+// A thin twig in front of a fruit cuts its visible surface in two clusters: merged, they are one
+// fruit with the true centre; without merging, two.
+TEST(GuavaPosePipeline, FragmentsOfOneFruitAreMerged) {
+    const std::vector<Fruit> fruit = {{{0.0, 0.0, 800.0}, 38.0}};
+    const std::vector<Branch> twig = {{{-120.0, -5.0, 730.0}, {120.0, 5.0, 730.0}, 3.0}};
+    const Scene s = render(twig, fruit);
+    for (double fraction : {0.6, 0.0}) {
+        Fixture f;
+        f.params.mergeFraction = fraction;
+        ASSERT_TRUE(f.configure());
+        auto r = f.run(s);
+        ASSERT_TRUE(r) << r.error().message();
+        EXPECT_GE(r->clustering.clusterCount, 2u);
+        if (fraction > 0.0) {
+            ASSERT_EQ(r->fruits, 1u);
+            EXPECT_EQ(r->merged, r->clustering.clusterCount - 1u);
+            EXPECT_LT((f.fruits[0].centre_mm.cast<double>() - fruit[0].centre).norm(), 2.0);
+            EXPECT_NEAR(f.fruits[0].radius_mm, 38.0, 2.0);
+        } else {
+            EXPECT_EQ(r->fruits, r->clustering.clusterCount);
+            EXPECT_EQ(r->merged, 0u);
+        }
+    }
+}
+
+// Fruit-labelled pixels on a flat leaf behind are no sphere: not reported with a sphere method.
+TEST(GuavaPosePipeline, ClustersOffTheSphereAreRejected) {
+    Scene s = render({}, {{{0.0, 0.0, 800.0}, 35.0}});
+    for (int v = 300; v < 340; ++v) {
+        for (int u = 100; u < 160; ++u) {
+            s.depth[static_cast<std::size_t>(v * kW + u)] = static_cast<std::uint16_t>(900 + (u - 100));
+            s.labels[static_cast<std::size_t>(v * kW + u)] = kLabelFruit;
+        }
+    }
+    Fixture f;
+    ASSERT_TRUE(f.configure());
+    auto r = f.run(s);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->fruits, 1u);
+    EXPECT_EQ(r->rejected, 1u);
+    Fixture box;
+    box.params.centre = FruitCentreMethod::kBoundingBox;
+    ASSERT_TRUE(box.configure());
+    auto all = box.run(s);
+    ASSERT_TRUE(all);
+    EXPECT_EQ(all->fruits, 2u);
+}
+
 TEST(GuavaPosePipeline, SameFrameSameTargets) {
     Fixture a;
     Fixture b;
