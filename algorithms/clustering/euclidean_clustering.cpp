@@ -15,9 +15,53 @@ Status EuclideanClustering::configure(std::size_t maxPoints, Arena& arena) noexc
     PICKLINE_TRY(grid_.configure(maxPoints, arena));
     auto queue = arena.allocate<std::uint32_t>(maxPoints, "euclidean_clustering.queue");
     if (!queue) return std::unexpected(queue.error());
+    auto slotOf = arena.allocate<std::uint32_t>(maxPoints, "euclidean_clustering.slot_of");
+    if (!slotOf) return std::unexpected(slotOf.error());
+    auto slotLabel = arena.allocate<std::int32_t>(maxPoints, "euclidean_clustering.slot_label");
+    if (!slotLabel) return std::unexpected(slotLabel.error());
+    auto slotCell = arena.allocate<std::uint32_t>(maxPoints, "euclidean_clustering.slot_cell");
+    if (!slotCell) return std::unexpected(slotCell.error());
+    slotCell_ = *slotCell;
+    auto left = arena.allocate<std::uint32_t>(maxPoints, "euclidean_clustering.cell_left");
+    if (!left) return std::unexpected(left.error());
     queue_ = *queue;
+    slotOf_ = *slotOf;
+    slotLabel_ = *slotLabel;
+    cellLeft_ = *left;
     maxPoints_ = maxPoints;
     return {};
+}
+
+// Labels every unvisited slot of the 27 cells around slot p within the tolerance, queueing it.
+// Cells with nothing left unvisited are skipped without touching their points.
+std::uint32_t EuclideanClustering::grow(std::uint32_t p, std::int32_t id, float within2,
+                                        std::uint32_t tail) noexcept {
+    const float* sx = grid_.sortedX();
+    const float* sy = grid_.sortedY();
+    const float* sz = grid_.sortedZ();
+    const float qx = sx[p];
+    const float qy = sy[p];
+    const float qz = sz[p];
+    const std::int32_t cx = grid_.cellCoordinate(qx);
+    const std::int32_t cy = grid_.cellCoordinate(qy);
+    const std::int32_t cz = grid_.cellCoordinate(qz);
+    for (std::int32_t dz = -1; dz <= 1; ++dz) {
+        for (std::int32_t dy = -1; dy <= 1; ++dy) {
+            for (std::int32_t dx = -1; dx <= 1; ++dx) {
+                const std::uint32_t cell = grid_.cellAt(cx + dx, cy + dy, cz + dz);
+                if (cell == GridIndex::kNone || cellLeft_[cell] == 0) continue;
+                const std::uint32_t end = grid_.cellEnd(cell);
+                for (std::uint32_t s = grid_.cellBegin(cell); s < end; ++s) {
+                    if (slotLabel_[s] != kUnvisited) continue;
+                    if (squaredDistance(qx, qy, qz, sx[s], sy[s], sz[s]) > within2) continue;
+                    slotLabel_[s] = id;
+                    --cellLeft_[cell];
+                    queue_[tail++] = s;
+                }
+            }
+        }
+    }
+    return tail;
 }
 
 Expected<EuclideanClusteringResult> EuclideanClustering::process(
@@ -44,33 +88,34 @@ Expected<EuclideanClusteringResult> EuclideanClustering::process(
     // d2 < tol^2 is d2 <= the largest float below tol^2.
     const float tol2 = params.tolerance_mm * params.tolerance_mm;
     const float within2 = std::nextafter(tol2, 0.0f);
-    const float* x = cloud.x();
-    const float* y = cloud.y();
-    const float* z = cloud.z();
-    for (std::size_t i = 0; i < n; ++i) labels[i] = kUnvisited;
+    const std::uint32_t* original = grid_.sortedIndex();
+    for (std::size_t s = 0; s < n; ++s) {
+        slotOf_[original[s]] = static_cast<std::uint32_t>(s);
+        slotLabel_[s] = kUnvisited;
+    }
+    for (std::uint32_t c = 0; c < grid_.cellCount(); ++c) {
+        cellLeft_[c] = grid_.cellEnd(c) - grid_.cellBegin(c);
+        for (std::uint32_t s = grid_.cellBegin(c); s < grid_.cellEnd(c); ++s) slotCell_[s] = c;
+    }
     EuclideanClusteringResult result;
     std::int32_t next = 0;
-    for (std::size_t seed = 0; seed < n; ++seed) {
-        if (labels[seed] != kUnvisited) continue;
+    // Seeds in original index order, so cluster ids follow their lowest-index point.
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t seed = slotOf_[i];
+        if (slotLabel_[seed] != kUnvisited) continue;
         // Grow with a provisional id; the queue ends up holding the whole component.
         const std::int32_t id = next;
-        labels[seed] = id;
+        slotLabel_[seed] = id;
+        --cellLeft_[slotCell_[seed]];
         std::uint32_t head = 0;
         std::uint32_t tail = 0;
-        queue_[tail++] = static_cast<std::uint32_t>(seed);
-        while (head < tail) {
-            const std::uint32_t p = queue_[head++];
-            grid_.forEachWithin(x[p], y[p], z[p], within2, [&](std::uint32_t q, float) noexcept {
-                if (labels[q] != kUnvisited) return;
-                labels[q] = id;
-                queue_[tail++] = q;
-            });
-        }
+        queue_[tail++] = seed;
+        while (head < tail) tail = grow(queue_[head++], id, within2, tail);
         ++result.components;
         const bool small = tail < params.minClusterSize;
         const bool large = tail > params.maxClusterSize;
         if (small || large) {
-            for (std::uint32_t k = 0; k < tail; ++k) labels[queue_[k]] = kNoise;
+            for (std::uint32_t k = 0; k < tail; ++k) slotLabel_[queue_[k]] = kNoise;
             result.noisePoints += tail;
             result.droppedSmall += small ? 1u : 0u;
             result.droppedLarge += large ? 1u : 0u;
@@ -78,6 +123,7 @@ Expected<EuclideanClusteringResult> EuclideanClustering::process(
         }
         ++next;
     }
+    for (std::size_t i = 0; i < n; ++i) labels[i] = slotLabel_[slotOf_[i]];
     result.clusterCount = static_cast<std::uint32_t>(next);
     return result;
 }

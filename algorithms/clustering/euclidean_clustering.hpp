@@ -6,7 +6,9 @@
 // below, as PCL's EuclideanClusterExtraction does through FLANN's radius search, so that the two
 // give the same partition on the same cloud (tested against PCL).
 //
-// Clusters grow from the lowest-index unlabelled point with an explicit FIFO queue. A component
+// Clusters grow from the lowest-index unlabelled point with an explicit FIFO queue, over the
+// grid's cell-sorted copy of the points; a cell whose points are all labelled is skipped whole,
+// which is most cells once a cluster has swept through them. A component
 // with fewer than minClusterSize or more than maxClusterSize points is not a cluster: its points
 // are labelled kNoise (PCL drops such components the same way). Cluster ids are 0, 1, ... in the
 // order of their lowest-index point.
@@ -53,9 +55,15 @@ public:
                                                 std::span<std::int32_t> labels) noexcept;
 
 private:
+    std::uint32_t grow(std::uint32_t slot, std::int32_t id, float within2, std::uint32_t tail) noexcept;
+
     std::size_t maxPoints_ = 0;
     GridIndex grid_;
-    std::span<std::uint32_t> queue_;
+    std::span<std::uint32_t> queue_;      // slots of the growing cluster
+    std::span<std::uint32_t> slotOf_;     // sorted slot of each original point
+    std::span<std::int32_t> slotLabel_;   // label per sorted slot (cache-friendly growth)
+    std::span<std::uint32_t> cellLeft_;   // unvisited points per grid cell
+    std::span<std::uint32_t> slotCell_;   // grid cell of each sorted slot
 };
 
 }  // namespace pickline::clustering

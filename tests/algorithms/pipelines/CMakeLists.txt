@@ -7,3 +7,10 @@ add_executable(pickline-litchi-branch-replay litchi_branch_replay.cpp)
 pickline_target_defaults(pickline-litchi-branch-replay)
 target_link_libraries(pickline-litchi-branch-replay PRIVATE pickline::litchi_branch pickline::replay
                       pickline::image_io nlohmann_json::nlohmann_json)
+
+# Host harness that times the guava pose pipeline after segmentation on replay folders (thread CPU
+# and wall time per frame); run by hand, not by ctest.
+add_executable(pickline-guava-pose-timing guava_pose_timing.cpp)
+pickline_target_defaults(pickline-guava-pose-timing)
+target_link_libraries(pickline-guava-pose-timing PRIVATE pickline::guava_pose pickline::replay
+                      pickline::image_io)
