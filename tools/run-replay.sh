@@ -22,8 +22,14 @@ scenes=("$@")
 profile_for() {
   case "$1" in
     litchi) echo litchi_branch ;;
-    *) echo inspect ;;  # guava_pose and citrus_fruit profiles are not in this pickline yet
+    guava) echo guava_pose ;;
+    *) echo inspect ;;  # the citrus_fruit profile is not in this pickline yet
   esac
+}
+
+# The crop's own host configuration when there is one (its working range and parameters).
+config_for() {
+  if [ -f "board/host-replay/$1.toml" ]; then echo "board/host-replay/$1.toml"; else echo board/host-replay/pickline.toml; fi
 }
 
 for scene in "${scenes[@]}"; do
@@ -32,8 +38,9 @@ for scene in "${scenes[@]}"; do
   name=$(basename "$scene")
   crop=$(sed -n 's/.*"crop": *"\([a-z]*\)".*/\1/p' "$scene/manifest.json" | head -1)
   profile=$(profile_for "$crop")
+  config=$(config_for "$crop")
   echo
-  echo "=== $name: crop $crop, profile $profile"
+  echo "=== $name: crop $crop, profile $profile, $config"
 
   # The controller's end of the serial link: a pty pair, the monitor on one side.
   socat "pty,raw,echo=0,link=$out/$name.pty-pickline" "pty,raw,echo=0,link=$out/$name.pty-controller" \
@@ -45,7 +52,7 @@ for scene in "${scenes[@]}"; do
     > "$out/$name.monitor.txt" 2> "$out/$name.monitor.log" &
   monitor_pid=$!
 
-  "$bin/firmware/app/pickline" --config board/host-replay/pickline.toml --replay "$scene" \
+  "$bin/firmware/app/pickline" --config "$config" --replay "$scene" \
     --profile "$profile" --targets-out "$out/$name.targets.jsonl" --profile-out "$out/$name.profile.json" \
     --serial "$out/$name.pty-pickline"
 

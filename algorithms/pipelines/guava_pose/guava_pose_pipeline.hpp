@@ -75,7 +75,7 @@ struct GuavaPoseParams {
     std::uint32_t sphereIterations = 200;          // RANSAC sphere candidates
     double mergeFraction = 0.6;                    // fragments whose centres are closer than this
                                                    // times the larger radius are one fruit; 0: never
-    double minConfidence = 0.9;                    // sphere methods: fewer on the sphere is no fruit
+    double minConfidence = 0.6;                    // sphere methods: fewer on the sphere is no fruit
     double minFacing = 0.3;                        // a sphere whose points are not on its camera side
     skeleton::ZhangSuenParams thinning;
     std::size_t maxBranchPoints = 16384;           // capacity: skeleton points per frame

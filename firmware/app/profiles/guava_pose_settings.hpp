@@ -21,7 +21,7 @@ struct GuavaPoseSettings {
     double sphereInlier_mm = 5.0;
     std::uint32_t sphereIterations = 200;
     double mergeFraction = 0.6;
-    double minConfidence = 0.9;
+    double minConfidence = 0.6;
     double minFacing = 0.3;
     std::uint32_t maxBranchPoints = 16384;
     double segmentInlier_mm = 15.0;           // guava paper Sec. 2.2.3 Step 1

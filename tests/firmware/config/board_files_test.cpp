@@ -101,6 +101,18 @@ TEST(BoardFiles, HostReplay) {
     EXPECT_EQ(c.trigger, TriggerKind::kFreeRun);
 }
 
+TEST(BoardFiles, HostReplayGuava) {
+    const fs::path root = sourceRoot();
+    const auto c = loadConfig((root / "board/host-replay/guava.toml").string().c_str());
+    ASSERT_TRUE(c.has_value()) << c.error().message();
+    EXPECT_EQ(fs::path(c->camera.replayDir), (root / "scenes/guava-d435i").lexically_normal());
+    EXPECT_EQ(c->registration.minDepth_mm, 500.0);
+    EXPECT_EQ(c->registration.maxDepth_mm, 1200.0);
+    EXPECT_EQ(c->pipeline.profile, "guava_pose");
+    EXPECT_EQ(c->pipeline.segmenter, SegmenterKind::kTruth);
+    EXPECT_EQ(c->link.kind, LinkKind::kNone);
+}
+
 TEST(BoardFiles, HostReplayFromTheSourceRootGivesRepoRelativePaths) {
     const fs::path before = fs::current_path();
     fs::current_path(sourceRoot());
