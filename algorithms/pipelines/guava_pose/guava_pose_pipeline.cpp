@@ -241,6 +241,8 @@ void GuavaPosePipeline::attachBranch(FruitPose& fruit) const noexcept {
                                       ? s.nearestOnLine(c)
                                       : s.nearestOnSegment(c);
         const double d = (c - n).norm();
+        // Guava paper Sec. 4.3: the mother branch tends to be above the fruit.
+        if (params_.motherBranchAbove && (n - c).dot(params_.segments.up) < 0.0) continue;
         if (best < 0 || d < bestDistance) {
             best = static_cast<std::int32_t>(k);
             bestDistance = d;

@@ -84,6 +84,8 @@ struct GuavaPoseParams {
     std::uint64_t seed = 1;
     MotherBranchDistance branchDistance = MotherBranchDistance::kSegment;
     double maxBranchDistance_mm = 150.0;           // farther: no mother branch
+    bool motherBranchAbove = false;                // only segments whose nearest point is above
+                                                   // the centre (up: segments.up) can be mother
 };
 
 struct GuavaPoseReport {

@@ -83,6 +83,9 @@ constexpr KeySpec kKeys[] = {
     numberKey<&S::maxBranchDistance_mm>("max_branch_distance_mm", 1, 10000, "mm",
                                         "fruits farther from every segment get no mother branch",
                                         "radius plus stalk: 30-45 mm and 8-25 mm, with margin"),
+    boolKey<&S::motherBranchAbove>("mother_branch_above",
+                                   "only a segment passing above the fruit centre can be its mother branch",
+                                   "guava paper Sec. 4.3: the mother branch tends to be above the fruit"),
 };
 
 constexpr SectionSpec kSection =
@@ -119,6 +122,7 @@ pipelines::GuavaPoseParams guavaPoseParams(const Config& config, const GuavaPose
     p.seed = s.seed;
     p.branchDistance = s.branchDistance;
     p.maxBranchDistance_mm = s.maxBranchDistance_mm;
+    p.motherBranchAbove = s.motherBranchAbove;
     return p;
 }
 

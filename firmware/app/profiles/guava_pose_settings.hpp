@@ -34,6 +34,7 @@ struct GuavaPoseSettings {
     std::uint32_t seed = 1;
     pipelines::MotherBranchDistance branchDistance = pipelines::MotherBranchDistance::kSegment;
     double maxBranchDistance_mm = 150.0;
+    bool motherBranchAbove = false;
 };
 
 const SectionSpec& guavaPoseSection();

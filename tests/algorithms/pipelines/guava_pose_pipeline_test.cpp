@@ -240,6 +240,30 @@ TEST(GuavaPosePipeline, ClustersOffTheSphereAreRejected) {
     EXPECT_EQ(all->fruits, 2u);
 }
 
+// A fruit hanging 70 mm below its branch with another branch passing 55 mm below it: the nearest
+// segment (the paper's rule) is the lower one; with motherBranchAbove, the one above.
+TEST(GuavaPosePipeline, MotherBranchAboveTheFruit) {
+    const std::vector<Branch> branches = {{{-200.0, -70.0, 850.0}, {200.0, -70.0, 850.0}, 6.0},
+                                          {{-200.0, 55.0, 830.0}, {200.0, 55.0, 830.0}, 6.0}};
+    const std::vector<Fruit> fruit = {{{0.0, 0.0, 850.0}, 30.0}};
+    const Scene s = render(branches, fruit);
+    for (bool above : {false, true}) {
+        Fixture f;
+        f.params.motherBranchAbove = above;
+        ASSERT_TRUE(f.configure());
+        auto r = f.run(s);
+        ASSERT_TRUE(r) << r.error().message();
+        ASSERT_EQ(r->fruits, 1u);
+        ASSERT_GE(f.fruits[0].branchId, 0);
+        // Up is -y: from a branch above, the approach points down (+y).
+        if (above) {
+            EXPECT_GT(f.fruits[0].approach.y(), 0.9f);
+        } else {
+            EXPECT_LT(f.fruits[0].approach.y(), -0.9f);
+        }
+    }
+}
+
 TEST(GuavaPosePipeline, SameFrameSameTargets) {
     Fixture a;
     Fixture b;
