@@ -68,13 +68,14 @@ Status GuavaPosePipeline::configure(const GuavaPoseParams& params, const CameraM
     }
     if (!(params.minRadius_mm >= 0.0) || !(params.maxRadius_mm > params.minRadius_mm) ||
         !(params.sphereInlier_mm > 0.0) || !(params.maxBranchDistance_mm > 0.0) ||
-        !(params.mergeFraction >= 0.0) || !(params.minConfidence >= 0.0 && params.minConfidence <= 1.0)) {
+        !(params.mergeFraction >= 0.0) || !(params.mergeOnSphere >= 0.0 && params.mergeOnSphere <= 1.0) || !(params.minConfidence >= 0.0 && params.minConfidence <= 1.0)) {
         return PICKLINE_FAIL(ErrorCode::kOutOfRange,
                              "guava pose: radius limits %g..%g mm, sphere inlier %g mm and branch "
                              "distance %g mm must be positive and increasing, merge fraction %g not "
-                             "negative, minimum confidence %g within 0..1",
+                             "negative, merge share %g and minimum confidence %g within 0..1",
                              params.minRadius_mm, params.maxRadius_mm, params.sphereInlier_mm,
-                             params.maxBranchDistance_mm, params.mergeFraction, params.minConfidence);
+                             params.maxBranchDistance_mm, params.mergeFraction, params.mergeOnSphere,
+                             params.minConfidence);
     }
     params_ = params;
     PICKLINE_TRY(registration_.configure(params.registration, depthCamera, colourCamera,
@@ -184,6 +185,29 @@ FruitPose GuavaPosePipeline::centreOf(std::uint32_t cluster, std::uint32_t& fall
     return fruit;
 }
 
+// Clusters i and j (both with a fitted sphere) are one fruit when their centres nearly coincide,
+// or, for overlapping spheres, when the smaller cluster's points lie on the larger one's sphere (a
+// small fragment's own fit is poor; a touching neighbour's points are on their own sphere).
+bool GuavaPosePipeline::fragmentsOfOneFruit(std::uint32_t i, std::uint32_t j) const noexcept {
+    const FruitPose& a = candidates_[i];
+    const FruitPose& b = candidates_[j];
+    const double ra = static_cast<double>(a.radius_mm);
+    const double rb = static_cast<double>(b.radius_mm);
+    const double d = (a.centre_mm - b.centre_mm).cast<double>().norm();
+    if (d < params_.mergeFraction * (ra > rb ? ra : rb)) return true;
+    if (!(params_.mergeOnSphere > 0.0) || d >= ra + rb) return false;
+    const std::uint32_t ni = clusterStart_[i + 1] - clusterStart_[i];
+    const std::uint32_t nj = clusterStart_[j + 1] - clusterStart_[j];
+    const std::uint32_t small = ni < nj ? i : j;
+    const FruitPose& big = ni < nj ? b : a;
+    const std::uint32_t begin = clusterStart_[small];
+    const fitting::PointSubset points{
+        fruitCloud_.x(), fruitCloud_.y(), fruitCloud_.z(),
+        std::span<const std::uint32_t>(clusterOrder_).subspan(begin, clusterStart_[small + 1] - begin)};
+    const fitting::Sphere sphere{big.centre_mm.cast<double>(), static_cast<double>(big.radius_mm)};
+    return fitting::sphereInlierShare(points, sphere, 2.0 * params_.sphereInlier_mm) >= params_.mergeOnSphere;
+}
+
 std::uint32_t GuavaPosePipeline::rootOf(std::uint32_t c) noexcept {
     while (parent_[c] != c) {
         parent_[c] = parent_[parent_[c]];
@@ -195,7 +219,7 @@ std::uint32_t GuavaPosePipeline::rootOf(std::uint32_t c) noexcept {
 // Joins clusters whose fitted spheres nearly coincide, relabels the points with the merged ids
 // (in order of their lowest cluster) and groups them again. Returns the merged cluster count.
 std::uint32_t GuavaPosePipeline::mergeFragments(std::uint32_t clusters) noexcept {
-    if (!(params_.mergeFraction > 0.0)) return clusters;
+    if (!(params_.mergeFraction > 0.0) && !(params_.mergeOnSphere > 0.0)) return clusters;
     bool any = false;
     for (std::uint32_t c = 0; c < clusters; ++c) parent_[c] = c;
     for (std::uint32_t i = 0; i < clusters; ++i) {
@@ -204,9 +228,7 @@ std::uint32_t GuavaPosePipeline::mergeFragments(std::uint32_t clusters) noexcept
         for (std::uint32_t j = i + 1; j < clusters; ++j) {
             const FruitPose& b = candidates_[j];
             if ((b.flags & kFruitPoseRadiusEstimated) != 0) continue;
-            const double larger = static_cast<double>(a.radius_mm > b.radius_mm ? a.radius_mm : b.radius_mm);
-            const double d = (a.centre_mm - b.centre_mm).cast<double>().norm();
-            if (d >= params_.mergeFraction * larger) continue;
+            if (!fragmentsOfOneFruit(i, j)) continue;
             const std::uint32_t ri = rootOf(i);
             const std::uint32_t rj = rootOf(j);
             if (ri == rj) continue;

@@ -9,8 +9,9 @@
 //   thinning       Zhang-Suen skeleton of the aligned twig mask (Sec. 2.2.3 thins the branch map)
 //   branch_points  3D points of the skeleton
 //   segments       RANSAC multiple 3D line segments, 15 mm / 4000 / 40 (Sec. 2.2.3)
-//   merge          clusters whose fitted spheres nearly coincide are fragments of one fruit that a
-//                  leaf or twig in front cut apart: merged and fitted again (pipeline choice)
+//   merge          clusters whose fitted spheres nearly coincide, or whose smaller one lies on the
+//                  larger one's sphere, are fragments of one fruit that a leaf or twig in front cut
+//                  apart: merged and fitted again (pipeline choice)
 //   poses          mother branch = nearest segment (eq. 3), pose = unit vector from its nearest
 //                  point to the fruit centre (Sec. 2.2.4)
 //
@@ -74,7 +75,10 @@ struct GuavaPoseParams {
     double sphereInlier_mm = 5.0;                  // confidence and RANSAC inlier distance
     std::uint32_t sphereIterations = 200;          // RANSAC sphere candidates
     double mergeFraction = 0.6;                    // fragments whose centres are closer than this
-                                                   // times the larger radius are one fruit; 0: never
+                                                   // times the larger radius are one fruit
+    double mergeOnSphere = 0.8;                    // or this share of the smaller one's points lies
+                                                   // within 2 sphereInlier_mm of the larger's sphere
+                                                   // (both 0: no merging)
     double minConfidence = 0.6;                    // sphere methods: fewer on the sphere is no fruit
     double minFacing = 0.3;                        // a sphere whose points are not on its camera side
     skeleton::ZhangSuenParams thinning;
@@ -135,6 +139,7 @@ private:
     FruitPose centreOf(std::uint32_t cluster, std::uint32_t& fallbacks) noexcept;
     std::uint32_t mergeFragments(std::uint32_t clusters) noexcept;
     std::uint32_t rootOf(std::uint32_t c) noexcept;
+    bool fragmentsOfOneFruit(std::uint32_t i, std::uint32_t j) const noexcept;
     void attachBranch(FruitPose& fruit) const noexcept;
 
     GuavaPoseParams params_{};

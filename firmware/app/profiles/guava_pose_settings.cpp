@@ -43,6 +43,10 @@ constexpr KeySpec kKeys[] = {
                                   "clusters whose sphere centres are closer than this times the larger "
                                   "radius are fragments of one fruit and are merged; 0 never merges",
                                   "pipeline choice: touching guavas are two radii apart"),
+    numberKey<&S::mergeOnSphere>("merge_on_sphere", 0, 1, "",
+                                  "overlapping clusters are also merged when this share of the smaller "
+                                  "one's points lies on the larger one's sphere; 0 never",
+                                  "pipeline choice: a small fragment's own sphere fit is poor"),
     numberKey<&S::minConfidence>("min_confidence", 0, 1, "",
                                  "sphere methods: clusters with a smaller share of points on the fitted "
                                  "sphere are not reported as fruits",
@@ -109,6 +113,7 @@ pipelines::GuavaPoseParams guavaPoseParams(const Config& config, const GuavaPose
     p.sphereInlier_mm = s.sphereInlier_mm;
     p.sphereIterations = s.sphereIterations;
     p.mergeFraction = s.mergeFraction;
+    p.mergeOnSphere = s.mergeOnSphere;
     p.minConfidence = s.minConfidence;
     p.minFacing = s.minFacing;
     p.maxBranchPoints = s.maxBranchPoints;

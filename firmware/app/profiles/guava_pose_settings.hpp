@@ -21,6 +21,7 @@ struct GuavaPoseSettings {
     double sphereInlier_mm = 5.0;
     std::uint32_t sphereIterations = 200;
     double mergeFraction = 0.6;
+    double mergeOnSphere = 0.8;
     double minConfidence = 0.6;
     double minFacing = 0.3;
     std::uint32_t maxBranchPoints = 16384;

@@ -201,6 +201,7 @@ TEST(GuavaPosePipeline, FragmentsOfOneFruitAreMerged) {
     for (double fraction : {0.6, 0.0}) {
         Fixture f;
         f.params.mergeFraction = fraction;
+        f.params.mergeOnSphere = fraction > 0.0 ? 0.8 : 0.0;
         ASSERT_TRUE(f.configure());
         auto r = f.run(s);
         ASSERT_TRUE(r) << r.error().message();
