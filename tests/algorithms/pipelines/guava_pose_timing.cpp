@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> replays;
     int repeat = 5;
     pickline::pipelines::GuavaPoseParams params;
-    params.registration.minDepth_mm = 400.0;
+    params.registration.minDepth_mm = 500.0;  // board/host-replay/guava.toml
     params.registration.maxDepth_mm = 1200.0;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
