@@ -1,0 +1,131 @@
+#include "algorithms/clustering/euclidean_clustering.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace pickline::clustering {
+
+namespace {
+
+constexpr std::int32_t kUnvisited = -2;
+
+}  // namespace
+
+Status EuclideanClustering::configure(std::size_t maxPoints, Arena& arena) noexcept {
+    PICKLINE_TRY(grid_.configure(maxPoints, arena));
+    auto queue = arena.allocate<std::uint32_t>(maxPoints, "euclidean_clustering.queue");
+    if (!queue) return std::unexpected(queue.error());
+    auto slotOf = arena.allocate<std::uint32_t>(maxPoints, "euclidean_clustering.slot_of");
+    if (!slotOf) return std::unexpected(slotOf.error());
+    auto slotLabel = arena.allocate<std::int32_t>(maxPoints, "euclidean_clustering.slot_label");
+    if (!slotLabel) return std::unexpected(slotLabel.error());
+    auto slotCell = arena.allocate<std::uint32_t>(maxPoints, "euclidean_clustering.slot_cell");
+    if (!slotCell) return std::unexpected(slotCell.error());
+    slotCell_ = *slotCell;
+    auto left = arena.allocate<std::uint32_t>(maxPoints, "euclidean_clustering.cell_left");
+    if (!left) return std::unexpected(left.error());
+    queue_ = *queue;
+    slotOf_ = *slotOf;
+    slotLabel_ = *slotLabel;
+    cellLeft_ = *left;
+    maxPoints_ = maxPoints;
+    return {};
+}
+
+// Labels every unvisited slot of the 27 cells around slot p within the tolerance, queueing it.
+// Cells with nothing left unvisited are skipped without touching their points.
+std::uint32_t EuclideanClustering::grow(std::uint32_t p, std::int32_t id, float within2,
+                                        std::uint32_t tail) noexcept {
+    const float* sx = grid_.sortedX();
+    const float* sy = grid_.sortedY();
+    const float* sz = grid_.sortedZ();
+    const float qx = sx[p];
+    const float qy = sy[p];
+    const float qz = sz[p];
+    const std::int32_t cx = grid_.cellCoordinate(qx);
+    const std::int32_t cy = grid_.cellCoordinate(qy);
+    const std::int32_t cz = grid_.cellCoordinate(qz);
+    for (std::int32_t dz = -1; dz <= 1; ++dz) {
+        for (std::int32_t dy = -1; dy <= 1; ++dy) {
+            for (std::int32_t dx = -1; dx <= 1; ++dx) {
+                const std::uint32_t cell = grid_.cellAt(cx + dx, cy + dy, cz + dz);
+                if (cell == GridIndex::kNone || cellLeft_[cell] == 0) continue;
+                const std::uint32_t end = grid_.cellEnd(cell);
+                for (std::uint32_t s = grid_.cellBegin(cell); s < end; ++s) {
+                    if (slotLabel_[s] != kUnvisited) continue;
+                    if (squaredDistance(qx, qy, qz, sx[s], sy[s], sz[s]) > within2) continue;
+                    slotLabel_[s] = id;
+                    --cellLeft_[cell];
+                    queue_[tail++] = s;
+                }
+            }
+        }
+    }
+    return tail;
+}
+
+Expected<EuclideanClusteringResult> EuclideanClustering::process(
+    const PointCloud& cloud, const EuclideanClusteringParams& params,
+    std::span<std::int32_t> labels) noexcept {
+    const std::size_t n = cloud.size();
+    if (labels.size() < n) {
+        return PICKLINE_FAIL(ErrorCode::kCapacity, "euclidean clustering: %zu labels for %zu points",
+                             labels.size(), n);
+    }
+    if (!(params.tolerance_mm > 0.0f) || !std::isfinite(params.tolerance_mm)) {
+        return PICKLINE_FAIL(ErrorCode::kOutOfRange,
+                             "euclidean clustering: tolerance %g mm must be positive",
+                             static_cast<double>(params.tolerance_mm));
+    }
+    if (params.minClusterSize > params.maxClusterSize) {
+        return PICKLINE_FAIL(ErrorCode::kOutOfRange,
+                             "euclidean clustering: min cluster size %u above max %u",
+                             params.minClusterSize, params.maxClusterSize);
+    }
+    const float cell = params.tolerance_mm > GridIndex::kMinCellSize_mm ? params.tolerance_mm
+                                                                        : GridIndex::kMinCellSize_mm;
+    PICKLINE_TRY(grid_.build(cloud, cell));
+    // d2 < tol^2 is d2 <= the largest float below tol^2.
+    const float tol2 = params.tolerance_mm * params.tolerance_mm;
+    const float within2 = std::nextafter(tol2, 0.0f);
+    const std::uint32_t* original = grid_.sortedIndex();
+    for (std::size_t s = 0; s < n; ++s) {
+        slotOf_[original[s]] = static_cast<std::uint32_t>(s);
+        slotLabel_[s] = kUnvisited;
+    }
+    for (std::uint32_t c = 0; c < grid_.cellCount(); ++c) {
+        cellLeft_[c] = grid_.cellEnd(c) - grid_.cellBegin(c);
+        for (std::uint32_t s = grid_.cellBegin(c); s < grid_.cellEnd(c); ++s) slotCell_[s] = c;
+    }
+    EuclideanClusteringResult result;
+    std::int32_t next = 0;
+    // Seeds in original index order, so cluster ids follow their lowest-index point.
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t seed = slotOf_[i];
+        if (slotLabel_[seed] != kUnvisited) continue;
+        // Grow with a provisional id; the queue ends up holding the whole component.
+        const std::int32_t id = next;
+        slotLabel_[seed] = id;
+        --cellLeft_[slotCell_[seed]];
+        std::uint32_t head = 0;
+        std::uint32_t tail = 0;
+        queue_[tail++] = seed;
+        while (head < tail) tail = grow(queue_[head++], id, within2, tail);
+        ++result.components;
+        const bool small = tail < params.minClusterSize;
+        const bool large = tail > params.maxClusterSize;
+        if (small || large) {
+            for (std::uint32_t k = 0; k < tail; ++k) slotLabel_[queue_[k]] = kNoise;
+            result.noisePoints += tail;
+            result.droppedSmall += small ? 1u : 0u;
+            result.droppedLarge += large ? 1u : 0u;
+            continue;
+        }
+        ++next;
+    }
+    for (std::size_t i = 0; i < n; ++i) labels[i] = slotLabel_[slotOf_[i]];
+    result.clusterCount = static_cast<std::uint32_t>(next);
+    return result;
+}
+
+}  // namespace pickline::clustering
