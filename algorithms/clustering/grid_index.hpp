@@ -106,18 +106,11 @@ public:
     // The cell coordinate of one axis value (same rounding for points and queries).
     std::int32_t cellCoordinate(float v) const noexcept;
 
-    // Cell-level access for algorithms that keep per-cell state (Euclidean clustering): the cell
-    // holding cell coordinates (cx, cy, cz) or kNone, its run [cellBegin, cellEnd) of sorted slots,
-    // the sorted coordinates and each slot's original index.
+    // The cell holding cell coordinates (cx, cy, cz), or kNone (Euclidean clustering keeps
+    // per-cell state through it and the cell-level access above).
     std::uint32_t cellAt(std::int32_t cx, std::int32_t cy, std::int32_t cz) const noexcept {
         return findCell(cx, cy, cz);
     }
-    std::uint32_t cellBegin(std::uint32_t cell) const noexcept { return cellStart_[cell]; }
-    std::uint32_t cellEnd(std::uint32_t cell) const noexcept { return cellStart_[cell + 1]; }
-    const float* sortedX() const noexcept { return sx_.data(); }
-    const float* sortedY() const noexcept { return sy_.data(); }
-    const float* sortedZ() const noexcept { return sz_.data(); }
-    const std::uint32_t* sortedIndex() const noexcept { return sortedIndex_.data(); }
 
 private:
     struct TopK;
