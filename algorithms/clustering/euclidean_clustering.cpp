@@ -24,6 +24,12 @@ Status EuclideanClustering::configure(std::size_t maxPoints, Arena& arena) noexc
     slotCell_ = *slotCell;
     auto left = arena.allocate<std::uint32_t>(maxPoints, "euclidean_clustering.cell_left");
     if (!left) return std::unexpected(left.error());
+    auto block = arena.allocate<std::uint32_t>(maxPoints * 27, "euclidean_clustering.cell_blocks");
+    if (!block) return std::unexpected(block.error());
+    auto blockSize = arena.allocate<std::uint8_t>(maxPoints, "euclidean_clustering.cell_block_sizes");
+    if (!blockSize) return std::unexpected(blockSize.error());
+    block_ = *block;
+    blockSize_ = *blockSize;
     queue_ = *queue;
     slotOf_ = *slotOf;
     slotLabel_ = *slotLabel;
@@ -32,7 +38,8 @@ Status EuclideanClustering::configure(std::size_t maxPoints, Arena& arena) noexc
     return {};
 }
 
-// Labels every unvisited slot of the 27 cells around slot p within the tolerance, queueing it.
+// Labels every unvisited slot of the 27 cells around slot p within the tolerance, queueing it
+// (the cells from the block of p's cell, in the grid's (dz, dy, dx) order).
 // Cells with nothing left unvisited are skipped without touching their points.
 std::uint32_t EuclideanClustering::grow(std::uint32_t p, std::int32_t id, float within2,
                                         std::uint32_t tail) noexcept {
@@ -42,23 +49,21 @@ std::uint32_t EuclideanClustering::grow(std::uint32_t p, std::int32_t id, float 
     const float qx = sx[p];
     const float qy = sy[p];
     const float qz = sz[p];
-    const std::int32_t cx = grid_.cellCoordinate(qx);
-    const std::int32_t cy = grid_.cellCoordinate(qy);
-    const std::int32_t cz = grid_.cellCoordinate(qz);
-    for (std::int32_t dz = -1; dz <= 1; ++dz) {
-        for (std::int32_t dy = -1; dy <= 1; ++dy) {
-            for (std::int32_t dx = -1; dx <= 1; ++dx) {
-                const std::uint32_t cell = grid_.cellAt(cx + dx, cy + dy, cz + dz);
-                if (cell == GridIndex::kNone || cellLeft_[cell] == 0) continue;
-                const std::uint32_t end = grid_.cellEnd(cell);
-                for (std::uint32_t s = grid_.cellBegin(cell); s < end; ++s) {
-                    if (slotLabel_[s] != kUnvisited) continue;
-                    if (squaredDistance(qx, qy, qz, sx[s], sy[s], sz[s]) > within2) continue;
-                    slotLabel_[s] = id;
-                    --cellLeft_[cell];
-                    queue_[tail++] = s;
-                }
-            }
+    const std::uint32_t home = slotCell_[p];
+    std::uint32_t* block = &block_[std::size_t{27} * home];
+    if (blockSize_[home] == kBlockUnknown) {
+        blockSize_[home] = static_cast<std::uint8_t>(grid_.blockCells(home, block));
+    }
+    for (std::uint32_t k = 0; k < blockSize_[home]; ++k) {
+        const std::uint32_t cell = block[k];
+        if (cellLeft_[cell] == 0) continue;
+        const std::uint32_t end = grid_.cellEnd(cell);
+        for (std::uint32_t s = grid_.cellBegin(cell); s < end; ++s) {
+            if (slotLabel_[s] != kUnvisited) continue;
+            if (squaredDistance(qx, qy, qz, sx[s], sy[s], sz[s]) > within2) continue;
+            slotLabel_[s] = id;
+            --cellLeft_[cell];
+            queue_[tail++] = s;
         }
     }
     return tail;
@@ -95,6 +100,7 @@ Expected<EuclideanClusteringResult> EuclideanClustering::process(
     }
     for (std::uint32_t c = 0; c < grid_.cellCount(); ++c) {
         cellLeft_[c] = grid_.cellEnd(c) - grid_.cellBegin(c);
+        blockSize_[c] = kBlockUnknown;
         for (std::uint32_t s = grid_.cellBegin(c); s < grid_.cellEnd(c); ++s) slotCell_[s] = c;
     }
     EuclideanClusteringResult result;

@@ -63,6 +63,11 @@ private:
     std::span<std::uint32_t> slotOf_;     // sorted slot of each original point
     std::span<std::int32_t> slotLabel_;   // label per sorted slot (cache-friendly growth)
     std::span<std::uint32_t> cellLeft_;   // unvisited points per grid cell
+    // Per cell: its occupied 3x3x3 block (27 slots a cell), looked up the first time a point of
+    // the cell grows and shared by the cell's other points; kBlockUnknown until then.
+    static constexpr std::uint8_t kBlockUnknown = 0xFF;
+    std::span<std::uint32_t> block_;
+    std::span<std::uint8_t> blockSize_;
     std::span<std::uint32_t> slotCell_;   // grid cell of each sorted slot
 };
 

@@ -12,6 +12,7 @@
 
 #include "algorithms/clustering/adaptive_dbscan.hpp"
 #include "algorithms/clustering/dbscan.hpp"
+#include "algorithms/clustering/euclidean_clustering.hpp"
 #include "algorithms/clustering/grid_index.hpp"
 #include "algorithms/core/labels.hpp"
 #include "algorithms/core/point_cloud.hpp"
@@ -151,6 +152,39 @@ void dbscanAdaptive(benchmark::State& state, const char* workload) {
     }
     state.counters["points"] = static_cast<double>(c.size());
     state.counters["K"] = k;
+    state.counters["clusters"] = clusters;
+}
+
+clustering::EuclideanClusteringParams fruitClusteringParams() {
+    clustering::EuclideanClusteringParams p;
+    p.tolerance_mm = kFruitTolerance_mm;
+    p.minClusterSize = 1;  // every component, as the PCL peer is run
+    return p;
+}
+
+void euclidean(benchmark::State& state, const char* workload) {
+    const Cloud c = makeCloud(spec(workload));
+    PointCloud cloud;
+    clustering::EuclideanClustering clustering;
+    std::span<std::int32_t> labels;
+    auto arena = configureTwice("euclidean", [&](Arena& a) -> Status {
+        auto pc = PointCloud::create(a, c.size(), "bench.cloud");
+        if (!pc) return std::unexpected(pc.error());
+        cloud = *pc;
+        auto l = a.allocate<std::int32_t>(c.size(), "bench.labels");
+        if (!l) return std::unexpected(l.error());
+        labels = *l;
+        return clustering.configure(c.size(), a);
+    });
+    fillCloud(c, cloud);
+    const auto params = fruitClusteringParams();
+    std::uint32_t clusters = 0;
+    for (auto _ : state) {
+        auto r = clustering.process(cloud, params, labels);
+        if (!r) return failed(state, r.error());
+        clusters = r->clusterCount;
+    }
+    state.counters["points"] = static_cast<double>(c.size());
     state.counters["clusters"] = clusters;
 }
 
@@ -455,6 +489,9 @@ void registerStageBenchmarks() {
         add((std::string("dbscan_adaptive/") + w), dbscanAdaptive, w)
             ->Unit(benchmark::kMicrosecond);
     }
+    for (const char* w : {"fruit_20000", "fruit_50000", "fruit_100000"}) {
+        add((std::string("euclidean/") + w), euclidean, w)->Unit(benchmark::kMicrosecond);
+    }
     for (const char* w : {"mask_512x424", "mask_1920x1080"}) {
         add((std::string("thinning/") + w), thinning<skeleton::ZhangSuenThinning>, w)
             ->Unit(benchmark::kMicrosecond);
@@ -521,7 +558,28 @@ bool writeWorkloads(const std::string& dir) {
             xyz[3 * i + 2] = c.z[i];
         }
         if (!writeNpy(base + ".npy", xyz.data(), {c.size(), 3})) return false;
-        if (s.kind != WorkloadSpec::kTwig) continue;
+        if (s.kind == WorkloadSpec::kFruit) {
+            PointCloud cloud;
+            clustering::EuclideanClustering clustering;
+            std::span<std::int32_t> labels;
+            auto ea = configureTwice("workload euclidean", [&](Arena& a) -> Status {
+                auto pc = PointCloud::create(a, c.size(), "bench.cloud");
+                if (!pc) return std::unexpected(pc.error());
+                cloud = *pc;
+                auto l = a.allocate<std::int32_t>(c.size(), "bench.labels");
+                if (!l) return std::unexpected(l.error());
+                labels = *l;
+                return clustering.configure(c.size(), a);
+            });
+            fillCloud(c, cloud);
+            auto r = clustering.process(cloud, fruitClusteringParams(), labels);
+            if (!r) {
+                std::fprintf(stderr, "pickline-bench: %s\n", r.error().message());
+                return false;
+            }
+            if (!writeNpy(base + ".pickline_euclidean.npy", labels.data(), {c.size()})) return false;
+            continue;
+        }
         // DBSCAN labels and one PCA direction per cluster, for the partition and angle checks.
         PointCloud cloud;
         clustering::Dbscan dbscan;
