@@ -1,6 +1,8 @@
 #include "tools/scenegen/ground_truth.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 namespace pickline::scenegen {
 
@@ -15,6 +17,34 @@ std::vector<Vec3> resampleCentreline(const std::vector<Vec3>& centreline) {
         for (int s = 1; s <= steps; ++s) out.push_back(lerp(a, b, static_cast<double>(s) / steps));
     }
     return out;
+}
+
+namespace {
+
+bool allCoincide(const std::vector<Vec3>& points) {
+    for (const Vec3& p : points) {
+        if (norm(p - points.front()) > kMinTruthLine_mm) return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+Line3 visibleLine(const std::vector<Vec3>& visible, const std::vector<Vec3>& samples, std::size_t firstVisible,
+                  std::size_t lastVisible) {
+    if (!allCoincide(visible)) return pcaLine(visible);
+    // The visible samples stand for the piece of twig between their neighbours on the centreline:
+    // widen that piece one sample at a time on each side until it has a length.
+    std::size_t lo = firstVisible;
+    std::size_t hi = lastVisible;
+    while (lo > 0 || hi + 1 < samples.size()) {
+        if (lo > 0) --lo;
+        if (hi + 1 < samples.size()) ++hi;
+        const std::vector<Vec3> piece(samples.begin() + static_cast<std::ptrdiff_t>(lo),
+                                      samples.begin() + static_cast<std::ptrdiff_t>(hi) + 1);
+        if (!allCoincide(piece)) return pcaLine(piece);
+    }
+    return pcaLine(visible);  // the whole centreline is one point
 }
 
 bool colourPixelOf(const CameraModel& colour, const Pose& colourFromDepth, Vec3 p_mm, int& u, int& v) {
@@ -58,15 +88,22 @@ FrameTruth computeTruth(int frame, const Scene& scene, const CameraModel& colour
             t.pickingPoint_mm = o.pickingPoint_mm;
             t.fruits = o.fruits;
             const std::vector<Vec3> samples = resampleCentreline(o.centreline);
-            for (const Vec3& p : samples) {
+            std::size_t firstVisible = samples.size();
+            std::size_t lastVisible = 0;
+            for (std::size_t s = 0; s < samples.size(); ++s) {
+                const Vec3& p = samples[s];
                 int u = 0, v = 0;
                 if (!colourPixelOf(colour, colourFromDepth, p, u, v)) continue;
                 const std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(width) +
                                       static_cast<std::size_t>(u);
-                if (instances[i] == o.id) t.visibleCentreline.push_back(p);
+                if (instances[i] != o.id) continue;
+                t.visibleCentreline.push_back(p);
+                firstVisible = std::min(firstVisible, s);
+                lastVisible = std::max(lastVisible, s);
             }
             // A hidden branch keeps the line of its whole centreline, so every branch has one.
-            t.line = pcaLine(t.visibleCentreline.empty() ? samples : t.visibleCentreline);
+            t.line = t.visibleCentreline.empty() ? pcaLine(samples)
+                                                 : visibleLine(t.visibleCentreline, samples, firstVisible, lastVisible);
         }
         truth.objects.push_back(std::move(t));
     }

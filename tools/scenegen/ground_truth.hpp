@@ -4,6 +4,7 @@
 // object's colour pixels.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -43,6 +44,17 @@ struct FrameTruth {
 
 // Spacing of the centreline samples tested for visibility.
 inline constexpr double kCentrelineSample_mm = 1.0;
+
+// Shortest truth line: a branch whose visible samples all lie within this of each other takes the
+// line of the centreline piece around them instead (REPLAY-FORMAT.md: a line has two distinct ends).
+inline constexpr double kMinTruthLine_mm = 0.05;
+
+// The truth line of a branch from its visible centreline samples, samples[firstVisible ..
+// lastVisible] of the resampled centreline `samples`: their PCA line, or, when they coincide (one
+// sample seen through a gap in the leaves), the PCA line of the shortest centreline piece around
+// them that has a length.
+Line3 visibleLine(const std::vector<Vec3>& visible, const std::vector<Vec3>& samples, std::size_t firstVisible,
+                  std::size_t lastVisible);
 
 // Centreline of a branch resampled every kCentrelineSample_mm (depth frame).
 std::vector<Vec3> resampleCentreline(const std::vector<Vec3>& centreline);
