@@ -2,7 +2,8 @@
 add_library(pickline_registration STATIC
   colour_grid_registration.cpp
   depth_registration.cpp
-  mask_points.cpp)
+  mask_points.cpp
+  skeleton_points.cpp)
 add_library(pickline::registration ALIAS pickline_registration)
 pickline_target_defaults(pickline_registration)
 target_link_libraries(pickline_registration PUBLIC pickline::core)

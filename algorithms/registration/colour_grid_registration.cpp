@@ -146,6 +146,12 @@ Expected<ColourGridStats> ColourGridRegistration::process(ConstLabelView colourL
 
 std::uint32_t ColourGridRegistration::lookup(int x, int y, int radius,
                                              int requireLabel) const noexcept {
+    const std::uint32_t cell = lookupCell(x, y, radius, requireLabel);
+    return cell == kNoSample ? kNoSample : cellSample_[cell];
+}
+
+std::uint32_t ColourGridRegistration::lookupCell(int x, int y, int radius,
+                                                 int requireLabel) const noexcept {
     const int r = std::clamp(radius, 0, params_.maxLookupRadius);
     const std::uint32_t count = offsetsWithin_[static_cast<std::size_t>(r)];
     for (std::uint32_t i = 0; i < count; ++i) {
@@ -154,10 +160,9 @@ std::uint32_t ColourGridRegistration::lookup(int x, int y, int radius,
         if (cx < 0 || cy < 0 || cx >= gridWidth_ || cy >= gridHeight_) continue;
         const auto cell = static_cast<std::size_t>(cy) * static_cast<std::size_t>(gridWidth_) +
                           static_cast<std::size_t>(cx);
-        const std::uint32_t sample = cellSample_[cell];
-        if (sample == kNoSample) continue;
+        if (cellSample_[cell] == kNoSample) continue;
         if (requireLabel >= 0 && labels_.at(cx, cy) != requireLabel) continue;
-        return sample;
+        return static_cast<std::uint32_t>(cell);
     }
     return kNoSample;
 }

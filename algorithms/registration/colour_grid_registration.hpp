@@ -68,6 +68,10 @@ public:
     // of grid cell (x, y), or kNoSample. requireLabel < 0: any sample; else only samples whose cell
     // has that grid label. radius is clamped to maxLookupRadius.
     std::uint32_t lookup(int x, int y, int radius, int requireLabel) const noexcept;
+    // The same search, returning the grid cell (row-major) that holds the sample, or kNoSample.
+    std::uint32_t lookupCell(int x, int y, int radius, int requireLabel) const noexcept;
+    // Depth pixel index of the sample in a cell (kNoSample when empty).
+    std::uint32_t sampleInCell(std::uint32_t cell) const noexcept { return cellSample_[cell]; }
 
     // Grid labels of the last process() (this object's memory), width() x height().
     ConstLabelView labels() const noexcept { return labels_; }

@@ -59,6 +59,7 @@ Status LitchiBranchPipeline::configure(const LitchiBranchParams& params,
     geometry_ = params.geometry;
     holeFillOnGrid_ = params.holeFillOnGrid;
     removeThick_ = params.removeThickBranches;
+    pointsAlongTwig_ = params.pointsAlongTwig;
     pointRadius_ = params.pointRadius;
     PICKLINE_TRY(registration_.configure(params.registration, depthCamera, colourCamera,
                                          colourFromDepth, arena));
@@ -78,6 +79,12 @@ Status LitchiBranchPipeline::configure(const LitchiBranchParams& params,
         if (!stamps) return std::unexpected(stamps.error());
         sampleStamp_ = *stamps;
         stamp_ = 0;
+        if (pointsAlongTwig_) {
+            registration::SkeletonPointsParams sp = params.skeletonPoints;
+            sp.searchRadius = params.pointRadius;
+            PICKLINE_TRY(skeletonPoints_.configure(sp, colourCamera, params.grid.scale,
+                                                   colourFromDepth, w, h, arena));
+        }
     }
     // The paper's windows are in depth pixels; 0 asks for them converted to this geometry.
     const double cells = cellsPerDepthPixel(params, depthCamera, colourCamera);
@@ -155,12 +162,21 @@ Expected<LitchiBranchReport> LitchiBranchPipeline::process(ConstDepthView depth,
     }
     {
         HookedStage stage(hooks, "points");
-        auto p = geometry_ == LitchiBranchGeometry::kColourGrid
-                     ? gridPoints()
-                     : registration::maskToPoints(mask_, registration_.xyz(), cloud_);
-        if (!p) return std::unexpected(p.error());
-        report.points = *p;
-        report.skeletonPixels = p->maskPixels;
+        if (geometry_ == LitchiBranchGeometry::kColourGrid && pointsAlongTwig_) {
+            auto p = skeletonPoints_.process(mask_, grid_, registration_.xyz(), cloud_);
+            if (!p) return std::unexpected(p.error());
+            report.skeletonPoints = *p;
+            report.points.maskPixels = p->maskPixels;
+            report.points.added = p->added;
+            report.points.overflow = p->overflow;
+        } else {
+            auto p = geometry_ == LitchiBranchGeometry::kColourGrid
+                         ? gridPoints()
+                         : registration::maskToPoints(mask_, registration_.xyz(), cloud_);
+            if (!p) return std::unexpected(p.error());
+            report.points = *p;
+        }
+        report.skeletonPixels = report.points.maskPixels;
     }
     {
         HookedStage stage(hooks, "clustering");
@@ -211,7 +227,8 @@ Expected<registration::MaskPointsStats> LitchiBranchPipeline::gridPoints() noexc
             }
             if (sampleStamp_[sample] == stamp_) continue;
             sampleStamp_[sample] = stamp_;
-            if (cloud_.push(xs[sample], ys[sample], zs[sample], sample)) {
+            const auto cell = static_cast<std::uint32_t>(y * mask_.width() + x);
+            if (cloud_.push(xs[sample], ys[sample], zs[sample], cell)) {
                 ++stats.added;
             } else {
                 ++stats.overflow;

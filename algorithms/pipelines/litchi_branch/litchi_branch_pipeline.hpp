@@ -17,8 +17,10 @@
 //      (registration/colour_grid_registration.hpp), where 2-6 mm twigs are whole; before the
 //      fruitless-twig rule, thick main branches are removed by local width in mm
 //      (morphology/thick_branch_removal.hpp), so that each fruit-bearing twig is a region of its
-//      own; each skeleton pixel takes its 3D point from the nearest depth sample that landed on
-//      twig within pointRadius cells (each depth sample used once). Hole filling is off here
+//      own; the skeleton's 3D points come from registration/skeleton_points.hpp, which carries the
+//      depth of the samples that landed on twig along each skeleton path to the cells without one
+//      (pointsAlongTwig; off: each skeleton pixel takes the nearest depth sample that landed on
+//      twig within pointRadius cells, each depth sample used once). Hole filling is off here
 //      (holeFillOnGrid): the paper fills the holes that depth drop-outs punch into its aligned
 //      map, and the colour label map has none.
 //  kDepthAligned (the paper)  every stage on the aligned label map at depth resolution (eq. 1),
@@ -50,6 +52,7 @@
 #include "algorithms/registration/colour_grid_registration.hpp"
 #include "algorithms/registration/depth_registration.hpp"
 #include "algorithms/registration/mask_points.hpp"
+#include "algorithms/registration/skeleton_points.hpp"
 #include "algorithms/skeleton/branch_pruning.hpp"
 #include "algorithms/skeleton/burr_removal.hpp"
 #include "algorithms/skeleton/zhang_suen.hpp"
@@ -72,6 +75,12 @@ struct LitchiBranchParams {
     // candidate for its depth. 3 cells at scale 2 is about one depth pixel's footprint (2.9 colour
     // pixels) plus the misregistration of the calibration.
     int pointRadius = 3;
+    // kColourGrid: depth carried along each skeleton path (registration/skeleton_points.hpp); its
+    // searchRadius is pointRadius. Pipeline choice (the paper takes depth where it lands).
+    // minPathLength_mm 30: measured on generated scenes, it leaves out the stalk fragments around
+    // a bunch (precision 0.50 -> 0.62 on seed 9001, recall unchanged; see the README).
+    bool pointsAlongTwig = true;
+    registration::SkeletonPointsParams skeletonPoints{.minPathLength_mm = 30.0f};
     morphology::HoleFillParams holeFill;
     // litchi paper Sec. II-B-2: 7x7 at depth resolution. Set per geometry at configure() when left
     // at 0: 7 for kDepthAligned, 7 depth pixels' extent in cells for kColourGrid.
@@ -95,6 +104,7 @@ struct LitchiBranchReport {
     std::uint32_t twigRegionsKept = 0;
     std::uint32_t skeletonPixels = 0;     // after pruning
     registration::MaskPointsStats points;
+    registration::SkeletonPointsStats skeletonPoints;  // kColourGrid with pointsAlongTwig
     clustering::AdaptiveDbscanResult clustering;
     fitting::PcaLineStats lines;
     bool partial = false;                 // a capacity was reached: some points or lines dropped
@@ -129,6 +139,8 @@ private:
     LitchiBranchGeometry geometry_ = LitchiBranchGeometry::kColourGrid;
     bool holeFillOnGrid_ = false;
     bool removeThick_ = true;
+    bool pointsAlongTwig_ = true;
+    registration::SkeletonPoints skeletonPoints_;
     int pointRadius_ = 3;
     registration::DepthRegistration registration_;
     registration::ColourGridRegistration grid_;

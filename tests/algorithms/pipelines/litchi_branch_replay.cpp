@@ -6,11 +6,20 @@
 //   pickline-litchi-branch-replay --replay DIR --targets-out FILE [--frames N]
 //                                 [--dump-dir DIR] [--repeat N] [--geometry grid|depth]
 //                                 [--scale N] [--point-radius N] [--no-thick] [--core-mm F]
+//                                 [--diagnose] [--nearest-points] [--spacing-mm F] [--outlier-mm F]
+//                                 [--min-path-mm F] [--max-k N] [--min-support N]
+//
+// --diagnose follows every visible fruit-bearing branch of the truth (instances.png, truth.json)
+// through the stages on the intermediate maps: twig cells in the grid labels, after thick-branch
+// removal, after the fruitless-twig rule, skeleton cells after pruning, 3D points, and whether a
+// line's cluster is mostly its points; and names what each line's cluster lies on (fruit-bearing
+// branch, main branch or fruitless twig, or no object). kColourGrid only.
 //
 // --dump-dir writes each frame's intermediate maps (aligned, filled, skeleton) as PNGs, the label
 // maps scaled by 60 so that classes are visible. --repeat runs each frame N times and reports the
 // median time of each stage (the first run's targets are written).
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -36,6 +45,9 @@ struct StageClock {
     int count = 0;
     Clock::time_point started;
     const char* current = nullptr;
+    // --diagnose: the twig mask right after the fruitless-twig rule (the pipeline thins it in place).
+    const pickline::pipelines::LitchiBranchPipeline* pipeline = nullptr;
+    std::vector<std::uint8_t>* keptMask = nullptr;
 
     void reset() {
         count = 0;
@@ -52,6 +64,14 @@ void endStage(void* context) {
     auto* c = static_cast<StageClock*>(context);
     const double us =
         std::chrono::duration<double, std::micro>(Clock::now() - c->started).count();
+    if (c->keptMask != nullptr && std::string(c->current) == "fruitless_twigs") {
+        const pickline::ConstLabelView m = c->pipeline->skeleton();
+        c->keptMask->resize(m.pixelCount());
+        for (int y = 0; y < m.height(); ++y) {
+            std::copy(m.row(y), m.row(y) + m.width(),
+                      c->keptMask->data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(m.width()));
+        }
+    }
     if (c->count < StageClock::kMaxStages) {
         c->names[c->count] = c->current;
         c->us[c->count] = us;
@@ -80,10 +100,152 @@ void writeScaled(const std::string& path, pickline::ConstLabelView view, int sca
         path.c_str(), pickline::ConstLabelView::packed(buf.data(), view.width(), view.height()));
 }
 
+
+// What --diagnose counts, summed over frames.
+struct Diagnosis {
+    static constexpr int kStages = 6;
+    static constexpr const char* kStageNames[kStages] = {
+        "twig cells in grid labels", "after thick-branch removal", "after fruitless-twig rule",
+        "skeleton after pruning", "3D points", "line's cluster mostly its points"};
+    long expected = 0;
+    long reached[kStages] = {};
+    long lines = 0;
+    long linesOn[4] = {};  // fruit-bearing, main/fruitless branch, fruit, nothing
+    std::vector<std::string> lostAt;
+};
+
+struct TruthObject {
+    int id = 0;
+    bool branch = false;
+    bool fruitBearing = false;
+    long visible = 0;
+};
+
+// Cell -> instance id: the instance of the first colour pixel of the cell labelled twig (as the
+// grid labels give twig priority), else of the first pixel with any instance.
+void cellInstances(const std::vector<std::uint16_t>& instances, const std::vector<std::uint8_t>& labels,
+                   int colourW, int colourH, int scale, int gridW, int gridH, std::vector<int>& out) {
+    out.assign(static_cast<std::size_t>(gridW * gridH), 0);
+    for (int gy = 0; gy < gridH; ++gy) {
+        for (int gx = 0; gx < gridW; ++gx) {
+            int twig = 0, any = 0;
+            for (int y = gy * scale; y < std::min(colourH, gy * scale + scale); ++y) {
+                for (int x = gx * scale; x < std::min(colourW, gx * scale + scale); ++x) {
+                    const auto i = static_cast<std::size_t>(y * colourW + x);
+                    if (twig == 0 && labels[i] == pickline::kLabelTwig) twig = instances[i];
+                    if (any == 0) any = instances[i];
+                }
+            }
+            out[static_cast<std::size_t>(gy * gridW + gx)] = twig != 0 ? twig : any;
+        }
+    }
+}
+
+void diagnoseFrame(int frame, const std::vector<TruthObject>& truth, const std::vector<int>& cellId,
+                   const pickline::pipelines::LitchiBranchPipeline& pipeline,
+                   const std::vector<std::uint8_t>& keptMask, std::uint32_t clusters,
+                   std::uint32_t minSupport, Diagnosis& d) {
+    int maxId = 0;
+    for (const auto& t : truth) maxId = std::max(maxId, t.id);
+    std::vector<std::array<long, Diagnosis::kStages>> count(static_cast<std::size_t>(maxId + 1));
+    for (auto& c : count) c.fill(0);
+    const pickline::ConstLabelView grid = pipeline.gridLabels();
+    const pickline::ConstLabelView filled = pipeline.filledLabels();
+    const pickline::ConstLabelView skel = pipeline.skeleton();
+    const int w = grid.width();
+    auto idAt = [&](std::size_t cell) {
+        const int id = cellId[cell];
+        return id > 0 && id <= maxId ? id : 0;
+    };
+    for (int y = 0; y < grid.height(); ++y) {
+        for (int x = 0; x < w; ++x) {
+            const auto cell = static_cast<std::size_t>(y * w + x);
+            const int id = idAt(cell);
+            if (id == 0) continue;
+            auto& c = count[static_cast<std::size_t>(id)];
+            if (grid.at(x, y) == pickline::kLabelTwig) ++c[0];
+            if (filled.at(x, y) == pickline::kLabelTwig) ++c[1];
+            if (keptMask.size() > cell && keptMask[cell] != 0) ++c[2];
+            if (skel.at(x, y) != 0) ++c[3];
+        }
+    }
+    const pickline::PointCloud& cloud = pipeline.skeletonPoints();
+    const auto labels = pipeline.clusterLabels();
+    // Per cluster: the instance holding most of its points.
+    std::vector<std::vector<long>> perCluster(clusters, std::vector<long>(static_cast<std::size_t>(maxId + 1), 0));
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+        const int id = idAt(cloud.pixel()[i]);
+        if (id > 0) ++count[static_cast<std::size_t>(id)][4];
+        const std::int32_t l = labels[i];
+        if (l >= 0 && static_cast<std::uint32_t>(l) < clusters) ++perCluster[static_cast<std::size_t>(l)][static_cast<std::size_t>(id)];
+    }
+    // A cluster with minSupport points gets a line.
+    for (const auto& pc : perCluster) {
+        long total = 0;
+        for (long v : pc) total += v;
+        if (total < static_cast<long>(minSupport)) continue;
+        const auto best = static_cast<int>(std::max_element(pc.begin(), pc.end()) - pc.begin());
+        ++d.lines;
+        int kind = 3;
+        for (const auto& t : truth) {
+            if (t.id != best) continue;
+            kind = t.branch ? (t.fruitBearing ? 0 : 1) : 2;
+        }
+        ++d.linesOn[kind];
+        if (kind == 0) count[static_cast<std::size_t>(best)][5] = 1;
+    }
+    for (const auto& t : truth) {
+        if (!t.branch || !t.fruitBearing || t.visible <= 0) continue;
+        ++d.expected;
+        const auto& c = count[static_cast<std::size_t>(t.id)];
+        int s = 0;
+        while (s < Diagnosis::kStages && c[static_cast<std::size_t>(s)] > 0) {
+            ++d.reached[s];
+            ++s;
+        }
+        if (s < Diagnosis::kStages) {
+            char buf[160];
+            std::snprintf(buf, sizeof buf, "frame %d branch %d (%ld px): lost at '%s' (counts %ld %ld %ld %ld %ld)",
+                          frame, t.id, t.visible, Diagnosis::kStageNames[s], c[0], c[1], c[2], c[3], c[4]);
+            d.lostAt.push_back(buf);
+        }
+    }
+}
+
+void printDiagnosis(const Diagnosis& d) {
+    std::fprintf(stderr, "diagnosis: %ld visible fruit-bearing branches\n", d.expected);
+    for (int s = 0; s < Diagnosis::kStages; ++s) {
+        std::fprintf(stderr, "  %-34s %6ld (%.3f)\n", Diagnosis::kStageNames[s], d.reached[s],
+                     d.expected > 0 ? static_cast<double>(d.reached[s]) / static_cast<double>(d.expected) : 0.0);
+    }
+    std::fprintf(stderr, "  lines %ld: on fruit-bearing %ld, other branch %ld, fruit %ld, nothing %ld\n",
+                 d.lines, d.linesOn[0], d.linesOn[1], d.linesOn[2], d.linesOn[3]);
+    for (const auto& l : d.lostAt) std::fprintf(stderr, "  %s\n", l.c_str());
+}
+
+std::vector<TruthObject> readTruth(const std::string& path) {
+    std::vector<TruthObject> out;
+    std::ifstream in(path);
+    if (!in) return out;
+    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+    if (j.is_discarded() || !j.contains("objects")) return out;
+    for (const auto& o : j["objects"]) {
+        TruthObject t;
+        t.id = o.value("id", 0);
+        t.branch = o.value("kind", "") == "branch";
+        t.fruitBearing = o.value("fruit_bearing", false);
+        t.visible = o.value("visible_px", 0L);
+        out.push_back(t);
+    }
+    return out;
+}
+
 int usage() {
     std::fprintf(stderr,
                  "usage: pickline-litchi-branch-replay --replay DIR --targets-out FILE "
-                 "[--frames N] [--dump-dir DIR] [--repeat N]\n");
+                 "[--frames N] [--dump-dir DIR] [--repeat N] [--geometry grid|depth] [--scale N]\n"
+                 "       [--point-radius N] [--no-thick] [--core-mm F] [--diagnose] [--nearest-points]\n"
+                 "       [--spacing-mm F] [--outlier-mm F] [--min-path-mm F] [--max-k N] [--min-support N]\n");
     return 2;
 }
 
@@ -93,10 +255,11 @@ int main(int argc, char** argv) {
     std::string replay, targetsOut, dumpDir;
     int maxFrames = -1;
     int repeat = 1;
+    bool diagnose = false;
     pickline::pipelines::LitchiBranchParams params;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
-        if (i + 1 >= argc && a != "--no-thick") return usage();
+        if (i + 1 >= argc && a != "--no-thick" && a != "--diagnose" && a != "--nearest-points") return usage();
         if (a == "--replay") replay = argv[++i];
         else if (a == "--targets-out") targetsOut = argv[++i];
         else if (a == "--frames") maxFrames = std::atoi(argv[++i]);
@@ -108,7 +271,14 @@ int main(int argc, char** argv) {
                                            : pickline::pipelines::LitchiBranchGeometry::kColourGrid;
         } else if (a == "--scale") params.grid.scale = std::atoi(argv[++i]);
         else if (a == "--point-radius") params.pointRadius = std::atoi(argv[++i]);
-        else if (a == "--no-thick") { params.removeThickBranches = false; --i; }
+        else if (a == "--no-thick") params.removeThickBranches = false;
+        else if (a == "--diagnose") diagnose = true;
+        else if (a == "--nearest-points") params.pointsAlongTwig = false;
+        else if (a == "--spacing-mm") params.skeletonPoints.spacing_mm = std::strtof(argv[++i], nullptr);
+        else if (a == "--min-path-mm") params.skeletonPoints.minPathLength_mm = std::strtof(argv[++i], nullptr);
+        else if (a == "--max-k") params.clustering.maxK = static_cast<std::uint32_t>(std::atoi(argv[++i]));
+        else if (a == "--min-support") params.lines.minSupport = static_cast<std::uint32_t>(std::atoi(argv[++i]));
+        else if (a == "--outlier-mm") params.skeletonPoints.outlier_mm = std::strtof(argv[++i], nullptr);
         else if (a == "--core-mm") params.thickBranches.coreHalfWidth_mm = std::strtof(argv[++i], nullptr);
         else return usage();
     }
@@ -149,6 +319,14 @@ int main(int argc, char** argv) {
     std::vector<std::vector<double>> stageTimes;  // per stage, over frames (median of repeats)
     std::vector<const char*> stageNames;
     std::vector<double> totals;
+    Diagnosis diagnosis;
+    std::vector<std::uint8_t> keptMask;
+    std::vector<std::uint16_t> instances(labels.size());
+    std::vector<int> cellId;
+    if (diagnose) {
+        clock.pipeline = &pipeline;
+        clock.keptMask = &keptMask;
+    }
 
     int done = 0;
     for (const auto& f : manifest->frames) {
@@ -181,6 +359,17 @@ int main(int argc, char** argv) {
             line["error"] = report.error().message();
             out << line.dump() << "\n";
             continue;
+        }
+        if (diagnose && !f.instances.empty()) {
+            auto iv = pickline::Grey16View::packed(instances.data(), colourI.width, colourI.height);
+            if (reader->readGrey16((replay + "/" + f.instances).c_str(), iv)) {
+                // The first run's maps are gone after repeats; run once more for them.
+                if (repeat > 1) (void)pipeline.process(dv, lv, lines, hooks);
+                cellInstances(instances, labels, colourI.width, colourI.height, params.grid.scale,
+                              pipeline.gridLabels().width(), pipeline.gridLabels().height(), cellId);
+                diagnoseFrame(f.index, readTruth(replay + "/" + f.truth), cellId, pipeline, keptMask,
+                              report->clustering.clusterCount, params.lines.minSupport, diagnosis);
+            }
         }
         line["status"] = "ok";
         nlohmann::json jl = nlohmann::json::array();
@@ -229,5 +418,6 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "  %-16s %9.1f us\n", stageNames[s], median(stageTimes[s]));
     }
     std::fprintf(stderr, "  %-16s %9.1f us\n", "total", median(totals));
+    if (diagnose) printDiagnosis(diagnosis);
     return 0;
 }

@@ -1,0 +1,200 @@
+#include "algorithms/registration/skeleton_points.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "algorithms/core/labels.hpp"
+#include "algorithms/registration/depth_registration.hpp"
+#include "tests/support/alloc_guard.hpp"
+
+namespace pickline::registration {
+namespace {
+
+// Depth 64x48; colour twice as fine with the same field of view and no baseline; grid scale 2, so
+// grid cell (x, y) holds depth pixel (x, y) and is colour pixels 2x..2x+1, 2y..2y+1.
+constexpr int kDw = 64, kDh = 48, kCw = 128, kCh = 96;
+
+CameraModel depthCamera() {
+    CameraModel m;
+    m.intrinsics = {kDw, kDh, 60.0, 60.0, 31.5, 23.5, {0, 0, 0, 0, 0}};
+    return m;
+}
+CameraModel colourCamera() {
+    CameraModel m;
+    m.intrinsics = {kCw, kCh, 120.0, 120.0, 63.5, 47.5, {0, 0, 0, 0, 0}};
+    return m;
+}
+
+// The colour-frame point of grid cell (x, y) at depth z (cell centre 2x + 0.5, 2y + 0.5).
+double rayX(int x) { return (2.0 * x + 0.5 - 63.5) / 120.0; }
+double rayY(int y) { return (2.0 * y + 0.5 - 47.5) / 120.0; }
+
+struct Fixture {
+    Arena arena = std::move(*Arena::create(16u << 20));
+    DepthRegistration depthReg;
+    ColourGridRegistration grid;
+    SkeletonPoints points;
+    PointCloud cloud;
+    SkeletonPointsParams params;
+    std::vector<std::uint16_t> depth = std::vector<std::uint16_t>(kDw * kDh, 0);
+    std::vector<std::uint8_t> labels = std::vector<std::uint8_t>(kCw * kCh, kLabelBackground);
+    std::vector<std::uint8_t> skeleton = std::vector<std::uint8_t>(kDw * kDh, 0);
+
+    Status configure() {
+        PICKLINE_TRY(depthReg.configure({}, depthCamera(), colourCamera(), RigidTransform::identity(), arena));
+        ColourGridParams g;
+        g.scale = 2;
+        PICKLINE_TRY(grid.configure(g, depthCamera(), colourCamera(), RigidTransform::identity(), arena));
+        auto c = PointCloud::create(arena, 4096, "test.cloud");
+        if (!c) return std::unexpected(c.error());
+        cloud = *c;
+        return points.configure(params, colourCamera(), 2, RigidTransform::identity(), kDw, kDh, arena);
+    }
+    // A twig cell: its colour pixels labelled twig and the skeleton set.
+    void twig(int x, int y) {
+        for (int dy = 0; dy < 2; ++dy) {
+            for (int dx = 0; dx < 2; ++dx) labels[static_cast<std::size_t>((2 * y + dy) * kCw + 2 * x + dx)] = kLabelTwig;
+        }
+        skeleton[static_cast<std::size_t>(y * kDw + x)] = 1;
+    }
+    void seed(int x, int y, int z) { depth[static_cast<std::size_t>(y * kDw + x)] = static_cast<std::uint16_t>(z); }
+    Expected<SkeletonPointsStats> run() {
+        auto l = ConstLabelView::packed(labels.data(), kCw, kCh);
+        auto r = depthReg.process(ConstDepthView::packed(depth.data(), kDw, kDh), l);
+        if (!r) return std::unexpected(r.error());
+        auto g = grid.process(l, depthReg.xyz());
+        if (!g) return std::unexpected(g.error());
+        return points.process(ConstLabelView::packed(skeleton.data(), kDw, kDh), grid, depthReg.xyz(), cloud);
+    }
+};
+
+// A straight twig along row 20 from x = 5 to 55 whose depth rises 4 mm per cell, measured at
+// three cells only: every cell gets its depth on the line through them.
+TEST(SkeletonPoints, CarriesDepthAlongTheTwigBetweenAndBeyondTheSamples) {
+    Fixture f;
+    f.params.spacing_mm = 0.0f;  // one point per cell
+    ASSERT_TRUE(f.configure());
+    for (int x = 5; x <= 55; ++x) f.twig(x, 20);
+    for (int x : {20, 30, 40}) f.seed(x, 20, 600 + 4 * x);
+    auto s = f.run();
+    ASSERT_TRUE(s) << s.error().message();
+    EXPECT_EQ(s->regions, 1u);
+    EXPECT_EQ(s->maskPixels, 51u);
+    EXPECT_EQ(s->seeds, 3u);
+    ASSERT_EQ(s->added, 51u);
+    ASSERT_EQ(f.cloud.size(), 51u);
+    for (std::size_t i = 0; i < f.cloud.size(); ++i) {
+        const std::uint32_t cell = f.cloud.pixel()[i];
+        const int x = static_cast<int>(cell % kDw);
+        ASSERT_EQ(static_cast<int>(cell / kDw), 20);
+        const double z = 600.0 + 4.0 * x;
+        EXPECT_NEAR(f.cloud.z()[i], z, 1e-3) << "cell x " << x;
+        EXPECT_NEAR(f.cloud.x()[i], rayX(x) * z, 1e-3);
+        EXPECT_NEAR(f.cloud.y()[i], rayY(20) * z, 1e-3);
+    }
+}
+
+TEST(SkeletonPoints, DropsASeedOnWhatLiesBehindTheTwig) {
+    Fixture f;
+    f.params.spacing_mm = 0.0f;
+    ASSERT_TRUE(f.configure());
+    for (int x = 5; x <= 55; ++x) f.twig(x, 20);
+    for (int x : {10, 20, 30, 40, 50}) f.seed(x, 20, 800);
+    f.seed(35, 20, 900);  // a leaf 100 mm behind
+    auto s = f.run();
+    ASSERT_TRUE(s) << s.error().message();
+    EXPECT_EQ(s->seeds, 6u);
+    EXPECT_EQ(s->seedsDropped, 1u);
+    for (std::size_t i = 0; i < f.cloud.size(); ++i) EXPECT_NEAR(f.cloud.z()[i], 800.0, 1e-3);
+}
+
+TEST(SkeletonPoints, FewSeedsGiveAFlatDepthAndNoSeedNoPoints) {
+    Fixture f;
+    f.params.spacing_mm = 0.0f;
+    ASSERT_TRUE(f.configure());
+    for (int x = 5; x <= 25; ++x) f.twig(x, 10);  // one seed: flat
+    f.seed(12, 10, 700);
+    for (int x = 5; x <= 25; ++x) f.twig(x, 30);  // no seed
+    auto s = f.run();
+    ASSERT_TRUE(s) << s.error().message();
+    EXPECT_EQ(s->regions, 2u);
+    EXPECT_EQ(s->regionsNoDepth, 1u);
+    ASSERT_EQ(s->added, 21u);
+    for (std::size_t i = 0; i < f.cloud.size(); ++i) {
+        EXPECT_EQ(f.cloud.pixel()[i] / kDw, 10u);
+        EXPECT_NEAR(f.cloud.z()[i], 700.0, 1e-3);
+    }
+}
+
+TEST(SkeletonPoints, SpacingThinsThePointsEvenlyInMillimetres) {
+    Fixture f;
+    f.params.spacing_mm = 20.0f;
+    ASSERT_TRUE(f.configure());
+    for (int x = 5; x <= 55; ++x) f.twig(x, 20);
+    for (int x : {10, 30, 50}) f.seed(x, 20, 720);
+    // A cell is 2 colour pixels = 720 / 60 = 12 mm at 720 mm: 50 hops = 600 mm of path, so one
+    // point per 20 mm stretch, 31 in all.
+    auto s = f.run();
+    ASSERT_TRUE(s) << s.error().message();
+    EXPECT_EQ(s->added, 31u);
+    for (std::size_t i = 1; i < f.cloud.size(); ++i) {
+        const double dx = f.cloud.x()[i] - f.cloud.x()[i - 1];
+        EXPECT_GE(std::fabs(dx), 12.0 - 1e-3);
+        EXPECT_LE(std::fabs(dx), 24.0 + 1e-3);
+    }
+}
+
+TEST(SkeletonPoints, FollowsABentTwigAlongItsPath) {
+    // An L: down column 10 from row 5 to 30, then along row 30 to column 40. Hops along the path
+    // from the end (40, 30), with 8-connectivity cutting the corner: 40 - x on row 30, and
+    // 59 - y up column 10 (from (10, 29), a neighbour of (11, 30)). Depth is linear in them and
+    // measured on both arms only: the cells between, at the corner and beyond take it too.
+    Fixture f;
+    f.params.spacing_mm = 0.0f;
+    ASSERT_TRUE(f.configure());
+    for (int y = 5; y <= 30; ++y) f.twig(10, y);
+    for (int x = 11; x <= 40; ++x) f.twig(x, 30);
+    auto hops = [](int x, int y) { return y == 30 ? 40 - x : 59 - y; };
+    for (auto [x, y] : {std::pair{10, 8}, std::pair{10, 20}, std::pair{20, 30}, std::pair{35, 30}}) {
+        f.seed(x, y, 600 + 2 * hops(x, y));
+    }
+    auto s = f.run();
+    ASSERT_TRUE(s) << s.error().message();
+    ASSERT_EQ(s->added, 56u);
+    for (std::size_t i = 0; i < f.cloud.size(); ++i) {
+        const std::uint32_t cell = f.cloud.pixel()[i];
+        const int x = static_cast<int>(cell % kDw), y = static_cast<int>(cell / kDw);
+        EXPECT_NEAR(f.cloud.z()[i], 600.0 + 2.0 * hops(x, y), 1e-3) << x << "," << y;
+    }
+}
+
+TEST(SkeletonPoints, ProcessAllocatesNothing) {
+    Fixture f;
+    ASSERT_TRUE(f.configure());
+    for (int x = 5; x <= 55; ++x) f.twig(x, 20);
+    for (int x : {20, 30, 40}) f.seed(x, 20, 700);
+    ASSERT_TRUE(f.run());
+    const auto l = ConstLabelView::packed(f.labels.data(), kCw, kCh);
+    ASSERT_TRUE(f.grid.process(l, f.depthReg.xyz()));
+    test::AllocationGuard guard;
+    for (int i = 0; i < 10; ++i) {
+        ASSERT_TRUE(f.points.process(ConstLabelView::packed(f.skeleton.data(), kDw, kDh), f.grid,
+                                     f.depthReg.xyz(), f.cloud));
+    }
+    EXPECT_EQ(guard.total(), 0u);
+}
+
+TEST(SkeletonPoints, RejectsASkeletonOfTheWrongSize) {
+    Fixture f;
+    ASSERT_TRUE(f.configure());
+    std::vector<std::uint8_t> small(10 * 10, 0);
+    auto s = f.points.process(ConstLabelView::packed(small.data(), 10, 10), f.grid, f.depthReg.xyz(), f.cloud);
+    EXPECT_FALSE(s);
+}
+
+}  // namespace
+}  // namespace pickline::registration
