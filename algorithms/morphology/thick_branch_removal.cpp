@@ -97,6 +97,65 @@ void ThickBranchRemoval::distanceTransform() noexcept {
     }
 }
 
+// Forward pass row y: first the previous row's three terms for every twig pixel (no dependency
+// along the row), then the left neighbour's term in a scan; backward passes mirror it.
+void ThickBranchRemoval::distanceTransformSplit() noexcept {
+    const auto s = static_cast<std::ptrdiff_t>(stride_);
+    const int w = width_;
+    for (int y = 0; y < height_; ++y) {
+        std::uint16_t* d = dist_.data() + index(0, y);
+        const std::uint16_t* up = d - s;
+        for (int x = 0; x < w; ++x) {
+            const std::uint32_t a = std::min<std::uint32_t>(up[x] + kStraight,
+                                                            std::min<std::uint32_t>(up[x - 1], up[x + 1]) + kDiagonal);
+            const std::uint16_t v = static_cast<std::uint16_t>(std::min<std::uint32_t>(d[x], a));
+            d[x] = d[x] == 0 ? std::uint16_t{0} : v;
+        }
+        for (int x = 0; x < w; ++x) {
+            if (d[x] == 0) continue;
+            d[x] = minPlus(d[x], d[x - 1], kStraight);
+        }
+    }
+    for (int y = height_ - 1; y >= 0; --y) {
+        std::uint16_t* d = dist_.data() + index(0, y);
+        const std::uint16_t* down = d + s;
+        for (int x = 0; x < w; ++x) {
+            const std::uint32_t a = std::min<std::uint32_t>(down[x] + kStraight,
+                                                            std::min<std::uint32_t>(down[x - 1], down[x + 1]) + kDiagonal);
+            const std::uint16_t v = static_cast<std::uint16_t>(std::min<std::uint32_t>(d[x], a));
+            d[x] = d[x] == 0 ? std::uint16_t{0} : v;
+        }
+        for (int x = w - 1; x >= 0; --x) {
+            if (d[x] == 0) continue;
+            d[x] = minPlus(d[x], d[x + 1], kStraight);
+        }
+    }
+}
+
+void ThickBranchRemoval::reconstructSplit() noexcept {
+    const auto s = static_cast<std::ptrdiff_t>(stride_);
+    const int w = width_;
+    auto fromRow = [w](std::uint16_t* r, const std::uint16_t* o) {
+        for (int x = 0; x < w; ++x) {
+            // max(r, o[x] - 3, o[x-1] - 4, o[x+1] - 4), each term only when positive.
+            const int a = std::max(static_cast<int>(o[x]) - static_cast<int>(kStraight),
+                                   std::max(static_cast<int>(o[x - 1]), static_cast<int>(o[x + 1])) -
+                                       static_cast<int>(kDiagonal));
+            r[x] = static_cast<std::uint16_t>(std::max(static_cast<int>(r[x]), a));
+        }
+    };
+    for (int y = 0; y < height_; ++y) {
+        std::uint16_t* r = reach_.data() + index(0, y);
+        fromRow(r, r - s);
+        for (int x = 0; x < w; ++x) r[x] = maxMinus(r[x], r[x - 1], kStraight);
+    }
+    for (int y = height_ - 1; y >= 0; --y) {
+        std::uint16_t* r = reach_.data() + index(0, y);
+        fromRow(r, r + s);
+        for (int x = w - 1; x >= 0; --x) r[x] = maxMinus(r[x], r[x + 1], kStraight);
+    }
+}
+
 void ThickBranchRemoval::findCores(const DepthLookup& depth) noexcept {
     // d / 3 pixels * z / focal >= half-width  <=>  d * z >= 3 * half-width * focal.
     const float need = static_cast<float>(kStraight) * params_.coreHalfWidth_mm * focal_px_;
@@ -160,9 +219,17 @@ Status ThickBranchRemoval::process(ConstLabelView labels, LabelView out,
     stride_ = width_ + 2;
     stats_ = {};
     load(labels);
-    distanceTransform();
+    if (params_.splitPasses) {
+        distanceTransformSplit();
+    } else {
+        distanceTransform();
+    }
     findCores(depth);
-    reconstruct();
+    if (params_.splitPasses) {
+        reconstructSplit();
+    } else {
+        reconstruct();
+    }
     for (int y = 0; y < height_; ++y) {
         const std::uint8_t* in = labels.row(y);
         std::uint8_t* o = out.row(y);

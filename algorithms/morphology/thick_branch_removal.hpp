@@ -20,6 +20,10 @@
 //     discs, so the whole branch goes, edges included, not just its centre;
 //  4. twig pixels of the thick region become `replaceLabel`; everything else is copied.
 //
+// The raster passes run row by row: the three terms from the row before are independent across
+// the row and vectorise; the term along the row is then a short scalar scan (splitPasses; the
+// plain passes are kept as the reference). min and max are associative, so both give the same.
+//
 // O(pixels), fixed memory (two uint16 planes, padded by one pixel). Integer arithmetic except the
 // width test (float, fixed order): bit-identical on x86_64 and aarch64.
 #pragma once
@@ -47,6 +51,10 @@ struct ThickBranchParams {
     float farDepth_mm = 1200.0f;  // the working range's far end: bounds the pixels looked up
     std::uint8_t twigLabel = kLabelTwig;
     std::uint8_t replaceLabel = kLabelBackground;
+    // Each raster pass split per row into the terms from the previous row (independent across the
+    // row: vectorised) and the one along the row (a short scalar scan). false: the plain passes,
+    // which tests hold the split ones to. Same output either way.
+    bool splitPasses = true;
 };
 
 struct ThickBranchStats {
@@ -74,6 +82,8 @@ public:
 private:
     void load(ConstLabelView labels) noexcept;
     void distanceTransform() noexcept;
+    void distanceTransformSplit() noexcept;
+    void reconstructSplit() noexcept;
     void findCores(const DepthLookup& depth) noexcept;
     void reconstruct() noexcept;
     std::size_t index(int x, int y) const noexcept {

@@ -100,6 +100,34 @@ void ColourGridRegistration::reduceLabels(ConstLabelView colourLabels) noexcept 
     }
 }
 
+// Scale 2: each cell is two pixels of two rows. The flags are bytes 0 / 1 combined with | and
+// the label chosen arithmetically, so the loop has no branch and the compiler vectorises it.
+void ColourGridRegistration::reduceLabelsBy2(ConstLabelView colourLabels) noexcept {
+    const std::uint8_t first = params_.priorityLabel;
+    const std::uint8_t second = params_.secondLabel;
+    const int fullCells = colourWidth_ / 2;  // cells with both columns inside the image
+    for (int gy = 0; gy < gridHeight_; ++gy) {
+        std::uint8_t* out = labels_.row(gy);
+        const std::uint8_t* r0 = colourLabels.row(2 * gy);
+        const std::uint8_t* r1 = 2 * gy + 1 < colourHeight_ ? colourLabels.row(2 * gy + 1) : r0;
+        for (int gx = 0; gx < fullCells; ++gx) {
+            const std::uint8_t a = r0[2 * gx], b = r0[2 * gx + 1], c = r1[2 * gx], d = r1[2 * gx + 1];
+            const auto f = static_cast<std::uint8_t>((a == first) | (b == first) | (c == first) | (d == first));
+            const auto g = static_cast<std::uint8_t>((a == second) | (b == second) | (c == second) | (d == second));
+            // f ? first : (g ? second : 0), as masks: 0 - 1 = 0xFF.
+            const auto fm = static_cast<std::uint8_t>(0u - f);
+            const auto gm = static_cast<std::uint8_t>(0u - g);
+            out[gx] = static_cast<std::uint8_t>((fm & first) | (~fm & gm & second));
+        }
+        if (fullCells < gridWidth_) {  // odd width: the last cell has one column
+            const int x = 2 * fullCells;
+            const std::uint8_t a = r0[x], c = r1[x];
+            out[fullCells] = a == first || c == first ? first
+                             : (a == second || c == second ? second : std::uint8_t{kLabelBackground});
+        }
+    }
+}
+
 void ColourGridRegistration::splat(const XyzPlanes& xyz, ColourGridStats& stats) noexcept {
     const float s = static_cast<float>(params_.scale);
     for (int v = 0; v < depthHeight_; ++v) {
@@ -133,15 +161,70 @@ void ColourGridRegistration::splat(const XyzPlanes& xyz, ColourGridStats& stats)
     }
 }
 
+void ColourGridRegistration::reduce(ConstLabelView colourLabels) noexcept {
+    if (params_.scale == 2 && params_.fastReduction) {
+        reduceLabelsBy2(colourLabels);
+    } else {
+        reduceLabels(colourLabels);
+    }
+    std::fill(cellSample_.begin(), cellSample_.end(), kNoSample);
+}
+
 Expected<ColourGridStats> ColourGridRegistration::process(ConstLabelView colourLabels,
                                                           const XyzPlanes& xyz) noexcept {
     PICKLINE_TRY(checkSize(colourLabels, colourWidth_, colourHeight_, "colour label map"));
     PICKLINE_TRY(checkSize(xyz.z_mm, depthWidth_, depthHeight_, "colour grid: XYZ planes"));
-    reduceLabels(colourLabels);
-    std::fill(cellSample_.begin(), cellSample_.end(), kNoSample);
+    reduce(colourLabels);
     ColourGridStats stats;
     splat(xyz, stats);
     return stats;
+}
+
+Expected<ColourGridStats> ColourGridRegistration::process(ConstLabelView colourLabels,
+                                                          const XyzPlanes& xyz,
+                                                          std::span<const std::uint32_t> colourPixels,
+                                                          std::span<const float> colourZ) noexcept {
+    PICKLINE_TRY(checkSize(colourLabels, colourWidth_, colourHeight_, "colour label map"));
+    PICKLINE_TRY(checkSize(xyz.z_mm, depthWidth_, depthHeight_, "colour grid: XYZ planes"));
+    const auto depthPixels = static_cast<std::size_t>(depthWidth_) * static_cast<std::size_t>(depthHeight_);
+    if (colourPixels.size() < depthPixels || colourZ.size() < depthPixels) {
+        return PICKLINE_FAIL(ErrorCode::kInvalidArgument,
+                             "colour grid: %zu projections for %zu depth pixels", colourPixels.size(),
+                             depthPixels);
+    }
+    reduce(colourLabels);
+    ColourGridStats stats;
+    splatProjected(xyz, colourPixels, colourZ, stats);
+    return stats;
+}
+
+void ColourGridRegistration::splatProjected(const XyzPlanes& xyz,
+                                            std::span<const std::uint32_t> colourPixels,
+                                            std::span<const float> colourZ,
+                                            ColourGridStats& stats) noexcept {
+    const auto s = static_cast<std::uint32_t>(params_.scale);
+    const auto cw = static_cast<std::uint32_t>(colourWidth_);
+    const auto gw = static_cast<std::size_t>(gridWidth_);
+    const float* zs = xyz.z_mm.data();
+    const std::size_t n = static_cast<std::size_t>(depthWidth_) * static_cast<std::size_t>(depthHeight_);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!hasDepth(zs[i])) continue;
+        const std::uint32_t pixel = colourPixels[i];
+        if (pixel == 0xFFFFFFFFu) {
+            ++stats.outside;
+            continue;
+        }
+        const std::uint32_t gx = (pixel % cw) / s;
+        const std::uint32_t gy = (pixel / cw) / s;
+        const std::size_t cell = static_cast<std::size_t>(gy) * gw + gx;
+        const float cz = colourZ[i];
+        ++stats.samples;
+        if (cellSample_[cell] == kNoSample || cz < cellZ_[cell]) {
+            if (cellSample_[cell] == kNoSample) ++stats.occupiedCells;
+            cellSample_[cell] = static_cast<std::uint32_t>(i);
+            cellZ_[cell] = cz;
+        }
+    }
 }
 
 std::uint32_t ColourGridRegistration::lookup(int x, int y, int radius,

@@ -9,7 +9,8 @@
 //
 //  1. grid labels: the colour label map reduced by an integer `scale` (1 = colour resolution); a
 //     cell is `priorityLabel` (twig) when any of its scale x scale colour pixels is, else fruit when
-//     any is, else background. Thin twigs stay connected at any scale.
+//     any is, else background. Thin twigs stay connected at any scale. Scale 2 has a branch-free
+//     kernel (fastReduction) beside the plain loop.
 //  2. splat: every depth pixel with a valid point (DepthRegistration's XYZ planes, working range
 //     applied there) is moved into the colour frame, projected with the colour camera (its
 //     distortion included) and lands in one grid cell; a z-buffer keeps, per cell, the sample with
@@ -45,6 +46,9 @@ struct ColourGridParams {
     std::uint8_t priorityLabel = kLabelTwig;   // wins a cell when any of its pixels has it
     std::uint8_t secondLabel = kLabelFruit;    // next; every other class becomes background
     int maxLookupRadius = 6;                    // largest radius lookup() accepts, cells
+    // Scale 2 label reduction by a branch-free kernel over pairs of rows (vectorised). false: the
+    // plain loop over each cell's pixels, which tests hold it to. Same output either way.
+    bool fastReduction = true;
 };
 
 struct ColourGridStats {
@@ -63,6 +67,12 @@ public:
 
     // colourLabels: the colour camera's size; xyz: depth camera's size (valid where z > 0).
     Expected<ColourGridStats> process(ConstLabelView colourLabels, const XyzPlanes& xyz) noexcept;
+    // The same from the projections DepthRegistration already made (colourPixels(), colourZ():
+    // per depth pixel the colour pixel index or kNoColourPixel, and the colour-frame z), so each
+    // depth pixel is projected once per frame. The splat keeps the same z-buffer rule.
+    Expected<ColourGridStats> process(ConstLabelView colourLabels, const XyzPlanes& xyz,
+                                      std::span<const std::uint32_t> colourPixels,
+                                      std::span<const float> colourZ) noexcept;
 
     // Depth pixel index (row-major in the depth image) of the nearest sample within `radius` cells
     // of grid cell (x, y), or kNoSample. requireLabel < 0: any sample; else only samples whose cell
@@ -89,7 +99,11 @@ private:
         std::int32_t r2;
     };
     void reduceLabels(ConstLabelView colourLabels) noexcept;
+    void reduceLabelsBy2(ConstLabelView colourLabels) noexcept;
     void splat(const XyzPlanes& xyz, ColourGridStats& stats) noexcept;
+    void splatProjected(const XyzPlanes& xyz, std::span<const std::uint32_t> colourPixels,
+                        std::span<const float> colourZ, ColourGridStats& stats) noexcept;
+    void reduce(ConstLabelView colourLabels) noexcept;
 
     ColourGridParams params_{};
     int colourWidth_ = 0, colourHeight_ = 0;

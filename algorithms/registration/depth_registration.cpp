@@ -59,6 +59,12 @@ Status DepthRegistration::configure(const RegistrationParams& params, const Came
     if (!z) return std::unexpected(z.error());
     auto labels = arena.allocate<std::uint8_t>(n, "registration.labels");
     if (!labels) return std::unexpected(labels.error());
+    auto colourPixel = arena.allocate<std::uint32_t>(n, "registration.colour_pixel");
+    if (!colourPixel) return std::unexpected(colourPixel.error());
+    auto colourZ = carvePlane(arena, n, "registration.colour_z_mm");
+    if (!colourZ) return std::unexpected(colourZ.error());
+    colourPixel_ = *colourPixel;
+    colourZ_ = *colourZ;
     rayX_ = *rayX;
     rayY_ = *rayY;
     rotX_ = *rotX;
@@ -97,6 +103,8 @@ void DepthRegistration::registerRow(const std::uint16_t* depthRow, int v,
     float* yRow = y_.row(v);
     float* zRow = z_.row(v);
     std::uint8_t* labelRow = labels_.row(v);
+    std::uint32_t* colourPixel = colourPixel_.data() + base;
+    float* colourZ = colourZ_.data() + base;
     for (int u = 0; u < width_; ++u) {
         const std::size_t i = base + static_cast<std::size_t>(u);
         const std::uint16_t count = depthRow[u];
@@ -105,6 +113,7 @@ void DepthRegistration::registerRow(const std::uint16_t* depthRow, int v,
         yRow[u] = 0.0f;
         zRow[u] = kNoDepth_mm;
         labelRow[u] = kLabelBackground;
+        colourPixel[u] = kNoColourPixel;
         if (count == 0) {
             ++stats.noDepth;
             continue;
@@ -127,6 +136,9 @@ void DepthRegistration::registerRow(const std::uint16_t* depthRow, int v,
             continue;
         }
         labelRow[u] = colourLabels.at(static_cast<int>(uc), static_cast<int>(vc));
+        colourPixel[u] = static_cast<std::uint32_t>(vc) * static_cast<std::uint32_t>(colourWidth_) +
+                         static_cast<std::uint32_t>(uc);
+        colourZ[u] = pcz;
     }
 }
 

@@ -62,6 +62,12 @@ public:
     // Outputs of the last process(); owned by this object (arena memory).
     ConstLabelView alignedLabels() const noexcept { return labels_; }
     XyzPlanes xyz() const noexcept { return {x_, y_, z_}; }
+    // Per depth pixel (row-major): the colour pixel (row-major index) it projects to and its
+    // colour-frame z, for the colour grid's splat; kNoColourPixel where there is no valid point or
+    // it falls outside the colour image.
+    static constexpr std::uint32_t kNoColourPixel = 0xFFFFFFFFu;
+    std::span<const std::uint32_t> colourPixels() const noexcept { return colourPixel_; }
+    std::span<const float> colourZ() const noexcept { return colourZ_; }
     int width() const noexcept { return width_; }
     int height() const noexcept { return height_; }
 
@@ -86,6 +92,8 @@ private:
     std::span<float> rotX_, rotY_, rotZ_;
     ImageView<float> x_, y_, z_;
     LabelView labels_;
+    std::span<std::uint32_t> colourPixel_;
+    std::span<float> colourZ_;
 };
 
 }  // namespace pickline::registration

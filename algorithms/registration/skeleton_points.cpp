@@ -25,6 +25,9 @@ Status SkeletonPoints::configure(const SkeletonPointsParams& params, const Camer
                              params.searchRadius, static_cast<double>(params.spacing_mm),
                              static_cast<double>(params.outlier_mm), params.fitRounds);
     }
+    if (params.maxRegionCells < 1) {
+        return PICKLINE_FAIL(ErrorCode::kOutOfRange, "skeleton points: maxRegionCells must be positive");
+    }
     if (gridScale < 1 || maxWidth <= 0 || maxHeight <= 0) {
         return PICKLINE_FAIL(ErrorCode::kInvalidArgument,
                              "skeleton points: grid scale %d and size %dx%d must be positive",
@@ -44,34 +47,35 @@ Status SkeletonPoints::configure(const SkeletonPointsParams& params, const Camer
     for (int i = 0; i < 9; ++i) r_[i] = colourFromDepth.rotation(i / 3, i % 3);
     for (int i = 0; i < 3; ++i) t_[i] = colourFromDepth.translation_mm(i);
     const auto cells = static_cast<std::size_t>(maxWidth) * static_cast<std::size_t>(maxHeight);
+    const std::size_t region = std::min<std::size_t>(cells, params.maxRegionCells);
     auto stamp = arena.allocate<std::uint32_t>(cells, "skeleton_points.stamps");
     if (!stamp) return std::unexpected(stamp.error());
     stamp_ = *stamp;
-    auto queue = arena.allocate<std::uint32_t>(cells, "skeleton_points.queue");
+    auto queue = arena.allocate<std::uint32_t>(region, "skeleton_points.queue");
     if (!queue) return std::unexpected(queue.error());
     queue_ = *queue;
-    auto hops = arena.allocate<std::uint32_t>(cells, "skeleton_points.hops");
+    auto hops = arena.allocate<std::uint32_t>(region, "skeleton_points.hops");
     if (!hops) return std::unexpected(hops.error());
     hops_ = *hops;
-    auto seedS = arena.allocate<double>(cells, "skeleton_points.seed_hops");
+    auto seedS = arena.allocate<double>(region, "skeleton_points.seed_hops");
     if (!seedS) return std::unexpected(seedS.error());
     seedS_ = *seedS;
-    auto seedZ = arena.allocate<double>(cells, "skeleton_points.seed_z");
+    auto seedZ = arena.allocate<double>(region, "skeleton_points.seed_z");
     if (!seedZ) return std::unexpected(seedZ.error());
     seedZ_ = *seedZ;
-    auto seedCell = arena.allocate<std::uint32_t>(cells, "skeleton_points.seed_cell");
+    auto seedCell = arena.allocate<std::uint32_t>(region, "skeleton_points.seed_cell");
     if (!seedCell) return std::unexpected(seedCell.error());
     seedCell_ = *seedCell;
-    auto seedR2 = arena.allocate<std::int32_t>(cells, "skeleton_points.seed_r2");
+    auto seedR2 = arena.allocate<std::int32_t>(region, "skeleton_points.seed_r2");
     if (!seedR2) return std::unexpected(seedR2.error());
     seedR2_ = *seedR2;
     auto seedOf = arena.allocate<std::uint32_t>(cells, "skeleton_points.seed_of");
     if (!seedOf) return std::unexpected(seedOf.error());
     seedOf_ = *seedOf;
-    auto used = arena.allocate<std::uint8_t>(cells, "skeleton_points.seed_used");
+    auto used = arena.allocate<std::uint8_t>(region, "skeleton_points.seed_used");
     if (!used) return std::unexpected(used.error());
     seedUsed_ = *used;
-    auto sorted = arena.allocate<double>(cells, "skeleton_points.median_scratch");
+    auto sorted = arena.allocate<double>(region, "skeleton_points.median_scratch");
     if (!sorted) return std::unexpected(sorted.error());
     sorted_ = *sorted;
     if (!arena.isSizing()) {
@@ -83,9 +87,13 @@ Status SkeletonPoints::configure(const SkeletonPointsParams& params, const Camer
 }
 
 // Breadth-first over the 8-connected skeleton from `start`; fills queue_ and hops_, returns the
-// count; `farthest` is the last cell reached (largest hop count).
-std::uint32_t SkeletonPoints::search(std::uint32_t start, std::uint32_t stamp,
-                                     std::uint32_t& farthest) noexcept {
+// count; `farthest` is the last cell reached (largest hop count). within == 0: cells not yet
+// taken this frame (up to the capacity; `full` when some were left); else only the cells of the
+// earlier search stamped `within`.
+std::uint32_t SkeletonPoints::search(std::uint32_t start, std::uint32_t stamp, std::uint32_t within,
+                                     std::uint32_t& farthest, bool& full) noexcept {
+    const auto capacity = static_cast<std::uint32_t>(queue_.size());
+    full = false;
     static constexpr int kDx[8] = {-1, 0, 1, -1, 1, -1, 0, 1};
     static constexpr int kDy[8] = {-1, -1, -1, 0, 0, 1, 1, 1};
     std::uint32_t head = 0;
@@ -107,6 +115,11 @@ std::uint32_t SkeletonPoints::search(std::uint32_t start, std::uint32_t stamp,
             if (nx < 0 || ny < 0 || nx >= width_ || ny >= height_) continue;
             const auto n = static_cast<std::uint32_t>(ny) * w + static_cast<std::uint32_t>(nx);
             if (mask_[n] == 0 || stamp_[n] == stamp) continue;
+            if (within == 0 ? stamp_[n] > frameBase_ : stamp_[n] != within) continue;
+            if (tail == capacity) {  // left for a later search from the raster scan
+                full = true;
+                continue;
+            }
             stamp_[n] = stamp;
             queue_[tail] = n;
             hops_[tail] = h + 1;
@@ -223,7 +236,7 @@ Expected<SkeletonPointsStats> SkeletonPoints::process(ConstLabelView skeleton,
         std::fill(stamp_.begin(), stamp_.end(), 0u);
         stampValue_ = 0;
     }
-    const std::uint32_t frameBase = stampValue_;
+    frameBase_ = stampValue_;
     cloud.clear();
     SkeletonPointsStats stats;
     const float* xs = xyz.x_mm.data();
@@ -233,13 +246,18 @@ Expected<SkeletonPointsStats> SkeletonPoints::process(ConstLabelView skeleton,
     const double spacing = static_cast<double>(params_.spacing_mm);
     const auto w = static_cast<std::uint32_t>(width_);
     for (std::uint32_t start = 0; start < cells; ++start) {
-        if (mask_[start] == 0 || stamp_[start] > frameBase) continue;
+        if (mask_[start] == 0 || stamp_[start] > frameBase_) continue;
         ++stats.regions;
         std::uint32_t end = start;
-        const std::uint32_t size = search(start, ++stampValue_, end);
-        stats.maskPixels += size;
+        bool full = false;
+        const std::uint32_t first = ++stampValue_;
+        (void)search(start, first, 0, end, full);
         std::uint32_t last = end;
-        (void)search(end, ++stampValue_, last);
+        bool fullAgain = false;
+        // Again from that end over the same cells: hop counts along the path.
+        const std::uint32_t size = search(end, ++stampValue_, first, last, fullAgain);
+        stats.maskPixels += size;
+        if (full) ++stats.regionsSplit;
         // Seeds: one per sample found, at its nearest skeleton cell.
         std::uint32_t seeds = 0;
         for (std::uint32_t i = 0; i < size; ++i) {

@@ -61,6 +61,9 @@ struct SkeletonPointsParams {
     // (pedicels, labelled twig) that fruits cut off around a bunch, which would bend the line of
     // the bunch's twig. 0 keeps every region. Pipeline choice.
     float minPathLength_mm = 0.0f;
+    // Capacity: cells of one region taken in one search. A pruned region is one path of a few
+    // hundred cells; a larger one is taken in pieces of this size (counted in regionsSplit).
+    std::uint32_t maxRegionCells = 16384;
     std::uint8_t twigLabel = kLabelTwig;
 };
 
@@ -69,6 +72,7 @@ struct SkeletonPointsStats {
     std::uint32_t regions = 0;       // 8-connected skeleton regions
     std::uint32_t regionsNoDepth = 0;  // regions without a seed: no points
     std::uint32_t regionsShort = 0;    // regions shorter than minPathLength_mm: no points
+    std::uint32_t regionsSplit = 0;    // searches that stopped at maxRegionCells
     std::uint32_t seeds = 0;         // cells with a depth sample on twig
     std::uint32_t seedsDropped = 0;  // seeds dropped as outliers in the last round
     std::uint32_t added = 0;         // points written
@@ -88,7 +92,8 @@ public:
                                           const XyzPlanes& xyz, PointCloud& cloud) noexcept;
 
 private:
-    std::uint32_t search(std::uint32_t start, std::uint32_t stamp, std::uint32_t& farthest) noexcept;
+    std::uint32_t search(std::uint32_t start, std::uint32_t stamp, std::uint32_t within,
+                         std::uint32_t& farthest, bool& full) noexcept;
     void rayAt(int gx, int gy, double& rx, double& ry) const noexcept;
     bool fitDepth(std::uint32_t count, double& a, double& b, SkeletonPointsStats& stats) noexcept;
 
@@ -104,6 +109,7 @@ private:
     const std::uint8_t* mask_ = nullptr;
     std::span<std::uint32_t> stamp_;   // per cell: search that reached it
     std::uint32_t stampValue_ = 0;
+    std::uint32_t frameBase_ = 0;      // stamps above it were given this frame
     std::span<std::uint32_t> queue_;   // cells of one region in search order
     std::span<std::uint32_t> hops_;    // per queue entry: hops from the path's end
     std::span<double> seedS_;          // per seed: hops, colour z

@@ -73,13 +73,14 @@ Status LitchiBranchPipeline::configure(const LitchiBranchParams& params,
         thick.fallbackDepth_mm = static_cast<float>(params.registration.minDepth_mm);
         thick.farDepth_mm = static_cast<float>(params.registration.maxDepth_mm);
         PICKLINE_TRY(thick_.configure(thick, grid_.focalX(), w, h, arena));
-        const auto depthPixels = static_cast<std::size_t>(depthCamera.intrinsics.width) *
-                                 static_cast<std::size_t>(depthCamera.intrinsics.height);
-        auto stamps = arena.allocate<std::uint32_t>(depthPixels, "litchi_branch.sample_stamps");
-        if (!stamps) return std::unexpected(stamps.error());
-        sampleStamp_ = *stamps;
-        stamp_ = 0;
-        if (pointsAlongTwig_) {
+        if (!pointsAlongTwig_) {
+            const auto depthPixels = static_cast<std::size_t>(depthCamera.intrinsics.width) *
+                                     static_cast<std::size_t>(depthCamera.intrinsics.height);
+            auto stamps = arena.allocate<std::uint32_t>(depthPixels, "litchi_branch.sample_stamps");
+            if (!stamps) return std::unexpected(stamps.error());
+            sampleStamp_ = *stamps;
+            stamp_ = 0;
+        } else {
             registration::SkeletonPointsParams sp = params.skeletonPoints;
             sp.searchRadius = params.pointRadius;
             PICKLINE_TRY(skeletonPoints_.configure(sp, colourCamera, params.grid.scale,
@@ -120,7 +121,8 @@ Expected<LitchiBranchReport> LitchiBranchPipeline::process(ConstDepthView depth,
     ConstLabelView stageInput = registration_.alignedLabels();
     if (geometry_ == LitchiBranchGeometry::kColourGrid) {
         HookedStage stage(hooks, "colour_grid");
-        auto g = grid_.process(colourLabels, registration_.xyz());
+        auto g = grid_.process(colourLabels, registration_.xyz(), registration_.colourPixels(),
+                               registration_.colourZ());
         if (!g) return std::unexpected(g.error());
         report.grid = *g;
         stageInput = grid_.labels();

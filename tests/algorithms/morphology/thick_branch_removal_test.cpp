@@ -1,11 +1,13 @@
 #include "algorithms/morphology/thick_branch_removal.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "algorithms/core/labels.hpp"
+#include "algorithms/core/random.hpp"
 #include "tests/support/alloc_guard.hpp"
 
 namespace pickline::morphology {
@@ -105,6 +107,41 @@ TEST(ThickBranchRemoval, InPlaceEqualsSeparateOutputAndAllocatesNothing) {
     }
     EXPECT_EQ(guard.total(), 0u);
     EXPECT_EQ(inPlace.px, out.px);
+}
+
+// Random blobs of twig (discs of radius 1-20 cells) and fruit, at random depths: the split passes
+// give the plain passes' output pixel for pixel.
+TEST(ThickBranchRemoval, SplitPassesEqualThePlainPasses) {
+    Random random(77);
+    for (int trial = 0; trial < 20; ++trial) {
+        Map in;
+        const int blobs = 5 + static_cast<int>(random.below(40));
+        for (int b = 0; b < blobs; ++b) {
+            const int cx = static_cast<int>(random.below(kW)), cy = static_cast<int>(random.below(kH));
+            const int r = 1 + static_cast<int>(random.below(20));
+            const std::uint8_t label = random.below(4) == 0 ? kLabelFruit : kLabelTwig;
+            for (int y = std::max(0, cy - r); y <= std::min(kH - 1, cy + r); ++y) {
+                for (int x = std::max(0, cx - r); x <= std::min(kW - 1, cx + r); ++x) {
+                    if ((x - cx) * (x - cx) + (y - cy) * (y - cy) <= r * r) in.px[static_cast<std::size_t>(y * kW + x)] = label;
+                }
+            }
+        }
+        float z = 550.0f + static_cast<float>(random.below(650));
+        Map plain, split;
+        ThickBranchParams p;
+        p.coreHalfWidth_mm = 2.0f + static_cast<float>(random.below(6));
+        p.marginPx = static_cast<int>(random.below(3));
+        Fixture a, b;
+        p.splitPasses = false;
+        ASSERT_TRUE(a.configure(p));
+        p.splitPasses = true;
+        ASSERT_TRUE(b.configure(p));
+        ASSERT_TRUE(a.stage.process(in.view(), LabelView::packed(plain.px.data(), kW, kH), {&z, constantDepth}));
+        ASSERT_TRUE(b.stage.process(in.view(), LabelView::packed(split.px.data(), kW, kH), {&z, constantDepth}));
+        EXPECT_EQ(plain.px, split.px) << "trial " << trial;
+        EXPECT_EQ(a.stage.stats().removedPixels, b.stage.stats().removedPixels);
+        EXPECT_EQ(a.stage.stats().corePixels, b.stage.stats().corePixels);
+    }
 }
 
 TEST(ThickBranchRemoval, RejectsBadParametersAndOversizedMaps) {

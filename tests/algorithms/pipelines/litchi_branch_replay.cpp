@@ -8,6 +8,7 @@
 //                                 [--scale N] [--point-radius N] [--no-thick] [--core-mm F]
 //                                 [--diagnose] [--nearest-points] [--spacing-mm F] [--outlier-mm F]
 //                                 [--min-path-mm F] [--max-k N] [--min-support N]
+//                                 [--cpu-time] [--plain-kernels]
 //
 // --diagnose follows every visible fruit-bearing branch of the truth (instances.png, truth.json)
 // through the stages on the intermediate maps: twig cells in the grid labels, after thick-branch
@@ -23,6 +24,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -38,12 +40,25 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// --cpu-time: the thread's CPU time instead of the wall clock, for a machine that other jobs load
+// (time spent descheduled is left out; cache contention is not).
+bool gCpuTime = false;
+
+double nowUs() {
+    if (gCpuTime) {
+        timespec ts{};
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+        return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
+    }
+    return std::chrono::duration<double, std::micro>(Clock::now().time_since_epoch()).count();
+}
+
 struct StageClock {
     static constexpr int kMaxStages = 16;
     const char* names[kMaxStages] = {};
     double us[kMaxStages] = {};
     int count = 0;
-    Clock::time_point started;
+    double started = 0.0;
     const char* current = nullptr;
     // --diagnose: the twig mask right after the fruitless-twig rule (the pipeline thins it in place).
     const pickline::pipelines::LitchiBranchPipeline* pipeline = nullptr;
@@ -57,13 +72,12 @@ struct StageClock {
 void beginStage(void* context, const char* stage) {
     auto* c = static_cast<StageClock*>(context);
     c->current = stage;
-    c->started = Clock::now();
+    c->started = nowUs();
 }
 
 void endStage(void* context) {
     auto* c = static_cast<StageClock*>(context);
-    const double us =
-        std::chrono::duration<double, std::micro>(Clock::now() - c->started).count();
+    const double us = nowUs() - c->started;
     if (c->keptMask != nullptr && std::string(c->current) == "fruitless_twigs") {
         const pickline::ConstLabelView m = c->pipeline->skeleton();
         c->keptMask->resize(m.pixelCount());
@@ -245,7 +259,8 @@ int usage() {
                  "usage: pickline-litchi-branch-replay --replay DIR --targets-out FILE "
                  "[--frames N] [--dump-dir DIR] [--repeat N] [--geometry grid|depth] [--scale N]\n"
                  "       [--point-radius N] [--no-thick] [--core-mm F] [--diagnose] [--nearest-points]\n"
-                 "       [--spacing-mm F] [--outlier-mm F] [--min-path-mm F] [--max-k N] [--min-support N]\n");
+                 "       [--spacing-mm F] [--outlier-mm F] [--min-path-mm F] [--max-k N] [--min-support N]\n"
+                 "       [--cpu-time] [--plain-kernels]\n");
     return 2;
 }
 
@@ -259,7 +274,8 @@ int main(int argc, char** argv) {
     pickline::pipelines::LitchiBranchParams params;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
-        if (i + 1 >= argc && a != "--no-thick" && a != "--diagnose" && a != "--nearest-points") return usage();
+        if (i + 1 >= argc && a != "--no-thick" && a != "--diagnose" && a != "--nearest-points" &&
+            a != "--cpu-time" && a != "--plain-kernels") return usage();
         if (a == "--replay") replay = argv[++i];
         else if (a == "--targets-out") targetsOut = argv[++i];
         else if (a == "--frames") maxFrames = std::atoi(argv[++i]);
@@ -274,6 +290,11 @@ int main(int argc, char** argv) {
         else if (a == "--no-thick") params.removeThickBranches = false;
         else if (a == "--diagnose") diagnose = true;
         else if (a == "--nearest-points") params.pointsAlongTwig = false;
+        else if (a == "--cpu-time") gCpuTime = true;
+        else if (a == "--plain-kernels") {
+            params.grid.fastReduction = false;
+            params.thickBranches.splitPasses = false;
+        }
         else if (a == "--spacing-mm") params.skeletonPoints.spacing_mm = std::strtof(argv[++i], nullptr);
         else if (a == "--min-path-mm") params.skeletonPoints.minPathLength_mm = std::strtof(argv[++i], nullptr);
         else if (a == "--max-k") params.clustering.maxK = static_cast<std::uint32_t>(std::atoi(argv[++i]));
@@ -306,6 +327,9 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "configure: %s\n", s.error().message());
         return 1;
     }
+    std::fprintf(stderr, "pipeline arena: %zu bytes (%.2f MiB) for colour %dx%d, depth %dx%d\n",
+                 arena->used(), static_cast<double>(arena->used()) / (1024.0 * 1024.0), colourI.width,
+                 colourI.height, depthI.width, depthI.height);
     auto reader = pickline::PngReader::create(*arena, 16u << 20,
                                               pickline::PngReader::scratchBytesFor(colourI.width));
     if (!reader) return 1;

@@ -1,11 +1,13 @@
 #include "algorithms/registration/colour_grid_registration.hpp"
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "algorithms/core/labels.hpp"
+#include "algorithms/core/random.hpp"
 #include "algorithms/registration/depth_registration.hpp"
 #include "tests/support/alloc_guard.hpp"
 
@@ -139,6 +141,63 @@ TEST(ColourGridRegistration, SizingPassMatchesTheRealArena) {
     ColourGridRegistration b;
     ASSERT_TRUE(b.configure({}, depthCamera(), colourCamera(), RigidTransform::identity(), *real));
     EXPECT_EQ(real->used(), sizer.used());
+}
+
+// The scale-2 kernel gives the plain loop's labels on random maps of every class, with odd sizes
+// (a last cell of one column or one row).
+TEST(ColourGridRegistration, FastScale2ReductionEqualsThePlainLoop) {
+    Random random(5);
+    for (auto [w, h] : {std::pair{128, 96}, std::pair{127, 95}, std::pair{33, 7}}) {
+        CameraModel colour;
+        colour.intrinsics = {w, h, 120.0, 120.0, (w - 1) / 2.0, (h - 1) / 2.0, {0, 0, 0, 0, 0}};
+        std::vector<std::uint8_t> labels(static_cast<std::size_t>(w * h));
+        for (auto& l : labels) l = static_cast<std::uint8_t>(random.below(6));
+        std::vector<std::uint8_t> grids[2];
+        for (int fast = 0; fast < 2; ++fast) {
+            Arena arena = std::move(*Arena::create(8u << 20));
+            DepthRegistration depthReg;
+            ASSERT_TRUE(depthReg.configure({}, depthCamera(), colour, RigidTransform::identity(), arena));
+            ColourGridRegistration grid;
+            ColourGridParams p;
+            p.scale = 2;
+            p.fastReduction = fast == 1;
+            ASSERT_TRUE(grid.configure(p, depthCamera(), colour, RigidTransform::identity(), arena));
+            std::vector<std::uint16_t> depth(kDw * kDh, 800);
+            const auto l = ConstLabelView::packed(labels.data(), w, h);
+            ASSERT_TRUE(depthReg.process(ConstDepthView::packed(depth.data(), kDw, kDh), l));
+            ASSERT_TRUE(grid.process(l, depthReg.xyz()));
+            for (int y = 0; y < grid.height(); ++y) {
+                for (int x = 0; x < grid.width(); ++x) grids[fast].push_back(grid.labels().at(x, y));
+            }
+        }
+        EXPECT_EQ(grids[0], grids[1]) << w << "x" << h;
+        EXPECT_EQ(grids[0].size(), static_cast<std::size_t>(((w + 1) / 2) * ((h + 1) / 2)));
+    }
+}
+
+// The splat from DepthRegistration's own projections lands every sample in the cell the
+// self-projecting splat gives (no baseline here, so both compute the same floats).
+TEST(ColourGridRegistration, SplatFromRegistrationProjectionsEqualsItsOwn) {
+    Random random(11);
+    Fixture f;
+    ASSERT_TRUE(f.configure(2));
+    for (auto& d : f.depth) d = static_cast<std::uint16_t>(random.below(8) == 0 ? 0 : 500 + random.below(800));
+    for (auto& l : f.labels) l = static_cast<std::uint8_t>(random.below(3));
+    auto l = ConstLabelView::packed(f.labels.data(), kCw, kCh);
+    ASSERT_TRUE(f.depthReg.process(ConstDepthView::packed(f.depth.data(), kDw, kDh), l));
+    auto own = f.grid.process(l, f.depthReg.xyz());
+    ASSERT_TRUE(own);
+    std::vector<std::uint32_t> cells;
+    for (std::uint32_t c = 0; c < static_cast<std::uint32_t>(f.grid.width() * f.grid.height()); ++c) {
+        cells.push_back(f.grid.sampleInCell(c));
+    }
+    auto projected = f.grid.process(l, f.depthReg.xyz(), f.depthReg.colourPixels(), f.depthReg.colourZ());
+    ASSERT_TRUE(projected);
+    EXPECT_EQ(projected->samples, own->samples);
+    EXPECT_EQ(projected->outside, own->outside);
+    EXPECT_EQ(projected->occupiedCells, own->occupiedCells);
+    EXPECT_GT(own->occupiedCells, 100u);
+    for (std::uint32_t c = 0; c < cells.size(); ++c) ASSERT_EQ(f.grid.sampleInCell(c), cells[c]) << "cell " << c;
 }
 
 }  // namespace

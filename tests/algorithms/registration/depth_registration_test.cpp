@@ -29,7 +29,7 @@ std::vector<std::uint8_t> codedLabels(int w, int h) {
 }
 
 struct Rig {
-    Arena arena = std::move(*Arena::create(8u << 20));
+    Arena arena = std::move(*Arena::create(12u << 20));
     DepthRegistration reg;
     CameraModel depth, colour;
     std::vector<std::uint16_t> depthPixels;

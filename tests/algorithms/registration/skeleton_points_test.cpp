@@ -172,6 +172,22 @@ TEST(SkeletonPoints, FollowsABentTwigAlongItsPath) {
     }
 }
 
+TEST(SkeletonPoints, ARegionBeyondCapacityIsTakenInPieces) {
+    Fixture f;
+    f.params.spacing_mm = 0.0f;
+    f.params.maxRegionCells = 16;
+    ASSERT_TRUE(f.configure());
+    for (int x = 5; x <= 55; ++x) f.twig(x, 20);
+    for (int x = 5; x <= 55; x += 4) f.seed(x, 20, 700);
+    auto s = f.run();
+    ASSERT_TRUE(s) << s.error().message();
+    EXPECT_GT(s->regionsSplit, 0u);
+    EXPECT_GT(s->regions, 1u);
+    EXPECT_LE(s->added, 51u);
+    EXPECT_GE(s->added, 32u);
+    for (std::size_t i = 0; i < f.cloud.size(); ++i) EXPECT_NEAR(f.cloud.z()[i], 700.0, 1e-3);
+}
+
 TEST(SkeletonPoints, ProcessAllocatesNothing) {
     Fixture f;
     ASSERT_TRUE(f.configure());
