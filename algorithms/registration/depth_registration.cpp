@@ -35,6 +35,7 @@ Status DepthRegistration::configure(const RegistrationParams& params, const Came
     depthUnit_mm_ = static_cast<float>(depth.depthUnit_mm);
     minDepth_mm_ = static_cast<float>(params.minDepth_mm);
     maxDepth_mm_ = static_cast<float>(params.maxDepth_mm);
+    gatherLabels_ = params.gatherLabels;
     projection_.configure(colour.intrinsics);
     tx_ = static_cast<float>(colourFromDepth.translation_mm.x());
     ty_ = static_cast<float>(colourFromDepth.translation_mm.y());
@@ -135,7 +136,7 @@ void DepthRegistration::registerRow(const std::uint16_t* depthRow, int v,
             ++stats.outsideColour;
             continue;
         }
-        labelRow[u] = colourLabels.at(static_cast<int>(uc), static_cast<int>(vc));
+        if (gatherLabels_) labelRow[u] = colourLabels.at(static_cast<int>(uc), static_cast<int>(vc));
         colourPixel[u] = static_cast<std::uint32_t>(vc) * static_cast<std::uint32_t>(colourWidth_) +
                          static_cast<std::uint32_t>(uc);
         colourZ[u] = pcz;

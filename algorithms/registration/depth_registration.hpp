@@ -38,6 +38,10 @@ namespace pickline::registration {
 struct RegistrationParams {
     double minDepth_mm = 550.0;   // litchi paper Sec. II-B-3: depth data between 550 mm and 1200 mm
     double maxDepth_mm = 1200.0;  // litchi paper Sec. II-B-1: "within 1200mm", beyond is background
+    // Gather the colour label of every depth pixel into alignedLabels() (eq. 1). A caller that
+    // needs only the XYZ planes and the projections (the colour grid) turns it off: the gather is
+    // a random read of the colour label map per pixel. Off: alignedLabels() is all background.
+    bool gatherLabels = true;
 };
 
 struct RegistrationStats {
@@ -83,6 +87,7 @@ private:
     float depthUnit_mm_ = 1.0f;
     float minDepth_mm_ = 0.0f;
     float maxDepth_mm_ = 0.0f;
+    bool gatherLabels_ = true;
     // Colour camera, float copies.
     ColourProjection projection_;
     float tx_ = 0.0f, ty_ = 0.0f, tz_ = 0.0f;

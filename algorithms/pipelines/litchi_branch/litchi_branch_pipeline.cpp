@@ -61,8 +61,12 @@ Status LitchiBranchPipeline::configure(const LitchiBranchParams& params,
     removeThick_ = params.removeThickBranches;
     pointsAlongTwig_ = params.pointsAlongTwig;
     pointRadius_ = params.pointRadius;
-    PICKLINE_TRY(registration_.configure(params.registration, depthCamera, colourCamera,
-                                         colourFromDepth, arena));
+    // kColourGrid needs the XYZ planes and projections only; the depth-resolution label map is the
+    // paper geometry's input (and a diagnostic), gathered there.
+    registration::RegistrationParams registration = params.registration;
+    if (geometry_ == LitchiBranchGeometry::kColourGrid) registration.gatherLabels = false;
+    PICKLINE_TRY(registration_.configure(registration, depthCamera, colourCamera, colourFromDepth,
+                                         arena));
     int w = depthCamera.intrinsics.width;
     int h = depthCamera.intrinsics.height;
     if (geometry_ == LitchiBranchGeometry::kColourGrid) {

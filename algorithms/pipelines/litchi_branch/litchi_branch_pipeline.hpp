@@ -123,7 +123,8 @@ public:
                                          const StageHooks& hooks = {}) noexcept;
 
     // Intermediate results of the last process() (this object's memory): alignedLabels at depth
-    // resolution; the others at the geometry's resolution (gridLabels: kColourGrid only).
+    // resolution (kDepthAligned only; all background for kColourGrid, which does not gather it);
+    // the others at the geometry's resolution (gridLabels: kColourGrid only).
     ConstLabelView alignedLabels() const noexcept { return registration_.alignedLabels(); }
     ConstLabelView gridLabels() const noexcept { return grid_.labels(); }
     ConstLabelView filledLabels() const noexcept { return filled_; }

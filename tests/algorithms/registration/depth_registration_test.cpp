@@ -70,6 +70,35 @@ TEST(DepthRegistration, IdentityPairCopiesTheLabelMapAndBackProjects) {
     }
 }
 
+// Without the label gather: the same XYZ planes and projections, and no labels.
+TEST(DepthRegistration, WithoutTheGatherKeepsXyzAndProjections) {
+    const CameraModel cam = camera(64, 48, 60.0);
+    Rig full(cam, cam, RigidTransform::identity());
+    RegistrationParams p;
+    p.gatherLabels = false;
+    Rig bare(cam, cam, RigidTransform::identity(), p);
+    for (Rig* r : {&full, &bare}) {
+        for (std::size_t i = 0; i < r->depthPixels.size(); ++i) r->depthPixels[i] = static_cast<std::uint16_t>(i % 7 == 0 ? 0 : 600 + i % 500);
+        ASSERT_TRUE(r->run());
+    }
+    for (int v = 0; v < 48; ++v) {
+        for (int u = 0; u < 64; ++u) {
+            EXPECT_EQ(bare.reg.alignedLabels().at(u, v), kLabelBackground);
+            EXPECT_EQ(bare.reg.xyz().z_mm.at(u, v), full.reg.xyz().z_mm.at(u, v));
+            EXPECT_EQ(bare.reg.xyz().x_mm.at(u, v), full.reg.xyz().x_mm.at(u, v));
+        }
+    }
+    const std::size_t n = 64 * 48;
+    for (std::size_t i = 0; i < n; ++i) {
+        ASSERT_EQ(bare.reg.colourPixels()[i], full.reg.colourPixels()[i]);
+        if (full.reg.colourPixels()[i] != DepthRegistration::kNoColourPixel) {
+            ASSERT_EQ(bare.reg.colourZ()[i], full.reg.colourZ()[i]);
+            // Identity pair: depth pixel (u, v) projects to colour pixel (u, v).
+            ASSERT_EQ(full.reg.colourPixels()[i], static_cast<std::uint32_t>(i));
+        }
+    }
+}
+
 TEST(DepthRegistration, BaselineShiftsByTheDisparity) {
     // Kinect-like 52 mm baseline: a point at depth z lands fx * 52 / z pixels to the right.
     const CameraModel d = camera(128, 96, 500.0);
