@@ -135,23 +135,29 @@ void ThickBranchRemoval::distanceTransformSplit() noexcept {
 void ThickBranchRemoval::reconstructSplit() noexcept {
     const auto s = static_cast<std::ptrdiff_t>(stride_);
     const int w = width_;
+    // Returns the row's largest value: a row whose values are all <= kStraight cannot change
+    // along itself (every r[x-1] - 3 <= 0), so its scan is skipped. Most rows hold no thick branch.
     auto fromRow = [w](std::uint16_t* r, const std::uint16_t* o) {
+        int top = 0;
         for (int x = 0; x < w; ++x) {
             // max(r, o[x] - 3, o[x-1] - 4, o[x+1] - 4), each term only when positive.
             const int a = std::max(static_cast<int>(o[x]) - static_cast<int>(kStraight),
                                    std::max(static_cast<int>(o[x - 1]), static_cast<int>(o[x + 1])) -
                                        static_cast<int>(kDiagonal));
-            r[x] = static_cast<std::uint16_t>(std::max(static_cast<int>(r[x]), a));
+            const int v = std::max(static_cast<int>(r[x]), a);
+            r[x] = static_cast<std::uint16_t>(v);
+            top = std::max(top, v);
         }
+        return top;
     };
     for (int y = 0; y < height_; ++y) {
         std::uint16_t* r = reach_.data() + index(0, y);
-        fromRow(r, r - s);
+        if (fromRow(r, r - s) <= static_cast<int>(kStraight)) continue;
         for (int x = 0; x < w; ++x) r[x] = maxMinus(r[x], r[x - 1], kStraight);
     }
     for (int y = height_ - 1; y >= 0; --y) {
         std::uint16_t* r = reach_.data() + index(0, y);
-        fromRow(r, r + s);
+        if (fromRow(r, r + s) <= static_cast<int>(kStraight)) continue;
         for (int x = w - 1; x >= 0; --x) r[x] = maxMinus(r[x], r[x + 1], kStraight);
     }
 }
