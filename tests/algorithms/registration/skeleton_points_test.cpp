@@ -188,6 +188,33 @@ TEST(SkeletonPoints, ARegionBeyondCapacityIsTakenInPieces) {
     for (std::size_t i = 0; i < f.cloud.size(); ++i) EXPECT_NEAR(f.cloud.z()[i], 700.0, 1e-3);
 }
 
+// With a distorted colour camera each point still lies on the ray through its cell's centre: the
+// colour camera's own projection of the point lands there.
+TEST(SkeletonPoints, PointsLieOnTheDistortedColourRayOfTheirCell) {
+    Fixture f;
+    f.params.spacing_mm = 0.0f;
+    ASSERT_TRUE(f.configure());
+    CameraModel colour = colourCamera();
+    colour.intrinsics.distortion = {0.12, -0.05, 0.002, -0.001, 0.01};
+    SkeletonPoints distorted;
+    ASSERT_TRUE(distorted.configure(f.params, colour, 2, RigidTransform::identity(), kDw, kDh, f.arena));
+    for (int x = 2; x <= 60; ++x) f.twig(x, 5);  // near the top edge, where distortion is large
+    for (int x = 2; x <= 60; x += 3) f.seed(x, 5, 750);
+    ASSERT_TRUE(f.run());
+    auto s = distorted.process(ConstLabelView::packed(f.skeleton.data(), kDw, kDh), f.grid, f.depthReg.xyz(), f.cloud);
+    ASSERT_TRUE(s) << s.error().message();
+    ASSERT_EQ(s->added, 59u);
+    for (std::size_t i = 0; i < f.cloud.size(); ++i) {
+        const std::uint32_t cell = f.cloud.pixel()[i];
+        const int x = static_cast<int>(cell % kDw), y = static_cast<int>(cell / kDw);
+        Eigen::Vector2d px;
+        ASSERT_TRUE(colour.project(Eigen::Vector3d(f.cloud.x()[i], f.cloud.y()[i], f.cloud.z()[i]), px));
+        EXPECT_NEAR(px.x(), 2.0 * x + 0.5, 2e-3) << x;
+        EXPECT_NEAR(px.y(), 2.0 * y + 0.5, 2e-3) << x;
+        EXPECT_NEAR(f.cloud.z()[i], 750.0, 1e-3);
+    }
+}
+
 TEST(SkeletonPoints, ProcessAllocatesNothing) {
     Fixture f;
     ASSERT_TRUE(f.configure());
