@@ -424,10 +424,11 @@ int main(int argc, char** argv) {
         const auto& c = report->clustering;
         std::fprintf(stderr,
                      "frame %d: skeleton %u px, points %u, K %u eps %.1f minPts %u clusters %u "
-                     "(%s), lines %u, %.0f us\n",
+                     "(%s), lines %u, %.0f us; skeleton regions %u (no depth %u, short %u), seeds %u\n",
                      f.index, report->skeletonPixels, report->points.added, c.chosenK, c.eps_mm,
                      c.minPts, c.clusterCount, pickline::clustering::adaptiveStatusName(c.status),
-                     fitted, total);
+                     fitted, total, report->skeletonPoints.regions, report->skeletonPoints.regionsNoDepth,
+                     report->skeletonPoints.regionsShort, report->skeletonPoints.seeds);
         if (!dumpDir.empty()) {
             char name[64];
             std::snprintf(name, sizeof name, "/%06d", f.index);
