@@ -16,7 +16,8 @@
 // line's cluster is mostly its points; and names what each line's cluster lies on (fruit-bearing
 // branch, main branch or fruitless twig, or no object). kColourGrid only.
 //
-// --dump-dir writes each frame's intermediate maps (aligned, filled, skeleton) as PNGs, the label
+// --dump-dir writes each frame's intermediate maps (aligned, filled, skeleton; with --diagnose
+// also kept, the twig mask after the fruitless-twig rule) as PNGs, the label
 // maps scaled by 60 so that classes are visible. --repeat runs each frame N times and reports the
 // median time of each stage (the first run's targets are written).
 #include <algorithm>
@@ -435,6 +436,12 @@ int main(int argc, char** argv) {
             writeScaled(dumpDir + name + ".aligned.png", pipeline.alignedLabels(), 60);
             writeScaled(dumpDir + name + ".filled.png", pipeline.filledLabels(), 60);
             writeScaled(dumpDir + name + ".skeleton.png", pipeline.skeleton(), 255);
+            if (diagnose && keptMask.size() == pipeline.skeleton().pixelCount()) {
+                writeScaled(dumpDir + name + ".kept.png",
+                            pickline::ConstLabelView::packed(keptMask.data(), pipeline.skeleton().width(),
+                                                             pipeline.skeleton().height()),
+                            255);
+            }
         }
     }
     std::fprintf(stderr, "median per frame over %d frames (median of %d runs each):\n", done,
