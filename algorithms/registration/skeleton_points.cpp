@@ -25,6 +25,10 @@ Status SkeletonPoints::configure(const SkeletonPointsParams& params, const Camer
                              params.searchRadius, static_cast<double>(params.spacing_mm),
                              static_cast<double>(params.outlier_mm), params.fitRounds);
     }
+    if (params.fruitRadius < 0) {
+        return PICKLINE_FAIL(ErrorCode::kOutOfRange, "skeleton points: fruitRadius %d must be >= 0",
+                             params.fruitRadius);
+    }
     if (params.maxRegionCells < 1) {
         return PICKLINE_FAIL(ErrorCode::kOutOfRange, "skeleton points: maxRegionCells must be positive");
     }
@@ -213,6 +217,45 @@ bool SkeletonPoints::fitDepth(std::uint32_t count, double& a, double& b,
     return true;
 }
 
+// Seeds of the region in queue_[0 .. size) from samples on `label` within `radius` cells (see
+// process()); returns their count.
+std::uint32_t SkeletonPoints::collectSeeds(const ColourGridRegistration& grid, const XyzPlanes& xyz,
+                                           std::uint32_t size, int radius, std::uint8_t label) noexcept {
+    const auto w = static_cast<std::uint32_t>(width_);
+    const float* xs = xyz.x_mm.data();
+    const float* ys = xyz.y_mm.data();
+    const float* zs = xyz.z_mm.data();
+    std::uint32_t seeds = 0;
+    for (std::uint32_t i = 0; i < size; ++i) {
+        const std::uint32_t cell = queue_[i];
+        const int x = static_cast<int>(cell % w);
+        const int y = static_cast<int>(cell / w);
+        const std::uint32_t at = grid.lookupCell(x, y, radius, label);
+        if (at == ColourGridRegistration::kNoSample) continue;
+        const int dx = static_cast<int>(at % w) - x;
+        const int dy = static_cast<int>(at / w) - y;
+        const int r2 = dx * dx + dy * dy;
+        const std::uint32_t known = seedOf_[at];
+        if (known != 0) {
+            if (r2 < seedR2_[known - 1]) {
+                seedR2_[known - 1] = r2;
+                seedS_[known - 1] = static_cast<double>(hops_[i]);
+            }
+            continue;
+        }
+        const std::uint32_t sample = grid.sampleInCell(at);
+        const double px = xs[sample], py = ys[sample], pz = zs[sample];
+        seedS_[seeds] = static_cast<double>(hops_[i]);
+        seedZ_[seeds] = r_[6] * px + r_[7] * py + r_[8] * pz + t_[2];
+        seedCell_[seeds] = at;
+        seedR2_[seeds] = r2;
+        ++seeds;
+        seedOf_[at] = seeds;
+    }
+    for (std::uint32_t k = 0; k < seeds; ++k) seedOf_[seedCell_[k]] = 0;
+    return seeds;
+}
+
 Expected<SkeletonPointsStats> SkeletonPoints::process(ConstLabelView skeleton,
                                                       const ColourGridRegistration& grid,
                                                       const XyzPlanes& xyz,
@@ -239,9 +282,6 @@ Expected<SkeletonPointsStats> SkeletonPoints::process(ConstLabelView skeleton,
     frameBase_ = stampValue_;
     cloud.clear();
     SkeletonPointsStats stats;
-    const float* xs = xyz.x_mm.data();
-    const float* ys = xyz.y_mm.data();
-    const float* zs = xyz.z_mm.data();
     const double gridFx = fx_ / static_cast<double>(scale_);
     const double spacing = static_cast<double>(params_.spacing_mm);
     const auto w = static_cast<std::uint32_t>(width_);
@@ -258,35 +298,13 @@ Expected<SkeletonPointsStats> SkeletonPoints::process(ConstLabelView skeleton,
         const std::uint32_t size = search(end, ++stampValue_, first, last, fullAgain);
         stats.maskPixels += size;
         if (full) ++stats.regionsSplit;
-        // Seeds: one per sample found, at its nearest skeleton cell.
-        std::uint32_t seeds = 0;
-        for (std::uint32_t i = 0; i < size; ++i) {
-            const std::uint32_t cell = queue_[i];
-            const int x = static_cast<int>(cell % w);
-            const int y = static_cast<int>(cell / w);
-            const std::uint32_t at = grid.lookupCell(x, y, params_.searchRadius, params_.twigLabel);
-            if (at == ColourGridRegistration::kNoSample) continue;
-            const int dx = static_cast<int>(at % w) - x;
-            const int dy = static_cast<int>(at / w) - y;
-            const int r2 = dx * dx + dy * dy;
-            const std::uint32_t known = seedOf_[at];
-            if (known != 0) {
-                if (r2 < seedR2_[known - 1]) {
-                    seedR2_[known - 1] = r2;
-                    seedS_[known - 1] = static_cast<double>(hops_[i]);
-                }
-                continue;
-            }
-            const std::uint32_t sample = grid.sampleInCell(at);
-            const double px = xs[sample], py = ys[sample], pz = zs[sample];
-            seedS_[seeds] = static_cast<double>(hops_[i]);
-            seedZ_[seeds] = r_[6] * px + r_[7] * py + r_[8] * pz + t_[2];
-            seedCell_[seeds] = at;
-            seedR2_[seeds] = r2;
-            ++seeds;
-            seedOf_[at] = seeds;
+        // Seeds: one per sample found, at its nearest skeleton cell; samples on twig first, else
+        // samples on the fruit the twig bears.
+        std::uint32_t seeds = collectSeeds(grid, xyz, size, params_.searchRadius, params_.twigLabel);
+        if (seeds == 0 && params_.fruitRadius > 0) {
+            seeds = collectSeeds(grid, xyz, size, params_.fruitRadius, params_.fruitLabel);
+            if (seeds > 0) ++stats.regionsFruitDepth;
         }
-        for (std::uint32_t k = 0; k < seeds; ++k) seedOf_[seedCell_[k]] = 0;
         stats.seeds += seeds;
         double a = 0.0, b = 0.0;
         if (!fitDepth(seeds, a, b, stats)) {

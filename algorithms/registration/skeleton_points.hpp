@@ -12,7 +12,9 @@
 //     a second one from there gives every cell its hop count `s` along the path;
 //  2. seeds: each skeleton cell looks for the nearest depth sample on twig within `searchRadius`
 //     cells (lookupCell() of the grid); a sample found so becomes one seed, at the hop count of the
-//     skeleton cell nearest to it (ties: the first in search order), with its colour-frame z;
+//     skeleton cell nearest to it (ties: the first in search order), with its colour-frame z; a
+//     region with none takes samples on fruit within `fruitRadius` cells the same way (a twig
+//     whose depth the camera lost entirely, seen against the bunch it bears);
 //  3. depth along the path: a least-squares line z(s) = a + b s through the seeds, refitted
 //     `fitRounds` times without the seeds farther from the previous fit than outlier_mm or three
 //     median residuals, whichever is larger (a sample of the leaf or fruit behind a twig cell);
@@ -65,12 +67,18 @@ struct SkeletonPointsParams {
     // hundred cells; a larger one is taken in pieces of this size (counted in regionsSplit).
     std::uint32_t maxRegionCells = 16384;
     std::uint8_t twigLabel = kLabelTwig;
+    // A region without a sample on twig takes its seeds from samples on fruit within this many
+    // cells (the bunch it bears, whose surface the ToF camera measures; its front is within a fruit
+    // radius of the twig). 0: such a region gets no points. At most the grid's maxLookupRadius.
+    int fruitRadius = 6;
+    std::uint8_t fruitLabel = kLabelFruit;
 };
 
 struct SkeletonPointsStats {
     std::uint32_t maskPixels = 0;    // skeleton cells
     std::uint32_t regions = 0;       // 8-connected skeleton regions
     std::uint32_t regionsNoDepth = 0;  // regions without a seed: no points
+    std::uint32_t regionsFruitDepth = 0;  // regions seeded from fruit samples
     std::uint32_t regionsShort = 0;    // regions shorter than minPathLength_mm: no points
     std::uint32_t regionsSplit = 0;    // searches that stopped at maxRegionCells
     std::uint32_t seeds = 0;         // cells with a depth sample on twig
@@ -95,6 +103,8 @@ private:
     std::uint32_t search(std::uint32_t start, std::uint32_t stamp, std::uint32_t within,
                          std::uint32_t& farthest, bool& full) noexcept;
     void rayAt(int gx, int gy, double& rx, double& ry) const noexcept;
+    std::uint32_t collectSeeds(const ColourGridRegistration& grid, const XyzPlanes& xyz,
+                               std::uint32_t size, int radius, std::uint8_t label) noexcept;
     bool fitDepth(std::uint32_t count, double& a, double& b, SkeletonPointsStats& stats) noexcept;
 
     SkeletonPointsParams params_{};

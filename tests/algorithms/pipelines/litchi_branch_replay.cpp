@@ -8,7 +8,7 @@
 //                                 [--scale N] [--point-radius N] [--no-thick] [--core-mm F]
 //                                 [--diagnose] [--nearest-points] [--spacing-mm F] [--outlier-mm F]
 //                                 [--min-path-mm F] [--max-k N] [--min-support N]
-//                                 [--cpu-time] [--plain-kernels]
+//                                 [--cpu-time] [--plain-kernels] [--fruit-radius N]
 //
 // --diagnose follows every visible fruit-bearing branch of the truth (instances.png, truth.json)
 // through the stages on the intermediate maps: twig cells in the grid labels, after thick-branch
@@ -261,6 +261,7 @@ int usage() {
                  "[--frames N] [--dump-dir DIR] [--repeat N] [--geometry grid|depth] [--scale N]\n"
                  "       [--point-radius N] [--no-thick] [--core-mm F] [--diagnose] [--nearest-points]\n"
                  "       [--spacing-mm F] [--outlier-mm F] [--min-path-mm F] [--max-k N] [--min-support N]\n"
+                 "       [--fruit-radius N]\n"
                  "       [--cpu-time] [--plain-kernels]\n");
     return 2;
 }
@@ -297,6 +298,7 @@ int main(int argc, char** argv) {
             params.thickBranches.splitPasses = false;
         }
         else if (a == "--spacing-mm") params.skeletonPoints.spacing_mm = std::strtof(argv[++i], nullptr);
+        else if (a == "--fruit-radius") params.skeletonPoints.fruitRadius = std::atoi(argv[++i]);
         else if (a == "--min-path-mm") params.skeletonPoints.minPathLength_mm = std::strtof(argv[++i], nullptr);
         else if (a == "--max-k") params.clustering.maxK = static_cast<std::uint32_t>(std::atoi(argv[++i]));
         else if (a == "--min-support") params.lines.minSupport = static_cast<std::uint32_t>(std::atoi(argv[++i]));

@@ -115,6 +115,7 @@ TEST(SkeletonPoints, DropsASeedOnWhatLiesBehindTheTwig) {
 TEST(SkeletonPoints, FewSeedsGiveAFlatDepthAndNoSeedNoPoints) {
     Fixture f;
     f.params.spacing_mm = 0.0f;
+    f.params.fruitRadius = 0;
     ASSERT_TRUE(f.configure());
     for (int x = 5; x <= 25; ++x) f.twig(x, 10);  // one seed: flat
     f.seed(12, 10, 700);
@@ -128,6 +129,36 @@ TEST(SkeletonPoints, FewSeedsGiveAFlatDepthAndNoSeedNoPoints) {
         EXPECT_EQ(f.cloud.pixel()[i] / kDw, 10u);
         EXPECT_NEAR(f.cloud.z()[i], 700.0, 1e-3);
     }
+}
+
+// A twig with no depth on it, ending on a fruit the camera measures: its depth comes from the
+// fruit samples near its cells, and only when the twig itself has none.
+TEST(SkeletonPoints, ATwigWithoutDepthTakesItFromTheFruitItBears) {
+    Fixture f;
+    f.params.spacing_mm = 0.0f;
+    ASSERT_TRUE(f.configure());
+    for (int x = 5; x <= 25; ++x) f.twig(x, 20);
+    for (int y = 21; y <= 26; ++y) {  // fruit just below the twig's right end
+        for (int x = 22; x <= 28; ++x) {
+            for (int dy = 0; dy < 2; ++dy) {
+                for (int dx = 0; dx < 2; ++dx) f.labels[static_cast<std::size_t>((2 * y + dy) * kCw + 2 * x + dx)] = kLabelFruit;
+            }
+            f.seed(x, y, 830);
+        }
+    }
+    f.seed(27, 15, 1000);  // background off the fruit and the twig: never a seed
+    auto s = f.run();
+    ASSERT_TRUE(s) << s.error().message();
+    EXPECT_EQ(s->regionsFruitDepth, 1u);
+    EXPECT_EQ(s->regionsNoDepth, 0u);
+    ASSERT_EQ(s->added, 21u);
+    for (std::size_t i = 0; i < f.cloud.size(); ++i) EXPECT_NEAR(f.cloud.z()[i], 830.0, 1e-3);
+    // With a twig sample the fruit is not used.
+    f.seed(10, 20, 800);
+    auto t = f.run();
+    ASSERT_TRUE(t);
+    EXPECT_EQ(t->regionsFruitDepth, 0u);
+    for (std::size_t i = 0; i < f.cloud.size(); ++i) EXPECT_NEAR(f.cloud.z()[i], 800.0, 1e-3);
 }
 
 TEST(SkeletonPoints, SpacingThinsThePointsEvenlyInMillimetres) {
