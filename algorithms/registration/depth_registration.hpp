@@ -38,6 +38,10 @@ namespace pickline::registration {
 struct RegistrationParams {
     double minDepth_mm = 550.0;   // litchi paper Sec. II-B-3: depth data between 550 mm and 1200 mm
     double maxDepth_mm = 1200.0;  // litchi paper Sec. II-B-1: "within 1200mm", beyond is background
+    // Gather the colour label of every depth pixel into alignedLabels() (eq. 1). A caller that
+    // needs only the XYZ planes and the projections (the colour grid) turns it off: the gather is
+    // a random read of the colour label map per pixel. Off: alignedLabels() is all background.
+    bool gatherLabels = true;
 };
 
 struct RegistrationStats {
@@ -62,6 +66,12 @@ public:
     // Outputs of the last process(); owned by this object (arena memory).
     ConstLabelView alignedLabels() const noexcept { return labels_; }
     XyzPlanes xyz() const noexcept { return {x_, y_, z_}; }
+    // Per depth pixel (row-major): the colour pixel (row-major index) it projects to and its
+    // colour-frame z, for the colour grid's splat; kNoColourPixel where there is no valid point or
+    // it falls outside the colour image.
+    static constexpr std::uint32_t kNoColourPixel = 0xFFFFFFFFu;
+    std::span<const std::uint32_t> colourPixels() const noexcept { return colourPixel_; }
+    std::span<const float> colourZ() const noexcept { return colourZ_; }
     int width() const noexcept { return width_; }
     int height() const noexcept { return height_; }
 
@@ -77,6 +87,7 @@ private:
     float depthUnit_mm_ = 1.0f;
     float minDepth_mm_ = 0.0f;
     float maxDepth_mm_ = 0.0f;
+    bool gatherLabels_ = true;
     // Colour camera, float copies.
     ColourProjection projection_;
     float tx_ = 0.0f, ty_ = 0.0f, tz_ = 0.0f;
@@ -86,6 +97,8 @@ private:
     std::span<float> rotX_, rotY_, rotZ_;
     ImageView<float> x_, y_, z_;
     LabelView labels_;
+    std::span<std::uint32_t> colourPixel_;
+    std::span<float> colourZ_;
 };
 
 }  // namespace pickline::registration

@@ -59,9 +59,14 @@ Status LitchiBranchPipeline::configure(const LitchiBranchParams& params,
     geometry_ = params.geometry;
     holeFillOnGrid_ = params.holeFillOnGrid;
     removeThick_ = params.removeThickBranches;
+    pointsAlongTwig_ = params.pointsAlongTwig;
     pointRadius_ = params.pointRadius;
-    PICKLINE_TRY(registration_.configure(params.registration, depthCamera, colourCamera,
-                                         colourFromDepth, arena));
+    // kColourGrid needs the XYZ planes and projections only; the depth-resolution label map is the
+    // paper geometry's input (and a diagnostic), gathered there.
+    registration::RegistrationParams registration = params.registration;
+    if (geometry_ == LitchiBranchGeometry::kColourGrid) registration.gatherLabels = false;
+    PICKLINE_TRY(registration_.configure(registration, depthCamera, colourCamera, colourFromDepth,
+                                         arena));
     int w = depthCamera.intrinsics.width;
     int h = depthCamera.intrinsics.height;
     if (geometry_ == LitchiBranchGeometry::kColourGrid) {
@@ -72,12 +77,19 @@ Status LitchiBranchPipeline::configure(const LitchiBranchParams& params,
         thick.fallbackDepth_mm = static_cast<float>(params.registration.minDepth_mm);
         thick.farDepth_mm = static_cast<float>(params.registration.maxDepth_mm);
         PICKLINE_TRY(thick_.configure(thick, grid_.focalX(), w, h, arena));
-        const auto depthPixels = static_cast<std::size_t>(depthCamera.intrinsics.width) *
-                                 static_cast<std::size_t>(depthCamera.intrinsics.height);
-        auto stamps = arena.allocate<std::uint32_t>(depthPixels, "litchi_branch.sample_stamps");
-        if (!stamps) return std::unexpected(stamps.error());
-        sampleStamp_ = *stamps;
-        stamp_ = 0;
+        if (!pointsAlongTwig_) {
+            const auto depthPixels = static_cast<std::size_t>(depthCamera.intrinsics.width) *
+                                     static_cast<std::size_t>(depthCamera.intrinsics.height);
+            auto stamps = arena.allocate<std::uint32_t>(depthPixels, "litchi_branch.sample_stamps");
+            if (!stamps) return std::unexpected(stamps.error());
+            sampleStamp_ = *stamps;
+            stamp_ = 0;
+        } else {
+            registration::SkeletonPointsParams sp = params.skeletonPoints;
+            sp.searchRadius = params.pointRadius;
+            PICKLINE_TRY(skeletonPoints_.configure(sp, colourCamera, params.grid.scale,
+                                                   colourFromDepth, w, h, arena));
+        }
     }
     // The paper's windows are in depth pixels; 0 asks for them converted to this geometry.
     const double cells = cellsPerDepthPixel(params, depthCamera, colourCamera);
@@ -113,7 +125,8 @@ Expected<LitchiBranchReport> LitchiBranchPipeline::process(ConstDepthView depth,
     ConstLabelView stageInput = registration_.alignedLabels();
     if (geometry_ == LitchiBranchGeometry::kColourGrid) {
         HookedStage stage(hooks, "colour_grid");
-        auto g = grid_.process(colourLabels, registration_.xyz());
+        auto g = grid_.process(colourLabels, registration_.xyz(), registration_.colourPixels(),
+                               registration_.colourZ());
         if (!g) return std::unexpected(g.error());
         report.grid = *g;
         stageInput = grid_.labels();
@@ -155,12 +168,21 @@ Expected<LitchiBranchReport> LitchiBranchPipeline::process(ConstDepthView depth,
     }
     {
         HookedStage stage(hooks, "points");
-        auto p = geometry_ == LitchiBranchGeometry::kColourGrid
-                     ? gridPoints()
-                     : registration::maskToPoints(mask_, registration_.xyz(), cloud_);
-        if (!p) return std::unexpected(p.error());
-        report.points = *p;
-        report.skeletonPixels = p->maskPixels;
+        if (geometry_ == LitchiBranchGeometry::kColourGrid && pointsAlongTwig_) {
+            auto p = skeletonPoints_.process(mask_, grid_, registration_.xyz(), cloud_);
+            if (!p) return std::unexpected(p.error());
+            report.skeletonPoints = *p;
+            report.points.maskPixels = p->maskPixels;
+            report.points.added = p->added;
+            report.points.overflow = p->overflow;
+        } else {
+            auto p = geometry_ == LitchiBranchGeometry::kColourGrid
+                         ? gridPoints()
+                         : registration::maskToPoints(mask_, registration_.xyz(), cloud_);
+            if (!p) return std::unexpected(p.error());
+            report.points = *p;
+        }
+        report.skeletonPixels = report.points.maskPixels;
     }
     {
         HookedStage stage(hooks, "clustering");
@@ -211,7 +233,8 @@ Expected<registration::MaskPointsStats> LitchiBranchPipeline::gridPoints() noexc
             }
             if (sampleStamp_[sample] == stamp_) continue;
             sampleStamp_[sample] = stamp_;
-            if (cloud_.push(xs[sample], ys[sample], zs[sample], sample)) {
+            const auto cell = static_cast<std::uint32_t>(y * mask_.width() + x);
+            if (cloud_.push(xs[sample], ys[sample], zs[sample], cell)) {
                 ++stats.added;
             } else {
                 ++stats.overflow;
