@@ -1,5 +1,6 @@
 #include "algorithms/clustering/euclidean_clustering.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -8,6 +9,11 @@ namespace pickline::clustering {
 namespace {
 
 constexpr std::int32_t kUnvisited = -2;
+// Grid cells 2.2 tolerances wide: a point in the upper half of its cell along an axis is at least
+// 1.1 tolerances (minus float rounding, far below 10 %) from the lower neighbouring cell, so only
+// 8 of the 27 cells around it can hold neighbours. The partition does not depend on the cell size
+// (connected components), only the work does: fewer cells to look up for as many distances.
+constexpr float kCellPerTolerance = 2.2f;
 
 }  // namespace
 
@@ -54,9 +60,20 @@ std::uint32_t EuclideanClustering::grow(std::uint32_t p, std::int32_t id, float 
     if (blockSize_[home] == kBlockUnknown) {
         blockSize_[home] = static_cast<std::uint8_t>(grid_.blockCells(home, block));
     }
+    // Cells are kCellPerTolerance tolerances wide, so a neighbour of q lies in q's cell or, along
+    // each axis, in the one neighbouring cell on the side of the cell's half that q is in: the
+    // cell on the other side starts more than a tolerance away (see kCellPerTolerance).
+    const int sideX = grid_.fractionInCell(qx) < 0.5 ? -1 : 1;
+    const int sideY = grid_.fractionInCell(qy) < 0.5 ? -1 : 1;
+    const int sideZ = grid_.fractionInCell(qz) < 0.5 ? -1 : 1;
+    const std::int32_t hx = grid_.cellX(home), hy = grid_.cellY(home), hz = grid_.cellZ(home);
     for (std::uint32_t k = 0; k < blockSize_[home]; ++k) {
         const std::uint32_t cell = block[k];
         if (cellLeft_[cell] == 0) continue;
+        const std::int32_t dx = grid_.cellX(cell) - hx;
+        const std::int32_t dy = grid_.cellY(cell) - hy;
+        const std::int32_t dz = grid_.cellZ(cell) - hz;
+        if ((dx != 0 && dx != sideX) || (dy != 0 && dy != sideY) || (dz != 0 && dz != sideZ)) continue;
         const std::uint32_t end = grid_.cellEnd(cell);
         for (std::uint32_t s = grid_.cellBegin(cell); s < end; ++s) {
             if (slotLabel_[s] != kUnvisited) continue;
@@ -87,8 +104,7 @@ Expected<EuclideanClusteringResult> EuclideanClustering::process(
                              "euclidean clustering: min cluster size %u above max %u",
                              params.minClusterSize, params.maxClusterSize);
     }
-    const float cell = params.tolerance_mm > GridIndex::kMinCellSize_mm ? params.tolerance_mm
-                                                                        : GridIndex::kMinCellSize_mm;
+    const float cell = std::max(params.tolerance_mm * kCellPerTolerance, GridIndex::kMinCellSize_mm);
     PICKLINE_TRY(grid_.build(cloud, cell));
     // d2 < tol^2 is d2 <= the largest float below tol^2.
     const float tol2 = params.tolerance_mm * params.tolerance_mm;

@@ -15,6 +15,7 @@
 // Reused by the litchi adaptive DBSCAN, and by Euclidean clustering and density peaks.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -110,6 +111,15 @@ public:
     // per-cell state through it and the cell-level access above).
     std::uint32_t cellAt(std::int32_t cx, std::int32_t cy, std::int32_t cz) const noexcept {
         return findCell(cx, cy, cz);
+    }
+    // A cell's integer coordinates, and where a value lies inside its cell along one axis:
+    // v / bin - floor(v / bin) in [0, 1), with the bin used by cellCoordinate.
+    std::int32_t cellX(std::uint32_t cell) const noexcept { return cellX_[cell]; }
+    std::int32_t cellY(std::uint32_t cell) const noexcept { return cellY_[cell]; }
+    std::int32_t cellZ(std::uint32_t cell) const noexcept { return cellZ_[cell]; }
+    double fractionInCell(float v) const noexcept {
+        const double t = static_cast<double>(v) * invBinSize_;
+        return t - std::floor(t);
     }
 
 private:
