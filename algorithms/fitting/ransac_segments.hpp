@@ -15,8 +15,8 @@
 // best line so far, `iterations` is only the ceiling (pipeline choice: the paper's 4000 draws per
 // segment cost about 4000 x points distance tests). A segment is refitted to its inliers by PCA
 // when `refit` (pipeline choice: the two sampled points fix the direction only to within the
-// threshold) and clipped to the extent of its inliers' projections on the line. Inliers are
-// first cut at gaps: their projections are binned maxGap_mm wide and only the run of consecutive
+// threshold) and clipped to the extent of its inliers' projections on the line. With
+// maxGap_mm > 0, inliers are first cut at gaps: their projections are binned maxGap_mm wide and only the run of consecutive
 // occupied bins holding the most inliers stays (a gap of two bins always splits, one under a bin
 // never does), so a stray point or another branch that the 15 mm tube meets far along the line
 // neither stretches the segment nor leaves the point set with it. Its direction
@@ -48,8 +48,8 @@ struct RansacSegmentsParams {
     bool refit = true;                 // PCA on the inliers; pipeline choice
     double confidence = 0.999;         // stop drawing once a better line would have been drawn
                                        // with this probability; 0 draws all `iterations` (the paper)
-    float maxGap_mm = 40.0f;           // a segment is its inliers' largest run along the line
-                                       // without a gap over this; 0 keeps all (the paper); pipeline choice
+    float maxGap_mm = 100.0f;          // a segment is its inliers' largest run along the line without
+                                       // a gap over this; 0 keeps all (the paper); pipeline choice
     Eigen::Vector3d up{0.0, -1.0, 0.0};  // REPLAY-FORMAT.md: "up" for the robot is -y
     std::size_t maxPoints = 8192;      // capacity: largest point set
     std::size_t maxSegments = 32;      // capacity: segments per call

@@ -76,7 +76,8 @@ constexpr KeySpec kKeys[] = {
     numberKey<&S::segmentMaxGap_mm>("segment_max_gap_mm", 0, 10000, "mm",
                                     "RANSAC line segments: a segment ends where its inliers leave a gap "
                                     "longer than this along the line; 0 keeps all inliers",
-                                    "pipeline choice; the paper keeps all inliers"),
+                                    "pipeline choice (the paper keeps all inliers, 0): a line through "
+                                    "two branches is cut; 40 mm cut occluded branches short"),
     numberKey<&S::maxSegments>("max_segments", 1, 4096, "", "line segments per frame",
                                "pipeline choice"),
     numberKey<&S::seed>("seed", 0, 4294967295.0, "", "seed of the RANSAC generator, every frame",

@@ -30,7 +30,7 @@ struct GuavaPoseSettings {
     std::uint32_t segmentMinInliers = 40;     // guava paper Sec. 2.2.3 Step 2
     bool segmentRefit = true;
     double segmentConfidence = 0.999;         // early stop of the draws; 0: all of them
-    double segmentMaxGap_mm = 40.0;           // segments end at gaps longer than this; 0: none
+    double segmentMaxGap_mm = 100.0;          // segments end at gaps longer than this; 0: none
     std::uint32_t maxSegments = 64;
     std::uint32_t seed = 1;
     pipelines::MotherBranchDistance branchDistance = pipelines::MotherBranchDistance::kSegment;

@@ -75,7 +75,7 @@ const std::vector<TrueSegment> kBranches = {
 
 TEST(RansacSegments, FindsKnownSegmentsAmongOutliers) {
     Fixture f;
-    ASSERT_TRUE(f.configure());
+    ASSERT_TRUE(f.configure({.maxGap_mm = 40.0f}));  // a stray inlier far along must not stretch it
     makeScene(kBranches, 2.0, 1.5, 150, 7, f.cloud);
     Random random(1);
     auto r = f.ransac.detect(f.cloud, random, f.out, f.labels);
@@ -123,13 +123,13 @@ TEST(RansacSegments, EarlyStopFindsTheSameBranches) {
     }
 }
 
-// Two collinear pieces 120 mm apart are two segments, not one across the gap; with no gap limit
-// (the paper) they are one.
+// With a 40 mm gap limit, two collinear pieces 120 mm apart are two segments, not one across the
+// gap; with no gap limit (the paper) they are one.
 TEST(RansacSegments, GapsSplitCollinearPieces) {
     const std::vector<TrueSegment> pieces = {{{-200.0, 0.0, 800.0}, {-20.0, 0.0, 800.0}},
                                              {{100.0, 0.0, 800.0}, {260.0, 0.0, 800.0}}};
     Fixture f;
-    ASSERT_TRUE(f.configure());
+    ASSERT_TRUE(f.configure({.maxGap_mm = 40.0f}));
     makeScene(pieces, 2.0, 1.0, 0, 4, f.cloud);
     Random random(2);
     auto r = f.ransac.detect(f.cloud, random, f.out);
