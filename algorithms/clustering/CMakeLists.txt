@@ -1,7 +1,9 @@
-# pickline::clustering: grid index, DBSCAN and the litchi paper's adaptive DBSCAN (Sec. II-B-3).
+# pickline::clustering: grid index, DBSCAN and the litchi paper's adaptive DBSCAN (Sec. II-B-3),
+# density peaks (citrus paper Sec. 2.2.3).
 add_library(pickline_clustering STATIC
   adaptive_dbscan.cpp
   dbscan.cpp
+  density_peaks.cpp
   grid_index.cpp)
 add_library(pickline::clustering ALIAS pickline_clustering)
 pickline_target_defaults(pickline_clustering)

@@ -4,3 +4,10 @@ add_library(pickline::litchi_branch ALIAS pickline_litchi_branch)
 pickline_target_defaults(pickline_litchi_branch)
 target_link_libraries(pickline_litchi_branch PUBLIC pickline::registration pickline::morphology
                       pickline::skeleton pickline::clustering pickline::fitting pickline::core)
+
+add_library(pickline_citrus_fruit STATIC
+  citrus_fruit/citrus_fruit_pipeline.cpp
+  citrus_fruit/sphere_fit.cpp)
+add_library(pickline::citrus_fruit ALIAS pickline_citrus_fruit)
+pickline_target_defaults(pickline_citrus_fruit)
+target_link_libraries(pickline_citrus_fruit PUBLIC pickline::registration pickline::clustering pickline::core)

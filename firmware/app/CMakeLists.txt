@@ -21,7 +21,7 @@ add_library(pickline_app STATIC
 add_library(pickline::app ALIAS pickline_app)
 pickline_target_defaults(pickline_app)
 target_link_libraries(pickline_app PUBLIC pickline::replay pickline::camera pickline::config pickline::core
-                      pickline::litchi_branch pickline::segmentation pickline::controller_link pickline::target_encoding
+                      pickline::litchi_branch pickline::segmentation pickline::gmm_segmenter pickline::citrus_fruit pickline::controller_link pickline::target_encoding
                       Threads::Threads)
 
 add_executable(pickline main.cpp)

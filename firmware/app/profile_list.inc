@@ -4,3 +4,5 @@ PICKLINE_PROFILE("inspect", makeInspectProfile,
                  "valid depth, depth min/median/max in the working range, label histogram")
 PICKLINE_PROFILE("litchi_branch", makeLitchiBranchProfile,
                  "litchi fruit-bearing branches: one 3D picking line per branch (litchi paper)")
+PICKLINE_PROFILE("citrus_fruit", makeCitrusFruitProfile,
+                 "citrus fruits: centre and diameter per fruit (citrus paper)")

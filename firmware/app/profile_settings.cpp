@@ -3,9 +3,13 @@
 namespace pickline {
 
 std::vector<SectionBinding> bindProfileSections(ProfileSettings& settings) {
-    return {bindSection(litchiBranchSection(), settings.litchiBranch)};
+    return {bindSection(litchiBranchSection(), settings.litchiBranch),
+            bindSection(citrusFruitSection(), settings.citrusFruit),
+            bindSection(gmmSection(), settings.gmm)};
 }
 
-std::vector<const SectionSpec*> profileSections() { return {&litchiBranchSection()}; }
+std::vector<const SectionSpec*> profileSections() {
+    return {&litchiBranchSection(), &citrusFruitSection(), &gmmSection()};
+}
 
 }  // namespace pickline

@@ -5,13 +5,17 @@
 
 #include <vector>
 
+#include "firmware/app/profiles/citrus_fruit_settings.hpp"
 #include "firmware/app/profiles/litchi_branch_settings.hpp"
+#include "firmware/app/segmenters/gmm_settings.hpp"
 #include "firmware/config/config_schema.hpp"
 
 namespace pickline {
 
 struct ProfileSettings {
     LitchiBranchSettings litchiBranch;
+    CitrusFruitSettings citrusFruit;
+    GmmSettings gmm;  // [gmm]: the segmenter's section, bound like a profile's
 };
 
 // Start-up only.

@@ -2,3 +2,5 @@
 // per segmenter; the factory is defined in its own file under firmware/app/segmenters/ and makes
 // the segmenter from the configuration at start-up (model files read and checked there).
 // `truth` is not a segmenter: the frame loop hands the replay folder's labels straight through.
+PICKLINE_SEGMENTER(SegmenterKind::kGmm, makeGmmSegmenterFor,
+                   "GMM-Bayes colour classifier, fruit / background ([gmm] path; citrus paper)")

@@ -1,5 +1,6 @@
 pickline_test(pickline_clustering_tests
   SOURCES grid_index_test.cpp dbscan_test.cpp adaptive_dbscan_test.cpp sklearn_oracle_test.cpp
+          density_peaks_test.cpp
   LIBS pickline::clustering)
 if(NOT CMAKE_CROSSCOMPILING)
   # The sklearn comparison runs the host's Python; it skips itself when sklearn is missing.

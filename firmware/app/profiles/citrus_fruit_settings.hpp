@@ -1,0 +1,32 @@
+// The [citrus_fruit] section of the configuration: the citrus paper's parameters (Sec. 2.2) as
+// flat keys, and how they become the pipeline's parameters. The depth filter is this section's
+// own (the paper's 1800 mm), not [registration]'s litchi working range.
+#pragma once
+
+#include <cstdint>
+
+#include "algorithms/pipelines/citrus_fruit/citrus_fruit_pipeline.hpp"
+#include "firmware/config/config.hpp"
+#include "firmware/config/config_schema.hpp"
+
+namespace pickline {
+
+struct CitrusFruitSettings {
+    double minDepth_mm = 200.0;           // D435i minimum range
+    double maxDepth_mm = 1800.0;          // citrus paper Sec. 2.2.1
+    int pixelStride = 1;
+    double dcQuantile = 0.02;             // citrus paper Sec. 2.2.3
+    double rhoMin = 3.0;                  // citrus paper Sec. 2.2.3
+    double deltaMin_mm = 20.0;            // citrus paper Sec. 2.2.3
+    double kernelCutoff = 3.0;
+    std::uint32_t dcSamplePoints = 1024;
+    std::uint32_t maxCandidates = 30000;
+    std::uint32_t minClusterPoints = 30;
+    pipelines::CitrusLocalisation localisation = pipelines::CitrusLocalisation::kSphere;
+};
+
+const SectionSpec& citrusFruitSection();
+
+pipelines::CitrusFruitParams citrusFruitParams(const Config& config, const CitrusFruitSettings& settings);
+
+}  // namespace pickline

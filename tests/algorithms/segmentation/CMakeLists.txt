@@ -1,0 +1,7 @@
+# One folder per segmenter, mirroring algorithms/segmentation/.
+set(PICKLINE_TEST_SEGMENTATION_PARTS dnn gmm)
+foreach(part IN LISTS PICKLINE_TEST_SEGMENTATION_PARTS)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()
