@@ -45,7 +45,7 @@ struct DensityPeaksParams {
     double rhoMin = 3.0;             // citrus paper Sec. 2.2.3: 3
     double deltaMin_mm = 20.0;       // citrus paper Sec. 2.2.3: 20
     double kernelCutoff = 3.0;       // kernel cut off at this many d_c
-    std::size_t dcSamplePoints = 1024;
+    std::size_t dcSamplePoints = 512;
     std::size_t maxPoints = 20000;
     std::size_t maxClusters = 64;
 };

@@ -7,7 +7,10 @@ target_link_libraries(pickline_litchi_branch PUBLIC pickline::registration pickl
 
 add_library(pickline_citrus_fruit STATIC
   citrus_fruit/citrus_fruit_pipeline.cpp
-  citrus_fruit/sphere_fit.cpp)
+  citrus_fruit/hog_descriptor.cpp
+  citrus_fruit/rbf_svm.cpp
+  citrus_fruit/sphere_fit.cpp
+  citrus_fruit/viewpoint_histograms.cpp)
 add_library(pickline::citrus_fruit ALIAS pickline_citrus_fruit)
 pickline_target_defaults(pickline_citrus_fruit)
 target_link_libraries(pickline_citrus_fruit PUBLIC pickline::registration pickline::clustering pickline::core)

@@ -19,7 +19,17 @@ Status CitrusFruitPipeline::configure(const CitrusFruitParams& params, const Cam
                              "citrus fruit: min cluster points %u must be >= 4 and 0 < min radius < max radius",
                              params.minClusterPoints);
     }
+    if (params.svm != nullptr && params.svm->features() != kCitrusFeatureSize) {
+        return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "citrus fruit: the SVM takes %zu features, the pipeline makes %zu",
+                             params.svm->features(), kCitrusFeatureSize);
+    }
     params_ = params;
+    params_.normals.stride = params.pixelStride;
+    projection_.configure(colourCamera.intrinsics);
+    for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) rotation_[r * 3 + c] = static_cast<float>(colourFromDepth.rotation(r, c));
+        translation_[r] = static_cast<float>(colourFromDepth.translation_mm(r));
+    }
     PICKLINE_TRY(registration_.configure(params.registration, depthCamera, colourCamera, colourFromDepth, arena));
     const std::size_t maxPoints = params.clustering.maxPoints;
     auto cloud = PointCloud::create(arena, maxPoints, "citrus_fruit.candidates");
@@ -41,6 +51,14 @@ Status CitrusFruitPipeline::configure(const CitrusFruitParams& params, const Cam
     auto keep = arena.allocate<std::uint8_t>(maxPoints, "citrus_fruit.sphere_inliers");
     if (!keep) return std::unexpected(keep.error());
     keep_ = *keep;
+    const std::size_t maxClusters = params.clustering.maxClusters;
+    auto clusters = arena.allocate<CitrusCluster>(maxClusters, "citrus_fruit.clusters");
+    if (!clusters) return std::unexpected(clusters.error());
+    clusters_ = *clusters;
+    auto features = arena.allocate<float>(maxClusters * kCitrusFeatureSize, "citrus_fruit.features");
+    if (!features) return std::unexpected(features.error());
+    features_ = *features;
+    clusterCount_ = 0;
     return {};
 }
 
@@ -67,8 +85,7 @@ void CitrusFruitPipeline::gatherCandidates(CitrusFruitReport& report) noexcept {
     }
 }
 
-void CitrusFruitPipeline::localise(std::uint32_t clusters, std::span<FruitPose> fruits,
-                                   CitrusFruitReport& report) noexcept {
+void CitrusFruitPipeline::groupClusters(std::uint32_t clusters) noexcept {
     // Counting sort of the points by cluster.
     std::fill(clusterStart_.begin(), clusterStart_.begin() + clusters + 1, 0u);
     const std::size_t n = cloud_.size();
@@ -84,6 +101,73 @@ void CitrusFruitPipeline::localise(std::uint32_t clusters, std::span<FruitPose> 
     }
     for (std::uint32_t c = clusters; c > 0; --c) clusterStart_[c] = clusterStart_[c - 1];
     clusterStart_[0] = 0;
+}
+
+void CitrusFruitPipeline::describe(ConstColourView colour, std::span<const std::uint32_t> idx, float* out,
+                                   CitrusCluster& cluster) noexcept {
+    const float* x = cloud_.x();
+    const float* y = cloud_.y();
+    const float* z = cloud_.z();
+    // Mean colour and colour bounding box of the points' colour pixels.
+    double sum[3] = {0.0, 0.0, 0.0};
+    std::uint32_t seen = 0;
+    int u0 = colour.width(), v0 = colour.height(), u1 = -1, v1 = -1;
+    const float* R = rotation_;
+    for (const std::uint32_t i : idx) {
+        const float cx = R[0] * x[i] + R[1] * y[i] + R[2] * z[i] + translation_[0];
+        const float cy = R[3] * x[i] + R[4] * y[i] + R[5] * z[i] + translation_[1];
+        const float cz = R[6] * x[i] + R[7] * y[i] + R[8] * z[i] + translation_[2];
+        float uf = 0.0f, vf = 0.0f;
+        if (!projection_.nearestPixel(cx, cy, cz, uf, vf)) continue;
+        const int u = static_cast<int>(uf);
+        const int v = static_cast<int>(vf);
+        const Rgb8 c = colour.row(v)[u];
+        sum[0] += c.r;
+        sum[1] += c.g;
+        sum[2] += c.b;
+        ++seen;
+        u0 = std::min(u0, u);
+        u1 = std::max(u1, u);
+        v0 = std::min(v0, v);
+        v1 = std::max(v1, v);
+    }
+    for (int k = 0; k < 3; ++k) out[k] = seen > 0 ? static_cast<float>(sum[k] / seen) : 0.0f;
+    // The bounding box scaled to 32x32, bilinear with pixel centres aligned (as cv::resize).
+    constexpr int kW = HogDescriptor::kWindow;
+    Rgb8 patch[kW * kW] = {};
+    if (seen > 0) {
+        const float sx = static_cast<float>(u1 - u0 + 1) / static_cast<float>(kW);
+        const float sy = static_cast<float>(v1 - v0 + 1) / static_cast<float>(kW);
+        for (int i = 0; i < kW; ++i) {
+            const float fy = (static_cast<float>(i) + 0.5f) * sy - 0.5f + static_cast<float>(v0);
+            const int y0 = static_cast<int>(std::floor(fy));
+            const float ay = fy - static_cast<float>(y0);
+            const Rgb8* ra = colour.row(std::clamp(y0, v0, v1));
+            const Rgb8* rb = colour.row(std::clamp(y0 + 1, v0, v1));
+            for (int j = 0; j < kW; ++j) {
+                const float fx = (static_cast<float>(j) + 0.5f) * sx - 0.5f + static_cast<float>(u0);
+                const int x0 = static_cast<int>(std::floor(fx));
+                const float ax = fx - static_cast<float>(x0);
+                const int xa = std::clamp(x0, u0, u1);
+                const int xb = std::clamp(x0 + 1, u0, u1);
+                auto mix = [&](std::uint8_t Rgb8::*ch) {
+                    const float top = (1.0f - ax) * static_cast<float>(ra[xa].*ch) + ax * static_cast<float>(ra[xb].*ch);
+                    const float bottom = (1.0f - ax) * static_cast<float>(rb[xa].*ch) + ax * static_cast<float>(rb[xb].*ch);
+                    return static_cast<std::uint8_t>(std::min(255.0f, (1.0f - ay) * top + ay * bottom + 0.5f));
+                };
+                patch[i * kW + j] = Rgb8{mix(&Rgb8::r), mix(&Rgb8::g), mix(&Rgb8::b)};
+            }
+        }
+    }
+    hog_.compute(patch, kW, std::span<float, HogDescriptor::kSize>(out + 3, HogDescriptor::kSize));
+    cluster.withNormal = viewpointHistograms(
+        cloud_, idx, registration_.xyz(), params_.normals,
+        std::span<float, ViewpointHistograms::kSize>(out + 3 + HogDescriptor::kSize, ViewpointHistograms::kSize));
+}
+
+void CitrusFruitPipeline::localise(std::uint32_t clusters, ConstColourView colour, std::span<FruitPose> fruits,
+                                   CitrusFruitReport& report) noexcept {
+    groupClusters(clusters);
     const float* x = cloud_.x();
     const float* y = cloud_.y();
     const float* z = cloud_.z();
@@ -95,6 +179,18 @@ void CitrusFruitPipeline::localise(std::uint32_t clusters, std::span<FruitPose> 
             continue;
         }
         const std::span<const std::uint32_t> idx{clusterPoints_.data() + begin, count};
+        CitrusCluster& info = clusters_[clusterCount_];
+        float* feature = features_.data() + clusterCount_ * kCitrusFeatureSize;
+        ++clusterCount_;
+        info = CitrusCluster{};
+        info.points = count;
+        describe(colour, idx, feature, info);
+        if (params_.svm != nullptr) {
+            info.decision = params_.svm->decision({feature, kCitrusFeatureSize});
+            info.accepted = info.decision > params_.svmThreshold;
+        } else {
+            info.accepted = true;
+        }
         double mean[3] = {0.0, 0.0, 0.0};
         float minX = INFINITY, maxX = -INFINITY;
         for (const std::uint32_t i : idx) {
@@ -105,10 +201,15 @@ void CitrusFruitPipeline::localise(std::uint32_t clusters, std::span<FruitPose> 
             maxX = std::max(maxX, x[i]);
         }
         for (double& m : mean) m /= static_cast<double>(count);
+        for (int k = 0; k < 3; ++k) info.centre_mm[k] = static_cast<float>(mean[k]);
+        if (!info.accepted) {
+            ++report.rejected;
+            continue;
+        }
         FruitPose pose;
         pose.centre_mm = {static_cast<float>(mean[0]), static_cast<float>(mean[1]), static_cast<float>(mean[2])};
         pose.radius_mm = (maxX - minX) / 2.0f;
-        pose.confidence = 1.0f;
+        pose.confidence = params_.svm != nullptr ? static_cast<float>(1.0 / (1.0 + std::exp(-info.decision))) : 1.0f;
         if (params_.localisation == CitrusLocalisation::kSphere) {
             Sphere s;
             const bool ok = fitSphere(x, y, z, idx, params_.sphere, residuals_, keep_, s) &&
@@ -130,10 +231,16 @@ void CitrusFruitPipeline::localise(std::uint32_t clusters, std::span<FruitPose> 
     }
 }
 
-Expected<CitrusFruitReport> CitrusFruitPipeline::process(ConstDepthView depth, ConstLabelView colourLabels,
+Expected<CitrusFruitReport> CitrusFruitPipeline::process(ConstDepthView depth, ConstColourView colour,
+                                                         ConstLabelView colourLabels,
                                                          std::span<FruitPose> fruits,
                                                          const StageHooks& hooks) noexcept {
     CitrusFruitReport report;
+    clusterCount_ = 0;
+    if (colour.width() != colourLabels.width() || colour.height() != colourLabels.height()) {
+        return PICKLINE_FAIL(ErrorCode::kFormat, "citrus fruit: colour %dx%d and label map %dx%d differ", colour.width(),
+                             colour.height(), colourLabels.width(), colourLabels.height());
+    }
     {
         HookedStage stage(hooks, "registration");
         auto r = registration_.process(depth, colourLabels);
@@ -151,8 +258,8 @@ Expected<CitrusFruitReport> CitrusFruitPipeline::process(ConstDepthView depth, C
         report.clustering = *c;
     }
     {
-        HookedStage stage(hooks, "localisation");
-        localise(report.clustering.clusterCount, fruits, report);
+        HookedStage stage(hooks, "classification");
+        localise(report.clustering.clusterCount, colour, fruits, report);
     }
     return report;
 }

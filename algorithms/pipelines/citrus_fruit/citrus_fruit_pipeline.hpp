@@ -7,12 +7,15 @@
 //   candidates     depth pixels (every pixelStride-th in x and y) whose aligned label is fruit:
 //                  the candidate set Omega_c
 //   clustering     density peaks (Sec. 2.2.3, clustering/density_peaks.hpp)
-//   localisation   per cluster of at least minClusterPoints points: the paper's centre (mean of
-//                  the cluster) and diameter (x-extent) (Sec. 2.2.5), or the least-squares sphere
-//                  (sphere_fit.hpp); selectable
-//
-// Not yet here: the SVM that rejects false clusters from colour, HOG and VFH features
-// (Sec. 2.2.4); until then a cluster is a fruit when it has minClusterPoints points.
+//   features       per cluster of at least minClusterPoints points (Sec. 2.2.4.1), 366 values:
+//                  mean RGB of its points' colour pixels (3), HOG of its colour bounding box
+//                  scaled to 32x32 (324, hog_descriptor.hpp), viewpoint and point-pair angle
+//                  histograms from normals on the depth grid (39, viewpoint_histograms.hpp)
+//   classification the RBF SVM (Sec. 2.2.4.2, rbf_svm.hpp) keeps clusters whose decision value
+//                  exceeds svmThreshold; without a model every cluster of minClusterPoints is kept
+//   localisation   the paper's centre (mean of the cluster) and diameter (x-extent) (Sec. 2.2.5),
+//                  or the least-squares sphere (sphere_fit.hpp, the paper's suggested
+//                  improvement, Sec. 4); selectable
 //
 // configure() carves every buffer; process() never allocates.
 #pragma once
@@ -29,7 +32,11 @@
 #include "algorithms/core/point_cloud.hpp"
 #include "algorithms/core/rigid_transform.hpp"
 #include "algorithms/core/targets.hpp"
+#include "algorithms/pipelines/citrus_fruit/hog_descriptor.hpp"
+#include "algorithms/pipelines/citrus_fruit/rbf_svm.hpp"
 #include "algorithms/pipelines/citrus_fruit/sphere_fit.hpp"
+#include "algorithms/pipelines/citrus_fruit/viewpoint_histograms.hpp"
+#include "algorithms/registration/colour_projection.hpp"
 #include "algorithms/pipelines/stage_hooks.hpp"
 #include "algorithms/registration/depth_registration.hpp"
 
@@ -40,11 +47,17 @@ enum class CitrusLocalisation : std::uint8_t {
     kMeanExtent,  // citrus paper Sec. 2.2.5: mean of the cluster, diameter = x-extent
 };
 
+// The per-cluster feature vector: mean RGB, HOG, viewpoint histograms.
+inline constexpr std::size_t kCitrusFeatureSize = 3 + HogDescriptor::kSize + ViewpointHistograms::kSize;  // 366
+
 struct CitrusFruitParams {
     registration::RegistrationParams registration{.minDepth_mm = 200.0, .maxDepth_mm = 1800.0};
-    int pixelStride = 1;                    // candidates from every n-th depth pixel in x and y
+    int pixelStride = 2;                    // candidates from every n-th depth pixel in x and y (paper Sec. 4)
     clustering::DensityPeaksParams clustering;
     std::uint32_t minClusterPoints = 30;    // smaller clusters are not fruit
+    const RbfSvm* svm = nullptr;            // not owned; null: no classification
+    double svmThreshold = 0.0;              // decision value above which a cluster is a fruit
+    NormalParams normals;                   // stride set to pixelStride at configure time
     CitrusLocalisation localisation = CitrusLocalisation::kSphere;
     SphereFitParams sphere;
     double minRadius_mm = 10.0;             // sphere fits outside [min, max] fall back to mean/extent
@@ -57,9 +70,19 @@ struct CitrusFruitReport {
     std::uint32_t candidateOverflow = 0;    // candidates dropped: the cloud was full
     clustering::DensityPeaksResult clustering;
     std::uint32_t smallClusters = 0;        // below minClusterPoints
+    std::uint32_t rejected = 0;             // classified as not fruit by the SVM
     std::uint32_t sphereFallbacks = 0;      // kSphere: fits that failed, mean/extent used
     std::uint32_t fruits = 0;
     std::uint32_t fruitOverflow = 0;        // fruits beyond the output span
+};
+
+// One cluster of at least minClusterPoints points, as the last process() saw it.
+struct CitrusCluster {
+    float centre_mm[3] = {0.0f, 0.0f, 0.0f};  // mean of its points
+    std::uint32_t points = 0;
+    std::uint32_t withNormal = 0;
+    double decision = 0.0;                     // SVM decision value (0 without a model)
+    bool accepted = false;
 };
 
 class CitrusFruitPipeline {
@@ -68,10 +91,17 @@ public:
                      const CameraModel& colourCamera, const RigidTransform& colourFromDepth,
                      Arena& arena) noexcept;
 
-    // depth: the depth camera's image; colourLabels: classes per colour pixel (fruit = 1).
-    // Fruits go to fruits[0 .. report.fruits).
-    Expected<CitrusFruitReport> process(ConstDepthView depth, ConstLabelView colourLabels,
+    // depth: the depth camera's image; colour: the colour image; colourLabels: classes per colour
+    // pixel (fruit = 1). Fruits go to fruits[0 .. report.fruits).
+    Expected<CitrusFruitReport> process(ConstDepthView depth, ConstColourView colour, ConstLabelView colourLabels,
                                         std::span<FruitPose> fruits, const StageHooks& hooks = {}) noexcept;
+
+    // The clusters of the last process() that had minClusterPoints points, and their features
+    // (kCitrusFeatureSize values each, same order).
+    std::span<const CitrusCluster> clusters() const noexcept { return {clusters_.data(), clusterCount_}; }
+    std::span<const float> features(std::size_t cluster) const noexcept {
+        return {features_.data() + cluster * kCitrusFeatureSize, kCitrusFeatureSize};
+    }
 
     const PointCloud& candidates() const noexcept { return cloud_; }
     std::span<const std::int32_t> clusterLabels() const noexcept { return {labels_.data(), cloud_.size()}; }
@@ -79,7 +109,11 @@ public:
 
 private:
     void gatherCandidates(CitrusFruitReport& report) noexcept;
-    void localise(std::uint32_t clusters, std::span<FruitPose> fruits, CitrusFruitReport& report) noexcept;
+    void groupClusters(std::uint32_t clusters) noexcept;
+    void describe(ConstColourView colour, std::span<const std::uint32_t> idx, float* out,
+                  CitrusCluster& cluster) noexcept;
+    void localise(std::uint32_t clusters, ConstColourView colour, std::span<FruitPose> fruits,
+                  CitrusFruitReport& report) noexcept;
 
     CitrusFruitParams params_{};
     registration::DepthRegistration registration_;
@@ -90,6 +124,13 @@ private:
     std::span<std::uint32_t> clusterPoints_;  // point indices grouped by cluster
     std::span<double> residuals_;
     std::span<std::uint8_t> keep_;
+    std::span<CitrusCluster> clusters_;
+    std::span<float> features_;
+    std::size_t clusterCount_ = 0;
+    HogDescriptor hog_;
+    registration::ColourProjection projection_;
+    float rotation_[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    float translation_[3] = {0, 0, 0};
 };
 
 }  // namespace pickline::pipelines

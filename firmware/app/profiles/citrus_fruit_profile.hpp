@@ -3,6 +3,7 @@
 // (--segmenter gmm) or the replay's truth labels (--segmenter truth).
 #pragma once
 
+#include <optional>
 #include <span>
 
 #include "algorithms/pipelines/citrus_fruit/citrus_fruit_pipeline.hpp"
@@ -26,6 +27,7 @@ public:
 
 private:
     CitrusFruitSettings settings_;
+    std::optional<pipelines::RbfSvm> svm_;  // read from svm_path at start-up
     pipelines::CitrusFruitPipeline pipeline_;
     std::span<FruitPose> fruits_;
     pipelines::CitrusFruitReport report_;

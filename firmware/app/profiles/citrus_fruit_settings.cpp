@@ -18,7 +18,7 @@ constexpr KeySpec kKeys[] = {
                                "citrus paper Sec. 2.2.1: 1800 mm"),
     numberKey<&S::pixelStride>("pixel_stride", 1, 8, "px",
                                "candidates from every n-th depth pixel in x and y",
-                               "1: every pixel, as the paper"),
+                               "2: the uniform sampling the paper suggests for speed (Sec. 4); 1: every pixel, as its experiments"),
     numberKey<&S::dcQuantile>("dc_quantile", 0.001, 0.5, "",
                               "density peaks: d_c is this quantile of the pairwise distances",
                               "citrus paper Sec. 2.2.3: 2 % (Rodriguez & Laio)"),
@@ -31,12 +31,19 @@ constexpr KeySpec kKeys[] = {
                                 "3 d_c: dropped terms below 1.1 % each"),
     numberKey<&S::dcSamplePoints>("dc_sample_points", 2, 100000, "points",
                                   "points whose pairwise distances estimate d_c",
-                                  "1024: about 0.5 M pairs"),
+                                  "512: about 130 k pairs"),
     numberKey<&S::maxCandidates>("max_candidates", 16, 1000000, "points",
                                  "candidate points a frame may hold; more are dropped and reported",
                                  "about 15 fruits at 600 mm on a D435i"),
     numberKey<&S::minClusterPoints>("min_cluster_points", 4, 100000, "points",
-                                    "smaller clusters are not fruit", "pipeline choice (no SVM yet)"),
+                                    "smaller clusters are not fruit (no features are computed for them)",
+                                    "pipeline choice"),
+    pathKey<&S::svmPath>("svm_path", "RBF SVM that rejects false clusters (colour, HOG, VFH features); "
+                                     "empty: every cluster of min_cluster_points is a fruit",
+                         "tools/citrus/train_svm.py, citrus paper Sec. 2.2.4"),
+    numberKey<&S::svmThreshold>("svm_threshold", -100, 100, "", "a cluster is a fruit when the SVM's decision "
+                                                                "value exceeds this",
+                                "0: the SVM's own boundary"),
     enumKey<&S::localisation>("localisation", kLocalisations,
                               "fruit centre and diameter: least-squares sphere, or mean and x-extent",
                               "mean_extent is citrus paper Sec. 2.2.5"),
@@ -62,6 +69,7 @@ pipelines::CitrusFruitParams citrusFruitParams(const Config& config, const Citru
     p.clustering.maxPoints = s.maxCandidates;
     p.clustering.maxClusters = config.limits.maxClusters > 0 ? static_cast<std::size_t>(config.limits.maxClusters) : 64;
     p.minClusterPoints = s.minClusterPoints;
+    p.svmThreshold = s.svmThreshold;
     p.localisation = s.localisation;
     return p;
 }

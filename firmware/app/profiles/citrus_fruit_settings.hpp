@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 #include "algorithms/pipelines/citrus_fruit/citrus_fruit_pipeline.hpp"
 #include "firmware/config/config.hpp"
@@ -14,14 +15,16 @@ namespace pickline {
 struct CitrusFruitSettings {
     double minDepth_mm = 200.0;           // D435i minimum range
     double maxDepth_mm = 1800.0;          // citrus paper Sec. 2.2.1
-    int pixelStride = 1;
+    int pixelStride = 2;                  // uniform sampling, citrus paper Sec. 4
     double dcQuantile = 0.02;             // citrus paper Sec. 2.2.3
     double rhoMin = 3.0;                  // citrus paper Sec. 2.2.3
     double deltaMin_mm = 20.0;            // citrus paper Sec. 2.2.3
     double kernelCutoff = 3.0;
-    std::uint32_t dcSamplePoints = 1024;
+    std::uint32_t dcSamplePoints = 512;
     std::uint32_t maxCandidates = 30000;
     std::uint32_t minClusterPoints = 30;
+    std::string svmPath;                  // models/citrus/citrus-svm.txt; empty: no classification
+    double svmThreshold = 0.0;
     pipelines::CitrusLocalisation localisation = pipelines::CitrusLocalisation::kSphere;
 };
 

@@ -34,6 +34,7 @@ struct Ball {
 struct Scene {
     std::vector<std::uint16_t> depth = std::vector<std::uint16_t>(kW * kH, 0);
     std::vector<std::uint8_t> labels = std::vector<std::uint8_t>(kW * kH, kLabelBackground);
+    std::vector<Rgb8> colour = std::vector<Rgb8>(kW * kH, Rgb8{40, 90, 30});
 };
 
 Scene render(const std::vector<Ball>& balls) {
@@ -56,6 +57,7 @@ Scene render(const std::vector<Ball>& balls) {
                 const std::size_t i = static_cast<std::size_t>(v * kW + u);
                 s.depth[i] = static_cast<std::uint16_t>(std::lround(best * dz / n));
                 s.labels[i] = kLabelFruit;
+                s.colour[i] = Rgb8{static_cast<std::uint8_t>(200 + (u + v) % 40), 120, 20};
             } else {
                 s.depth[static_cast<std::size_t>(v * kW + u)] = 2600;  // far canopy, filtered out
             }
@@ -76,6 +78,7 @@ struct Fixture {
     }
     Expected<CitrusFruitReport> run(const Scene& s) {
         return pipeline.process(ConstDepthView::packed(s.depth.data(), kW, kH),
+                                ConstColourView::packed(s.colour.data(), kW, kH),
                                 ConstLabelView::packed(s.labels.data(), kW, kH), fruits);
     }
 };
@@ -118,6 +121,7 @@ TEST(CitrusFruitPipeline, PaperLocalisationIsTheMeanAndTheXExtent) {
     Fixture f;
     CitrusFruitParams params;
     params.localisation = CitrusLocalisation::kMeanExtent;
+    params.pixelStride = 1;  // every pixel, as the paper: the x-extent reaches the silhouette
     ASSERT_TRUE(f.configure(params).has_value());
     auto r = f.run(render(kBalls));
     ASSERT_TRUE(r.has_value());
@@ -149,9 +153,11 @@ TEST(CitrusFruitPipeline, EmptyAndWrongFrames) {
     ASSERT_TRUE(r.has_value());
     EXPECT_EQ(r->fruits, 0u);
     std::vector<std::uint16_t> small(100 * 100, 600);
+    const Scene s0 = render({});
     std::vector<std::uint8_t> labels(kW * kH, kLabelFruit);
     EXPECT_FALSE(f.pipeline
                      .process(ConstDepthView::packed(small.data(), 100, 100),
+                              ConstColourView::packed(s0.colour.data(), kW, kH),
                               ConstLabelView::packed(labels.data(), kW, kH), f.fruits)
                      .has_value());
     CitrusFruitParams bad;
