@@ -2,6 +2,10 @@
 // rendered sphere and a plane, and the RBF SVM's parser and decision value.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <sstream>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -215,6 +219,48 @@ TEST(RbfSvm, RejectsMalformedFiles) {
     std::string trailing = good;
     trailing.append("sv 1 2 3 4\n");
     EXPECT_FALSE(RbfSvm::parse(trailing, 3, "t.svm").has_value());
+}
+
+}  // namespace
+}  // namespace pickline::pipelines
+
+namespace pickline::pipelines {
+namespace {
+
+constexpr std::size_t kFeatures = 366;
+
+std::string readSourceFile(const char* relative) {
+    const char* root = std::getenv("PICKLINE_SOURCE_DIR");
+    std::ifstream in(std::string(root != nullptr ? root : ".") + "/" + relative, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The committed model against scikit-learn's decision values on the same feature vectors
+// (fixture written by tools/citrus/train_svm.py --check).
+TEST(RbfSvm, CommittedModelMatchesScikitLearn) {
+    const std::string model = readSourceFile("models/citrus/citrus-svm.txt");
+    ASSERT_FALSE(model.empty()) << "models/citrus/citrus-svm.txt not found (PICKLINE_SOURCE_DIR)";
+    auto svm = RbfSvm::parse(model, kFeatures, "citrus-svm.txt");
+    ASSERT_TRUE(svm.has_value()) << svm.error().message();
+    std::istringstream fixture(readSourceFile("tests/algorithms/pipelines/fixtures/citrus_svm_check.txt"));
+    std::string line;
+    int checked = 0, positive = 0;
+    while (std::getline(fixture, line)) {
+        if (line.empty() || line[0] == '#') continue;
+        std::istringstream in(line);
+        double sklearn = 0.0, written = 0.0;
+        in >> sklearn >> written;
+        std::vector<float> x(kFeatures);
+        for (float& v : x) in >> v;
+        ASSERT_TRUE(static_cast<bool>(in)) << "short fixture line";
+        const double ours = svm->decision(x);
+        EXPECT_NEAR(ours, sklearn, 1e-6 + 1e-6 * std::fabs(sklearn)) << "fixture line " << checked;
+        EXPECT_NEAR(ours, written, 1e-9 + 1e-9 * std::fabs(written)) << "fixture line " << checked;
+        positive += ours > 0.0;
+        ++checked;
+    }
+    EXPECT_GE(checked, 10);
+    EXPECT_GT(positive, 0);
 }
 
 }  // namespace
