@@ -22,7 +22,16 @@ scenes=("$@")
 profile_for() {
   case "$1" in
     litchi) echo litchi_branch ;;
-    *) echo inspect ;;  # guava_pose and citrus_fruit profiles are not in this pickline yet
+    citrus) echo citrus_fruit ;;
+    *) echo inspect ;;  # the guava_pose profile is not in this pickline yet
+  esac
+}
+
+# The citrus profile runs on the GMM-Bayes segmenter and the SVM from models/ (citrus.toml).
+config_for() {
+  case "$1" in
+    citrus) echo board/host-replay/citrus.toml ;;
+    *) echo board/host-replay/pickline.toml ;;
   esac
 }
 
@@ -32,6 +41,7 @@ for scene in "${scenes[@]}"; do
   name=$(basename "$scene")
   crop=$(sed -n 's/.*"crop": *"\([a-z]*\)".*/\1/p' "$scene/manifest.json" | head -1)
   profile=$(profile_for "$crop")
+  config=$(config_for "$crop")
   echo
   echo "=== $name: crop $crop, profile $profile"
 
@@ -45,7 +55,7 @@ for scene in "${scenes[@]}"; do
     > "$out/$name.monitor.txt" 2> "$out/$name.monitor.log" &
   monitor_pid=$!
 
-  "$bin/firmware/app/pickline" --config board/host-replay/pickline.toml --replay "$scene" \
+  "$bin/firmware/app/pickline" --config "$config" --replay "$scene" \
     --profile "$profile" --targets-out "$out/$name.targets.jsonl" --profile-out "$out/$name.profile.json" \
     --serial "$out/$name.pty-pickline"
 

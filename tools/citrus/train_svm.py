@@ -125,10 +125,10 @@ def main():
         f.write("scale " + " ".join("%.17g" % v for v in scaler.scale_) + "\n")
         f.write("support_vectors %d\n" % len(coef))
         for c, s in zip(coef, sv):
-            f.write("sv %.17g " % c + " ".join("%.8g" % v for v in s) + "\n")
+            f.write("sv %.17g " % c + " ".join("%.7g" % v for v in s) + "\n")
     print("wrote %s: %d support vectors" % (args.out, len(coef)))
     if args.check:
-        # The decision values of the model as written (support vectors rounded to 8 digits).
+        # The decision values of the model as written (support vectors rounded to 7 digits).
         with open(args.out) as f:
             lines = [l.split() for l in f if l.strip() and not l.startswith("#")]
         sv8 = np.array([[float(v) for v in l[2:]] for l in lines if l[0] == "sv"])

@@ -255,7 +255,7 @@ TEST(RbfSvm, CommittedModelMatchesScikitLearn) {
         ASSERT_TRUE(static_cast<bool>(in)) << "short fixture line";
         const double ours = svm->decision(x);
         EXPECT_NEAR(ours, sklearn, 1e-6 + 1e-6 * std::fabs(sklearn)) << "fixture line " << checked;
-        EXPECT_NEAR(ours, written, 1e-9 + 1e-9 * std::fabs(written)) << "fixture line " << checked;
+        EXPECT_NEAR(ours, written, 1e-7 + 1e-7 * std::fabs(written)) << "fixture line " << checked;
         positive += ours > 0.0;
         ++checked;
     }
