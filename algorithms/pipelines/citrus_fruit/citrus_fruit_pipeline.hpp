@@ -54,7 +54,7 @@ struct CitrusFruitParams {
     registration::RegistrationParams registration{.minDepth_mm = 200.0, .maxDepth_mm = 1800.0};
     int pixelStride = 2;                    // candidates from every n-th depth pixel in x and y (paper Sec. 4)
     clustering::DensityPeaksParams clustering;
-    std::uint32_t minClusterPoints = 30;    // smaller clusters are not fruit
+    std::uint32_t minClusterPoints = 12;    // smaller clusters are not fruit; the SVM judges the rest
     const RbfSvm* svm = nullptr;            // not owned; null: no classification
     double svmThreshold = 0.0;              // decision value above which a cluster is a fruit
     NormalParams normals;                   // stride set to pixelStride at configure time

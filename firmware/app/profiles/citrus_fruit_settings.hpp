@@ -22,7 +22,7 @@ struct CitrusFruitSettings {
     double kernelCutoff = 3.0;
     std::uint32_t dcSamplePoints = 512;
     std::uint32_t maxCandidates = 30000;
-    std::uint32_t minClusterPoints = 30;
+    std::uint32_t minClusterPoints = 12;
     std::string svmPath;                  // models/citrus/citrus-svm.txt; empty: no classification
     double svmThreshold = 0.0;
     pipelines::CitrusLocalisation localisation = pipelines::CitrusLocalisation::kSphere;
