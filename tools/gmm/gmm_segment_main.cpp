@@ -3,11 +3,12 @@
 // Segments every colour frame of a replay folder with the GMM-Bayes segmenter exactly as the
 // firmware does (algorithms/segmentation/gmm), writes OUT/frames/NNNNNN.labels.png (the truth's
 // paths, so `pickline-evaluate --truth DIR --pred-labels OUT` scores them) and prints the time of
-// segment() per frame (median and mean, this machine, one core). Tool code: may allocate.
+// segment() per frame (median and mean wall time, and the thread's CPU time). Tool code: may allocate.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -79,6 +80,7 @@ int main(int argc, char** argv) {
     const ColourView cv = ColourView::packed(colour.data(), w, h);
     const LabelView lv = LabelView::packed(labels.data(), w, h);
     std::vector<double> times_us;
+    std::vector<double> cpu_us;  // this thread's CPU clock: one core's work, whatever the machine's load
     std::filesystem::create_directories(outDir + "/frames");
     for (const ReplayFrameEntry& f : manifest->frames) {
         const std::string path = replayDir + "/" + f.colour;
@@ -86,9 +88,14 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "%s\n", r.error().message());
             return 1;
         }
+        timespec c0{}, c1{};
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
         const auto t0 = std::chrono::steady_clock::now();
         const Status s = seg->segment(cv, lv);
         const auto t1 = std::chrono::steady_clock::now();
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
+        cpu_us.push_back(static_cast<double>(c1.tv_sec - c0.tv_sec) * 1e6 +
+                         static_cast<double>(c1.tv_nsec - c0.tv_nsec) / 1e3);
         if (!s) {
             std::fprintf(stderr, "%s\n", s.error().message());
             return 1;
@@ -109,5 +116,7 @@ int main(int argc, char** argv) {
     std::printf("%s: %zu frames %dx%d, segment() median %.0f us, mean %.0f us, max %.0f us (%s)\n",
                 replayDir.c_str(), times_us.size(), w, h, sorted[sorted.size() / 2],
                 sum / static_cast<double>(times_us.size()), sorted.back(), seg->description());
+    std::sort(cpu_us.begin(), cpu_us.end());
+    std::printf("segment() CPU time: median %.0f us, max %.0f us\n", cpu_us[cpu_us.size() / 2], cpu_us.back());
     return 0;
 }

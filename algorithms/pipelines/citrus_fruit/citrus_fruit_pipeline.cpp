@@ -211,15 +211,33 @@ void CitrusFruitPipeline::localise(std::uint32_t clusters, ConstColourView colou
         pose.radius_mm = (maxX - minX) / 2.0f;
         pose.confidence = params_.svm != nullptr ? static_cast<float>(1.0 / (1.0 + std::exp(-info.decision))) : 1.0f;
         if (params_.localisation == CitrusLocalisation::kSphere) {
+            // The camera sees a cap of the fruit: the fitted centre lies behind the cap's mean along
+            // the viewing ray, by at most about one radius, and the radius is at least about half
+            // the cap's width. A fit that breaks this (a flat or two-fruit cluster) is not used:
+            // the cap's mean is moved back by half the extent radius (a hemisphere's mean lies r/2
+            // in front of its centre) instead.
             Sphere s;
-            const bool ok = fitSphere(x, y, z, idx, params_.sphere, residuals_, keep_, s) &&
-                            s.radius >= params_.minRadius_mm && s.radius <= params_.maxRadius_mm;
+            const double extent = static_cast<double>(pose.radius_mm);
+            const double len = std::sqrt(mean[0] * mean[0] + mean[1] * mean[1] + mean[2] * mean[2]);
+            const double ray[3] = {mean[0] / len, mean[1] / len, mean[2] / len};
+            bool ok = fitSphere(x, y, z, idx, params_.sphere, residuals_, keep_, s) &&
+                      s.radius >= params_.minRadius_mm && s.radius <= params_.maxRadius_mm;
+            if (ok) {
+                const double d[3] = {s.centre[0] - mean[0], s.centre[1] - mean[1], s.centre[2] - mean[2]};
+                const double behind = d[0] * ray[0] + d[1] * ray[1] + d[2] * ray[2];
+                const double off = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+                ok = behind > -2.0 && off <= 1.1 * s.radius + 2.0 && s.radius <= 1.6 * extent + 5.0 &&
+                     s.radius >= 0.6 * extent;
+            }
             if (ok) {
                 pose.centre_mm = {static_cast<float>(s.centre[0]), static_cast<float>(s.centre[1]),
                                   static_cast<float>(s.centre[2])};
                 pose.radius_mm = static_cast<float>(s.radius);
             } else {
                 ++report.sphereFallbacks;
+                const double back = 0.5 * extent;
+                pose.centre_mm = {static_cast<float>(mean[0] + back * ray[0]), static_cast<float>(mean[1] + back * ray[1]),
+                                  static_cast<float>(mean[2] + back * ray[2])};
             }
         }
         if (report.fruits >= fruits.size()) {

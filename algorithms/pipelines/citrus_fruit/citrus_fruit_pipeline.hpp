@@ -15,7 +15,10 @@
 //                  exceeds svmThreshold; without a model every cluster of minClusterPoints is kept
 //   localisation   the paper's centre (mean of the cluster) and diameter (x-extent) (Sec. 2.2.5),
 //                  or the least-squares sphere (sphere_fit.hpp, the paper's suggested
-//                  improvement, Sec. 4); selectable
+//                  improvement, Sec. 4); selectable. A sphere that does not fit the seen cap
+//                  (centre in front of the cap's mean or more than a radius from it, radius far
+//                  from the cap's half-width) is replaced by the cap's mean moved back along the
+//                  viewing ray by half the x-extent radius
 //
 // configure() carves every buffer; process() never allocates.
 #pragma once
