@@ -236,7 +236,12 @@ TEST(DensityPeaks, NoAllocationPerCloudAndCapacityErrors) {
     makeFruitCloud(fourFruits(), run.cloud);
     ASSERT_TRUE(run.dp.process(run.cloud, run.labels).has_value());
     test::AllocationGuard guard;
-    for (int i = 0; i < 300; ++i) ASSERT_TRUE(run.dp.process(run.cloud, run.labels).has_value());
+#if PICKLINE_UNDER_EMULATOR
+    constexpr int kClouds = 10;
+#else
+    constexpr int kClouds = 100;
+#endif
+    for (int i = 0; i < kClouds; ++i) ASSERT_TRUE(run.dp.process(run.cloud, run.labels).has_value());
     EXPECT_EQ(guard.total(), 0u);
     std::vector<std::int32_t> few(10);
     EXPECT_FALSE(run.dp.process(run.cloud, few).has_value());

@@ -1,8 +1,11 @@
 pickline_test(pickline_pipelines_tests SOURCES litchi_branch_pipeline_test.cpp LIBS pickline::litchi_branch)
 pickline_test(pickline_citrus_fruit_tests SOURCES citrus_fruit_pipeline_test.cpp citrus_features_test.cpp
               LIBS pickline::citrus_fruit)
-# HOG against OpenCV's HOGDescriptor where the objdetect module is installed (libopencv-objdetect-dev).
-find_library(PICKLINE_OPENCV_objdetect_LIBRARY NAMES opencv_objdetect)
+# HOG against OpenCV's HOGDescriptor on the host where the objdetect module is installed
+# (libopencv-objdetect-dev; the aarch64 build has no arm64 objdetect).
+if(NOT CMAKE_CROSSCOMPILING)
+  find_library(PICKLINE_OPENCV_objdetect_LIBRARY NAMES opencv_objdetect)
+endif()
 if(PICKLINE_OPENCV_objdetect_LIBRARY AND EXISTS ${PICKLINE_OPENCV_INCLUDE_DIR}/opencv2/objdetect.hpp)
   target_link_libraries(pickline_citrus_fruit_tests PRIVATE ${PICKLINE_OPENCV_objdetect_LIBRARY} pickline::opencv)
   target_compile_definitions(pickline_citrus_fruit_tests PRIVATE PICKLINE_HAVE_OPENCV_HOG=1)

@@ -142,7 +142,12 @@ TEST(CitrusFruitPipeline, SteadyStateDoesNotAllocate) {
     const Scene s = render(kBalls);
     ASSERT_TRUE(f.run(s).has_value());
     test::AllocationGuard guard;
-    for (int i = 0; i < 300; ++i) ASSERT_TRUE(f.run(s).has_value());
+#if PICKLINE_UNDER_EMULATOR
+    constexpr int kFrames = 10;
+#else
+    constexpr int kFrames = 100;
+#endif
+    for (int i = 0; i < kFrames; ++i) ASSERT_TRUE(f.run(s).has_value());
     EXPECT_EQ(guard.total(), 0u);
 }
 

@@ -68,14 +68,19 @@ TEST(CitrusFruitProfile, FrameLoopOnTheCitrusSceneAllocatesNothingOver300Frames)
             while (loop.processStep()) ++processed;
         }
     };
+#if PICKLINE_UNDER_EMULATOR
+    constexpr int kFrames = 20;  // qemu-user runs the same path, only slower
+#else
+    constexpr int kFrames = 300;
+#endif
     runFrames(10);  // warm-up: every frame of the scene once
     ASSERT_GE(processed, 10);
     EXPECT_GT(profile.report().fruits, 0u) << "the scene's last frame has fruit";
     test::AllocationGuard guard;
-    runFrames(310);
+    runFrames(10 + kFrames);
     const auto counts = guard.counts();
     ::close(devNull);
-    EXPECT_GE(processed, 310);
+    EXPECT_GE(processed, 10 + kFrames);
     EXPECT_EQ(counts.total(), 0u) << "malloc " << counts.malloc << " new " << counts.operatorNew;
     EXPECT_EQ(loop.counts().errors, 0u);
 }
