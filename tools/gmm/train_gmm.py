@@ -167,7 +167,8 @@ def write_model(path, crop, prior, fg, bg, note):
 def posterior(fg, bg, prior, x):
     lf = fg.score_samples(x) + np.log(prior)
     lb = bg.score_samples(x) + np.log(1.0 - prior)
-    return 1.0 / (1.0 + np.exp(lb - lf))
+    with np.errstate(over="ignore"):  # exp overflow is a posterior of 0, as intended
+        return 1.0 / (1.0 + np.exp(lb - lf))
 
 
 def held_out_report(folders, fg, bg, prior, threshold):
