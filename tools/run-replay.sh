@@ -23,7 +23,8 @@ profile_for() {
   case "$1" in
     litchi) echo litchi_branch ;;
     guava) echo guava_pose ;;
-    *) echo inspect ;;  # the citrus_fruit profile is not in this pickline yet
+    citrus) echo citrus_fruit ;;
+    *) echo inspect ;;
   esac
 }
 

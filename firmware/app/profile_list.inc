@@ -6,3 +6,5 @@ PICKLINE_PROFILE("litchi_branch", makeLitchiBranchProfile,
                  "litchi fruit-bearing branches: one 3D picking line per branch (litchi paper)")
 PICKLINE_PROFILE("guava_pose", makeGuavaPoseProfile,
                  "guava fruits: centre, radius and approach pose to the mother branch (guava paper)")
+PICKLINE_PROFILE("citrus_fruit", makeCitrusFruitProfile,
+                 "citrus fruits: centre and diameter per fruit (citrus paper)")

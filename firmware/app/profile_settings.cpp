@@ -4,9 +4,13 @@ namespace pickline {
 
 std::vector<SectionBinding> bindProfileSections(ProfileSettings& settings) {
     return {bindSection(litchiBranchSection(), settings.litchiBranch),
-            bindSection(guavaPoseSection(), settings.guavaPose)};
+            bindSection(guavaPoseSection(), settings.guavaPose),
+            bindSection(citrusFruitSection(), settings.citrusFruit),
+            bindSection(gmmSection(), settings.gmm)};
 }
 
-std::vector<const SectionSpec*> profileSections() { return {&litchiBranchSection(), &guavaPoseSection()}; }
+std::vector<const SectionSpec*> profileSections() {
+    return {&litchiBranchSection(), &guavaPoseSection(), &citrusFruitSection(), &gmmSection()};
+}
 
 }  // namespace pickline
