@@ -107,6 +107,8 @@ private:
     // by every point of the cell in both passes.
     std::span<std::uint32_t> block_;
     std::span<std::uint8_t> blockSize_;
+    std::span<std::uint8_t> blockCode_;    // per block entry: its offset from the cell, 0..26
+    std::span<std::uint32_t> unlabelled_;  // per cell: points not in a cluster yet
 };
 
 }  // namespace pickline::clustering
