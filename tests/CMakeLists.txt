@@ -18,7 +18,7 @@ function(pickline_test name)
 endfunction()
 
 add_subdirectory(support)
-set(PICKLINE_TEST_PARTS core drivers firmware tools algorithms integration board)
+set(PICKLINE_TEST_PARTS core drivers firmware tools algorithms integration board fuzz)
 foreach(part IN LISTS PICKLINE_TEST_PARTS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})

@@ -1,20 +1,22 @@
 #!/usr/bin/env bash
 # The test command (README, .ci/run): installs what it needs, then builds and runs every suite in
 # three builds — x86_64 Release, x86_64 with AddressSanitizer + UndefinedBehaviorSanitizer, and
-# aarch64 cross-compiled with the tests under qemu-aarch64.
-#   tools/run-tests.sh [host] [sanitize] [aarch64]     (default: all three)
+# aarch64 cross-compiled with the tests under qemu-aarch64 — then a short fuzz stage: every
+# libFuzzer target of tests/fuzz for about a minute in all (tools/fuzz/run-fuzzers.sh --total 60;
+# a crash fails the run; skipped with a message where libFuzzer is not installed).
+#   tools/run-tests.sh [host] [sanitize] [aarch64] [fuzz]     (default: all four)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 builds=("$@")
-[ ${#builds[@]} -eq 0 ] && builds=(host sanitize aarch64)
+[ ${#builds[@]} -eq 0 ] && builds=(host sanitize aarch64 fuzz)
 
 need_arm=0
 for b in "${builds[@]}"; do
   case "$b" in
-    host|sanitize) ;;
+    host|sanitize|fuzz) ;;
     aarch64) need_arm=1 ;;
-    *) echo "run-tests: unknown build '$b' (host, sanitize, aarch64)" >&2; exit 2 ;;
+    *) echo "run-tests: unknown build '$b' (host, sanitize, aarch64, fuzz)" >&2; exit 2 ;;
   esac
 done
 if [ $need_arm = 1 ]; then tools/setup/install-deps.sh host aarch64; else tools/setup/install-deps.sh host; fi
@@ -23,6 +25,21 @@ jobs=$(nproc)
 passed=0 failed=0
 declare -A seconds
 for b in "${builds[@]}"; do
+  if [ "$b" = fuzz ]; then
+    start=$(date +%s)
+    echo "== fuzz: every fuzz target, 60 s in all"
+    rc=0
+    tools/fuzz/run-fuzzers.sh --total 60 --jobs "$jobs" || rc=$?
+    if [ $rc -eq 77 ]; then
+      echo "run-tests: fuzz stage SKIPPED: libFuzzer (libclang-rt-14-dev) is not installed"
+    elif [ $rc -ne 0 ]; then
+      echo "run-tests: fuzz stage FAILED (a finding, or the fuzz build failed)" >&2; failed=$((failed + 1))
+    else
+      passed=$((passed + 1))
+    fi
+    seconds[$b]=$(( $(date +%s) - start ))
+    continue
+  fi
   case "$b" in
     host) preset=host-release ;;
     sanitize) preset=sanitize ;;

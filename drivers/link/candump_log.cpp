@@ -69,8 +69,12 @@ Expected<CandumpRecord> parseCandumpLine(std::string_view line) noexcept {
     std::int64_t sec = 0, usec = 0;
     for (std::size_t i = 0; i < ts.size(); ++i) {
         if (i == dot) continue;
-        if (ts[i] < '0' || ts[i] > '9' || (i < dot && sec > 1'000'000'000'000LL)) {
+        if (ts[i] < '0' || ts[i] > '9') {
             return PICKLINE_FAIL(ErrorCode::kParse, "candump timestamp has a non-digit");
+        }
+        // At most 12 digits of seconds (some 31 700 years), so that t_us fits in 64 bits.
+        if (i < dot && sec >= 100'000'000'000LL) {
+            return PICKLINE_FAIL(ErrorCode::kParse, "candump timestamp: more than 12 digits of seconds");
         }
         if (i < dot) sec = sec * 10 + (ts[i] - '0');
         else usec = usec * 10 + (ts[i] - '0');
@@ -82,6 +86,14 @@ Expected<CandumpRecord> parseCandumpLine(std::string_view line) noexcept {
     const std::size_t space = line.find(' ', p);
     if (space == std::string_view::npos || space == p || space - p >= sizeof rec.interface) {
         return PICKLINE_FAIL(ErrorCode::kParse, "candump line: interface name missing or too long");
+    }
+    // Interface names are printable (a NUL or a control byte would cut or garble the name that
+    // formatCandumpLine writes back).
+    for (std::size_t i = p; i < space; ++i) {
+        const auto c = static_cast<unsigned char>(line[i]);
+        if (c <= 0x20 || c >= 0x7F) {
+            return PICKLINE_FAIL(ErrorCode::kParse, "candump line: interface name has a byte 0x%02x", c);
+        }
     }
     std::memcpy(rec.interface, line.data() + p, space - p);
     p = space + 1;

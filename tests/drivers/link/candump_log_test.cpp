@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstring>
+#include <string_view>
 #include <fstream>
 #include <string>
 
@@ -67,6 +68,7 @@ TEST(Candump, MalformedLinesSayWhatIsWrong) {
         "(1700000000.123456) can0 3G5#00",
         "(1700000000.123456) can0 305#zz",
         "(1700000000.123456) averyveryverylongname 305#00",
+        "(9999999999999.000000) can0 305#00",  // t_us would overflow (found by tests/fuzz/candump_line)
     };
     for (const char* line : bad) {
         auto r = parseCandumpLine(line);
@@ -75,6 +77,21 @@ TEST(Candump, MalformedLinesSayWhatIsWrong) {
             EXPECT_GT(std::strlen(r.error().message()), 10u);
         }
     }
+}
+
+// A NUL or control byte in the interface name (found by tests/fuzz/candump_line) was taken into
+// the name, which then printed cut short and did not parse back.
+TEST(Candump, InterfaceNamesWithControlBytesAreRefused) {
+    using namespace std::string_view_literals;
+    for (const std::string_view line : {"(1700000000.123456) \0can0 305#00"sv, "(1700000000.123456) ca\x01n0 305#00"sv,
+                                        "(1700000000.123456) can\x7f 305#00"sv}) {
+        auto r = parseCandumpLine(line);
+        EXPECT_FALSE(r) << "accepted a control byte in the interface name";
+        if (!r) {
+            EXPECT_NE(std::strstr(r.error().message(), "interface name"), nullptr);
+        }
+    }
+    EXPECT_TRUE(parseCandumpLine("(1700000000.123456) vcan-1_x 305#00"));
 }
 
 TEST(Candump, WriterWritesParseableLinesWithoutHeap) {
