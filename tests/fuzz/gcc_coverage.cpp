@@ -33,3 +33,8 @@ __sanitizer_cov_trace_pc() {
     tPrevious = here >> 1;
     ++gCounters[edge];
 }
+
+// GCC's trace-cmp also reports floating-point comparisons, which libFuzzer has no hook for: they
+// give no guidance and are ignored.
+extern "C" __attribute__((no_sanitize_coverage)) void __sanitizer_cov_trace_cmpf(float, float) {}
+extern "C" __attribute__((no_sanitize_coverage)) void __sanitizer_cov_trace_cmpd(double, double) {}
