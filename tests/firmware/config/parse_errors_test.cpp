@@ -164,6 +164,24 @@ TEST(ConfigParseErrors, InvalidUtf8) {
     EXPECT_THAT(m, HasSubstr("not UTF-8 text"));
 }
 
+// Debian's toml++ 3.3.0 reaches undefined behaviour on some non-ASCII code points outside
+// strings and comments (found by tests/fuzz/config): UTF-8 is refused outside comments.
+TEST(ConfigParseErrors, NonAsciiOutsideCommentsIsRefused) {
+    for (const char* text : {"[\xef\xb3\xbfmc=hq\n", "\xcc\xaa", "[camera]\nsource = \"r\xc3\xa9play\"\n",
+                             "[camera]\ns = \"\"\"\\\n\xc2\xa7\"\"\"\n", "[camera]\nsource = 'x # \xc2\xa7'\n"}) {
+        const std::string m = parseFailure(text, ErrorCode::kParse);
+        EXPECT_THAT(m, HasSubstr("outside a comment; the configuration is ASCII")) << text;
+    }
+}
+
+TEST(ConfigParseErrors, Utf8InCommentsIsFine) {
+    const auto c = parseConfig("# r\xc3\xa9glage \xc2\xb1 5 \xc2\xb0\n[camera] # \xe2\x80\x94 \"quoted\n"
+                               "frame_timeout_ms = 100 # ms \xc2\xb7\n",
+                               "pickline.toml");
+    ASSERT_TRUE(c) << c.error().message();
+    EXPECT_EQ(c->camera.frameTimeout_ms, 100);
+}
+
 TEST(ConfigParseErrors, TruncatedString) {
     const std::string m =
         parseFailure("[camera]\nsource = \"replay\"\nreplay_dir = \"scenes/lit", ErrorCode::kParse);
