@@ -18,10 +18,11 @@ ScratchDir::ScratchDir() {
     std::string pattern = std::string(tmp != nullptr && tmp[0] != '\0' ? tmp : "/tmp") + "/pickline-fuzz-XXXXXX";
     if (::mkdtemp(pattern.data()) == nullptr) fail("cannot create a scratch folder");
     path_ = pattern;
-    std::atexit([] {
-        std::error_code ignored;
-        std::filesystem::remove_all(ScratchDir::get().path(), ignored);
-    });
+}
+
+ScratchDir::~ScratchDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
 }
 
 std::string ScratchDir::file(const char* name, const std::uint8_t* data, std::size_t size) const {

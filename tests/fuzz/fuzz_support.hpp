@@ -29,11 +29,14 @@ private:
     std::size_t pos_ = 0;
 };
 
-// A folder of this process's own under $TMPDIR (or /tmp), removed at exit; `file` writes `name`
-// in it and returns its path.
+// A folder of this process's own under $TMPDIR (or /tmp), removed at exit (by the destructor of
+// the one instance); `file` writes `name` in it and returns its path.
 class ScratchDir {
 public:
     static ScratchDir& get();
+    ~ScratchDir();
+    ScratchDir(const ScratchDir&) = delete;
+    ScratchDir& operator=(const ScratchDir&) = delete;
     const std::string& path() const noexcept { return path_; }
     std::string file(const char* name, const std::uint8_t* data, std::size_t size) const;
 
