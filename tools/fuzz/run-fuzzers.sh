@@ -81,7 +81,8 @@ for name in "${names[@]}"; do
     for f in "${found[@]}"; do
       cp "$f" "$seeds/regression-$(basename "$f")"
       echo "run-fuzzers: $name: kept $seeds/regression-$(basename "$f")" >&2
-      mv "$f" "$f.kept"
+      mkdir -p "$crashes/kept"
+      mv "$f" "$crashes/kept/"  # out of the way of the next run's findings
     done
     grep -E "ERROR|runtime error|check failed|SUMMARY|protocol_decoder:" "$log" | head -5 >&2 || true
   fi
