@@ -17,7 +17,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -101,16 +100,11 @@ int main(int argc, char** argv) {
     int n = static_cast<int>(rest.size());
     benchmark::Initialize(&n, rest.data());
     if (benchmark::ReportUnrecognizedArguments(n, rest.data())) return 2;
-    // Scenes are rendered only when a frame or profile benchmark is selected.
-    bool wantsFrames = filter.empty() || filter == "all";
-    if (!wantsFrames) {
-        try {
-            const std::regex re(filter);
-            wantsFrames = std::regex_search("profile/x", re) || std::regex_search("litchi_stage/x", re);
-        } catch (const std::regex_error&) {
-            wantsFrames = true;
-        }
-    }
+    // Scenes are rendered unless the filter plainly selects other suites only: it names neither
+    // the frame nor the profile suites and has no wildcard or negation that could take them in.
+    const bool wantsFrames = filter.empty() || filter == "all" || filter.find("profile") != std::string::npos ||
+                             filter.find("litchi_stage") != std::string::npos || filter.find('*') != std::string::npos ||
+                             filter.front() == '-';
     if (replays.empty() && wantsFrames) replays = defaultReplays(scenes);
     pickline::bench::registerStageBenchmarks();
     pickline::bench::registerProfileBenchmarks(replays);

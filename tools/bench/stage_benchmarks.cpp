@@ -59,6 +59,22 @@ void fillCloud(const Cloud& c, PointCloud& cloud) {
     for (std::size_t i = 0; i < c.size(); ++i) cloud.push(c.x[i], c.y[i], c.z[i], static_cast<std::uint32_t>(i));
 }
 
+// A workload cloud and one label per point, carved beside the stage in its arena.
+struct CloudAndLabels {
+    PointCloud cloud;
+    std::span<std::int32_t> labels;
+
+    Status carve(std::size_t points, Arena& arena) noexcept {
+        auto pc = PointCloud::create(arena, points, "bench.cloud");
+        if (!pc) return std::unexpected(pc.error());
+        cloud = *pc;
+        auto l = arena.allocate<std::int32_t>(points, "bench.labels");
+        if (!l) return std::unexpected(l.error());
+        labels = *l;
+        return {};
+    }
+};
+
 clustering::DbscanParams twigDbscanParams() {
     clustering::DbscanParams p;
     p.eps_mm = kTwigEps_mm;
@@ -102,16 +118,12 @@ void gridBuild(benchmark::State& state, const char* workload) {
 
 void dbscanFixed(benchmark::State& state, const char* workload) {
     const Cloud c = makeCloud(spec(workload));
-    PointCloud cloud;
+    CloudAndLabels data;
+    PointCloud& cloud = data.cloud;
     clustering::Dbscan dbscan;
-    std::span<std::int32_t> labels;
+    std::span<std::int32_t>& labels = data.labels;
     auto arena = configureTwice("dbscan", [&](Arena& a) -> Status {
-        auto pc = PointCloud::create(a, c.size(), "bench.cloud");
-        if (!pc) return std::unexpected(pc.error());
-        cloud = *pc;
-        auto l = a.allocate<std::int32_t>(c.size(), "bench.labels");
-        if (!l) return std::unexpected(l.error());
-        labels = *l;
+        PICKLINE_TRY(data.carve(c.size(), a));
         return dbscan.configure(c.size(), a);
     });
     fillCloud(c, cloud);
@@ -128,18 +140,14 @@ void dbscanFixed(benchmark::State& state, const char* workload) {
 
 void dbscanAdaptive(benchmark::State& state, const char* workload) {
     const Cloud c = makeCloud(spec(workload));
-    PointCloud cloud;
+    CloudAndLabels data;
+    PointCloud& cloud = data.cloud;
     clustering::AdaptiveDbscan dbscan;
-    std::span<std::int32_t> labels;
+    std::span<std::int32_t>& labels = data.labels;
     clustering::AdaptiveDbscanParams params;
     params.maxPoints = c.size();
     auto arena = configureTwice("adaptive_dbscan", [&](Arena& a) -> Status {
-        auto pc = PointCloud::create(a, c.size(), "bench.cloud");
-        if (!pc) return std::unexpected(pc.error());
-        cloud = *pc;
-        auto l = a.allocate<std::int32_t>(c.size(), "bench.labels");
-        if (!l) return std::unexpected(l.error());
-        labels = *l;
+        PICKLINE_TRY(data.carve(c.size(), a));
         return dbscan.configure(params, a);
     });
     fillCloud(c, cloud);
@@ -164,16 +172,12 @@ clustering::EuclideanClusteringParams fruitClusteringParams() {
 
 void euclidean(benchmark::State& state, const char* workload) {
     const Cloud c = makeCloud(spec(workload));
-    PointCloud cloud;
+    CloudAndLabels data;
+    PointCloud& cloud = data.cloud;
     clustering::EuclideanClustering clustering;
-    std::span<std::int32_t> labels;
+    std::span<std::int32_t>& labels = data.labels;
     auto arena = configureTwice("euclidean", [&](Arena& a) -> Status {
-        auto pc = PointCloud::create(a, c.size(), "bench.cloud");
-        if (!pc) return std::unexpected(pc.error());
-        cloud = *pc;
-        auto l = a.allocate<std::int32_t>(c.size(), "bench.labels");
-        if (!l) return std::unexpected(l.error());
-        labels = *l;
+        PICKLINE_TRY(data.carve(c.size(), a));
         return clustering.configure(c.size(), a);
     });
     fillCloud(c, cloud);
@@ -190,20 +194,16 @@ void euclidean(benchmark::State& state, const char* workload) {
 
 void pcaLines(benchmark::State& state, const char* workload) {
     const Cloud c = makeCloud(spec(workload));
-    PointCloud cloud;
+    CloudAndLabels data;
+    PointCloud& cloud = data.cloud;
     clustering::Dbscan dbscan;
     fitting::PcaLineFitter fitter;
-    std::span<std::int32_t> labels;
+    std::span<std::int32_t>& labels = data.labels;
     std::span<PickingLine> lines;
     fitting::PcaLineParams params;
     params.maxClusters = 4096;
     auto arena = configureTwice("pca_lines", [&](Arena& a) -> Status {
-        auto pc = PointCloud::create(a, c.size(), "bench.cloud");
-        if (!pc) return std::unexpected(pc.error());
-        cloud = *pc;
-        auto l = a.allocate<std::int32_t>(c.size(), "bench.labels");
-        if (!l) return std::unexpected(l.error());
-        labels = *l;
+        PICKLINE_TRY(data.carve(c.size(), a));
         auto ls = a.allocate<PickingLine>(params.maxClusters, "bench.lines");
         if (!ls) return std::unexpected(ls.error());
         lines = *ls;
@@ -559,16 +559,12 @@ bool writeWorkloads(const std::string& dir) {
         }
         if (!writeNpy(base + ".npy", xyz.data(), {c.size(), 3})) return false;
         if (s.kind == WorkloadSpec::kFruit) {
-            PointCloud cloud;
+            CloudAndLabels data;
+            PointCloud& cloud = data.cloud;
             clustering::EuclideanClustering clustering;
-            std::span<std::int32_t> labels;
+            std::span<std::int32_t>& labels = data.labels;
             auto ea = configureTwice("workload euclidean", [&](Arena& a) -> Status {
-                auto pc = PointCloud::create(a, c.size(), "bench.cloud");
-                if (!pc) return std::unexpected(pc.error());
-                cloud = *pc;
-                auto l = a.allocate<std::int32_t>(c.size(), "bench.labels");
-                if (!l) return std::unexpected(l.error());
-                labels = *l;
+                PICKLINE_TRY(data.carve(c.size(), a));
                 return clustering.configure(c.size(), a);
             });
             fillCloud(c, cloud);
@@ -581,21 +577,17 @@ bool writeWorkloads(const std::string& dir) {
             continue;
         }
         // DBSCAN labels and one PCA direction per cluster, for the partition and angle checks.
-        PointCloud cloud;
+        CloudAndLabels data;
+        PointCloud& cloud = data.cloud;
         clustering::Dbscan dbscan;
         fitting::PcaLineFitter fitter;
         fitting::PcaLineParams lineParams;
         lineParams.maxClusters = 4096;
         lineParams.minSupport = 2;
-        std::span<std::int32_t> labels;
+        std::span<std::int32_t>& labels = data.labels;
         std::span<PickingLine> lines;
         auto ca = configureTwice("workload dbscan", [&](Arena& a) -> Status {
-            auto pc = PointCloud::create(a, c.size(), "bench.cloud");
-            if (!pc) return std::unexpected(pc.error());
-            cloud = *pc;
-            auto l = a.allocate<std::int32_t>(c.size(), "bench.labels");
-            if (!l) return std::unexpected(l.error());
-            labels = *l;
+            PICKLINE_TRY(data.carve(c.size(), a));
             auto ls = a.allocate<PickingLine>(lineParams.maxClusters, "bench.lines");
             if (!ls) return std::unexpected(ls.error());
             lines = *ls;
