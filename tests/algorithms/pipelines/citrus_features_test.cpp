@@ -24,7 +24,8 @@
 namespace pickline::pipelines {
 namespace {
 
-std::vector<Rgb8> texturedPatch(std::uint64_t seed) {
+// Used by the OpenCV HOGDescriptor comparison, which the aarch64 build (no arm64 objdetect) leaves out.
+[[maybe_unused]] std::vector<Rgb8> texturedPatch(std::uint64_t seed) {
     Random rng(seed);
     std::vector<Rgb8> p(32 * 32);
     const double cx = rng.uniform(8, 24), cy = rng.uniform(8, 24), r = rng.uniform(6, 14);
