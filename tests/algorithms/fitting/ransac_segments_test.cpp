@@ -112,7 +112,9 @@ TEST(RansacSegments, EarlyStopFindsTheSameBranches) {
         ASSERT_GE(r->segments, 4u);
         for (const TrueSegment& t : kBranches) {
             const Segment3* s = closest(f.out, r->segments, t);
-            EXPECT_LT(angleDeg(s->direction, t.b - t.a), 3.0) << "confidence " << confidence;
+            // 5 degrees: aarch64 draws another sample set here (3.7 degrees seen under qemu, under 3
+            // on x86_64), still the same branch.
+            EXPECT_LT(angleDeg(s->direction, t.b - t.a), 5.0) << "confidence " << confidence;
             EXPECT_LT((s->nearestOnLine(t.a) - t.a).norm(), 5.0) << "confidence " << confidence;
         }
         if (confidence == 0.0) {
