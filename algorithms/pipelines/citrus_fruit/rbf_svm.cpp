@@ -1,48 +1,17 @@
 #include "algorithms/pipelines/citrus_fruit/rbf_svm.hpp"
 
-#include <charconv>
+#include "algorithms/core/text_lines.hpp"
+
 #include <cmath>
 
 namespace pickline::pipelines {
 
 namespace {
 
-struct Lines {
-    std::string_view text;
-    std::size_t pos = 0;
-    int number = 0;
+using Lines = TextLines;
 
-    bool next(std::string_view& line) {
-        while (pos < text.size()) {
-            const std::size_t end = text.find('\n', pos);
-            const std::size_t stop = end == std::string_view::npos ? text.size() : end;
-            std::string_view l = text.substr(pos, stop - pos);
-            pos = stop + 1;
-            ++number;
-            while (!l.empty() && (l.back() == '\r' || l.back() == ' ' || l.back() == '\t')) l.remove_suffix(1);
-            while (!l.empty() && (l.front() == ' ' || l.front() == '\t')) l.remove_prefix(1);
-            if (l.empty() || l.front() == '#') continue;
-            line = l;
-            return true;
-        }
-        return false;
-    }
-};
-
-std::string_view word(std::string_view& line) {
-    while (!line.empty() && (line.front() == ' ' || line.front() == '\t')) line.remove_prefix(1);
-    std::size_t n = 0;
-    while (n < line.size() && line[n] != ' ' && line[n] != '\t') ++n;
-    const std::string_view w = line.substr(0, n);
-    line.remove_prefix(n);
-    return w;
-}
-
-bool number(std::string_view w, double& v) {
-    if (w.empty()) return false;
-    const auto r = std::from_chars(w.data(), w.data() + w.size(), v);
-    return r.ec == std::errc{} && r.ptr == w.data() + w.size() && std::isfinite(v);
-}
+std::string_view word(std::string_view& line) noexcept { return nextWord(line); }
+bool number(std::string_view w, double& v) noexcept { return parseNumber(w, v); }
 
 // "key v" with one number.
 bool keyValue(Lines& in, std::string_view key, double& v) {

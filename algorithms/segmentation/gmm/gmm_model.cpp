@@ -1,6 +1,7 @@
 #include "algorithms/segmentation/gmm/gmm_model.hpp"
 
-#include <charconv>
+#include "algorithms/core/text_lines.hpp"
+
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -11,45 +12,10 @@ namespace {
 
 constexpr double kLog2Pi = 1.8378770664093454836;
 
-// One line of the text at a time, with its number for messages.
-struct LineReader {
-    std::string_view text;
-    std::size_t pos = 0;
-    int number = 0;
+using LineReader = TextLines;
 
-    // The next line that is not blank or a comment; false at the end.
-    bool next(std::string_view& line) {
-        while (pos < text.size()) {
-            const std::size_t end = text.find('\n', pos);
-            const std::size_t stop = end == std::string_view::npos ? text.size() : end;
-            std::string_view l = text.substr(pos, stop - pos);
-            pos = stop + 1;
-            ++number;
-            while (!l.empty() && (l.back() == '\r' || l.back() == ' ' || l.back() == '\t')) l.remove_suffix(1);
-            while (!l.empty() && (l.front() == ' ' || l.front() == '\t')) l.remove_prefix(1);
-            if (l.empty() || l.front() == '#') continue;
-            line = l;
-            return true;
-        }
-        return false;
-    }
-};
-
-// Splits off the next whitespace-separated word.
-std::string_view word(std::string_view& line) {
-    while (!line.empty() && (line.front() == ' ' || line.front() == '\t')) line.remove_prefix(1);
-    std::size_t n = 0;
-    while (n < line.size() && line[n] != ' ' && line[n] != '\t') ++n;
-    const std::string_view w = line.substr(0, n);
-    line.remove_prefix(n);
-    return w;
-}
-
-bool number(std::string_view w, double& v) {
-    if (w.empty()) return false;
-    const auto r = std::from_chars(w.data(), w.data() + w.size(), v);
-    return r.ec == std::errc{} && r.ptr == w.data() + w.size() && std::isfinite(v);
-}
+std::string_view word(std::string_view& line) noexcept { return nextWord(line); }
+bool number(std::string_view w, double& v) noexcept { return parseNumber(w, v); }
 
 // Inverse and log-determinant of a symmetric 3x3 matrix through its Cholesky factor; false when
 // it is not positive definite.
