@@ -9,6 +9,7 @@
 #include "algorithms/core/labels.hpp"
 #include "algorithms/core/random.hpp"
 #include "algorithms/registration/depth_registration.hpp"
+#include "tests/algorithms/registration/twin_cameras.hpp"
 #include "tests/support/alloc_guard.hpp"
 
 namespace pickline::registration {
@@ -16,18 +17,7 @@ namespace {
 
 // Depth 64x48; colour twice as fine with the same field of view and no baseline, so depth pixel
 // (u, v) lands on colour pixel (2u + 1, 2v + 1) (centres at integers: 2u + 0.5 rounds up).
-constexpr int kDw = 64, kDh = 48, kCw = 128, kCh = 96;
-
-CameraModel depthCamera() {
-    CameraModel m;
-    m.intrinsics = {kDw, kDh, 60.0, 60.0, 31.5, 23.5, {0, 0, 0, 0, 0}};
-    return m;
-}
-CameraModel colourCamera() {
-    CameraModel m;
-    m.intrinsics = {kCw, kCh, 120.0, 120.0, 63.5, 47.5, {0, 0, 0, 0, 0}};
-    return m;
-}
+using namespace twin;  // NOLINT(google-build-using-namespace): the tests' camera pair
 
 struct Fixture {
     Arena arena = std::move(*Arena::create(8u << 20));

@@ -9,6 +9,7 @@
 
 #include "algorithms/core/labels.hpp"
 #include "algorithms/registration/depth_registration.hpp"
+#include "tests/algorithms/registration/twin_cameras.hpp"
 #include "tests/support/alloc_guard.hpp"
 
 namespace pickline::registration {
@@ -16,18 +17,7 @@ namespace {
 
 // Depth 64x48; colour twice as fine with the same field of view and no baseline; grid scale 2, so
 // grid cell (x, y) holds depth pixel (x, y) and is colour pixels 2x..2x+1, 2y..2y+1.
-constexpr int kDw = 64, kDh = 48, kCw = 128, kCh = 96;
-
-CameraModel depthCamera() {
-    CameraModel m;
-    m.intrinsics = {kDw, kDh, 60.0, 60.0, 31.5, 23.5, {0, 0, 0, 0, 0}};
-    return m;
-}
-CameraModel colourCamera() {
-    CameraModel m;
-    m.intrinsics = {kCw, kCh, 120.0, 120.0, 63.5, 47.5, {0, 0, 0, 0, 0}};
-    return m;
-}
+using namespace twin;  // NOLINT(google-build-using-namespace): the tests' camera pair
 
 // The colour-frame point of grid cell (x, y) at depth z (cell centre 2x + 0.5, 2y + 0.5).
 double rayX(int x) { return (2.0 * x + 0.5 - 63.5) / 120.0; }
