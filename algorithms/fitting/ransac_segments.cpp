@@ -128,10 +128,9 @@ std::uint32_t RansacSegments::countInliers(std::uint32_t n, float ax, float ay, 
     return count;
 }
 
-void RansacSegments::keepLargestRun(std::uint32_t n, const Eigen::Vector3d& origin,
-                                    const Eigen::Vector3d& direction) noexcept {
-    double tMin = 0.0;
-    double tMax = 0.0;
+bool RansacSegments::inlierExtent(std::uint32_t n, const Eigen::Vector3d& origin,
+                                  const Eigen::Vector3d& direction, double& tMin,
+                                  double& tMax) const noexcept {
     bool first = true;
     for (std::uint32_t i = 0; i < n; ++i) {
         if (inlier_[i] == 0) continue;
@@ -140,7 +139,14 @@ void RansacSegments::keepLargestRun(std::uint32_t n, const Eigen::Vector3d& orig
         if (first || t > tMax) tMax = t;
         first = false;
     }
-    if (first) return;
+    return !first;
+}
+
+void RansacSegments::keepLargestRun(std::uint32_t n, const Eigen::Vector3d& origin,
+                                    const Eigen::Vector3d& direction) noexcept {
+    double tMin = 0.0;
+    double tMax = 0.0;
+    if (!inlierExtent(n, origin, direction, tMin, tMax)) return;
     // Bins maxGap_mm wide, or wider when the extent needs more bins than there is room for.
     const double gap = static_cast<double>(params_.maxGap_mm);
     const double span = tMax - tMin;
@@ -222,14 +228,7 @@ Segment3 RansacSegments::makeSegment(std::uint32_t n, float ax, float ay, float 
     if (direction.dot(up_) < 0.0) direction = -direction;
     double tMin = 0.0;
     double tMax = 0.0;
-    bool first = true;
-    for (std::uint32_t i = 0; i < n; ++i) {
-        if (inlier_[i] == 0) continue;
-        const double t = projection(i, origin, direction);
-        if (first || t < tMin) tMin = t;
-        if (first || t > tMax) tMax = t;
-        first = false;
-    }
+    inlierExtent(n, origin, direction, tMin, tMax);
     Segment3 s;
     s.p0_mm = origin + tMin * direction;
     s.p1_mm = origin + tMax * direction;

@@ -98,6 +98,9 @@ private:
                (static_cast<double>(y_[i]) - origin.y()) * direction.y() +
                (static_cast<double>(z_[i]) - origin.z()) * direction.z();
     }
+    // The extent [tMin, tMax] of the inliers along the line; false when there are none.
+    bool inlierExtent(std::uint32_t n, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                      double& tMin, double& tMax) const noexcept;
     void keepLargestRun(std::uint32_t n, const Eigen::Vector3d& origin,
                         const Eigen::Vector3d& direction) noexcept;
     std::uint32_t removeInliers(std::uint32_t n, std::int32_t segment,

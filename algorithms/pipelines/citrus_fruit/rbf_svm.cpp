@@ -8,33 +8,28 @@ namespace pickline::pipelines {
 
 namespace {
 
-using Lines = TextLines;
-
-std::string_view word(std::string_view& line) noexcept { return nextWord(line); }
-bool number(std::string_view w, double& v) noexcept { return parseNumber(w, v); }
-
 // "key v" with one number.
-bool keyValue(Lines& in, std::string_view key, double& v) {
+bool keyValue(TextLines& in, std::string_view key, double& v) {
     std::string_view line;
-    return in.next(line) && word(line) == key && number(word(line), v) && word(line).empty();
+    return in.next(line) && nextWord(line) == key && parseNumber(nextWord(line), v) && nextWord(line).empty();
 }
 
 // "key v1 .. vn" with exactly n numbers.
-bool keyValues(Lines& in, std::string_view key, std::size_t n, double* out) {
+bool keyValues(TextLines& in, std::string_view key, std::size_t n, double* out) {
     std::string_view line;
-    if (!in.next(line) || word(line) != key) return false;
+    if (!in.next(line) || nextWord(line) != key) return false;
     for (std::size_t i = 0; i < n; ++i) {
-        if (!number(word(line), out[i])) return false;
+        if (!parseNumber(nextWord(line), out[i])) return false;
     }
-    return word(line).empty();
+    return nextWord(line).empty();
 }
 
 }  // namespace
 
 Expected<RbfSvm> RbfSvm::parse(std::string_view text, std::size_t expectedFeatures, const char* src) {
-    Lines in{text};
+    TextLines in{text};
     std::string_view line;
-    if (!in.next(line) || word(line) != "pickline-svm" || word(line) != "1" || !word(line).empty()) {
+    if (!in.next(line) || nextWord(line) != "pickline-svm" || nextWord(line) != "1" || !nextWord(line).empty()) {
         return PICKLINE_FAIL(ErrorCode::kFormat, "%s: not a pickline SVM file (first line 'pickline-svm 1')", src);
     }
     RbfSvm svm;

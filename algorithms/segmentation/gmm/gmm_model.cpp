@@ -12,11 +12,6 @@ namespace {
 
 constexpr double kLog2Pi = 1.8378770664093454836;
 
-using LineReader = TextLines;
-
-std::string_view word(std::string_view& line) noexcept { return nextWord(line); }
-bool number(std::string_view w, double& v) noexcept { return parseNumber(w, v); }
-
 // Inverse and log-determinant of a symmetric 3x3 matrix through its Cholesky factor; false when
 // it is not positive definite.
 bool invertSpd(const std::array<double, 9>& a, std::array<double, 9>& inv, double& logDet) {
@@ -52,14 +47,14 @@ bool invertSpd(const std::array<double, 9>& a, std::array<double, 9>& inv, doubl
     return true;
 }
 
-Expected<std::size_t> readCount(LineReader& in, const char* src, const char* key) {
+Expected<std::size_t> readCount(TextLines& in, const char* src, const char* key) {
     std::string_view line;
     if (!in.next(line)) {
         return PICKLINE_FAIL(ErrorCode::kParse, "%s: ends before '%s N'", src, key);
     }
-    const std::string_view k = word(line);
+    const std::string_view k = nextWord(line);
     double n = 0.0;
-    if (k != key || !number(word(line), n) || !word(line).empty() || n < 1.0 ||
+    if (k != key || !parseNumber(nextWord(line), n) || !nextWord(line).empty() || n < 1.0 ||
         n > static_cast<double>(GaussianMixture::kMaxComponents) || n != std::floor(n)) {
         return PICKLINE_FAIL(ErrorCode::kParse, "%s:%d: expected '%s N' with N 1..%zu", src,
                              in.number, key, GaussianMixture::kMaxComponents);
@@ -67,7 +62,7 @@ Expected<std::size_t> readCount(LineReader& in, const char* src, const char* key
     return static_cast<std::size_t>(n);
 }
 
-Status readMixture(LineReader& in, const char* src, const char* key, GaussianMixture& mix) {
+Status readMixture(TextLines& in, const char* src, const char* key, GaussianMixture& mix) {
     auto count = readCount(in, src, key);
     if (!count) return std::unexpected(count.error());
     mix.count = *count;
@@ -80,9 +75,9 @@ Status readMixture(LineReader& in, const char* src, const char* key, GaussianMix
         }
         GmmComponent& c = mix.components[j];
         double v[13];
-        bool ok = word(line) == "component";
-        for (double& x : v) ok = ok && number(word(line), x);
-        ok = ok && word(line).empty();
+        bool ok = nextWord(line) == "component";
+        for (double& x : v) ok = ok && parseNumber(nextWord(line), x);
+        ok = ok && nextWord(line).empty();
         if (!ok) {
             return PICKLINE_FAIL(ErrorCode::kParse,
                                  "%s:%d: expected 'component weight r g b' and 9 covariance values",
@@ -144,24 +139,24 @@ double GmmModel::posteriorForeground(double r, double g, double b) const noexcep
 }
 
 Expected<GmmModel> parseGmmModel(std::string_view text, const char* src) {
-    LineReader in{text};
+    TextLines in{text};
     GmmModel model;
     std::string_view line;
-    if (!in.next(line) || word(line) != "pickline-gmm" || word(line) != "1" || !word(line).empty()) {
+    if (!in.next(line) || nextWord(line) != "pickline-gmm" || nextWord(line) != "1" || !nextWord(line).empty()) {
         return PICKLINE_FAIL(ErrorCode::kFormat, "%s: not a pickline GMM file (first line 'pickline-gmm 1')",
                              src);
     }
-    if (!in.next(line) || word(line) != "crop") {
+    if (!in.next(line) || nextWord(line) != "crop") {
         return PICKLINE_FAIL(ErrorCode::kParse, "%s:%d: expected 'crop NAME'", src, in.number);
     }
-    const std::string_view crop = word(line);
-    if (crop.empty() || crop.size() >= model.crop.size() || !word(line).empty()) {
+    const std::string_view crop = nextWord(line);
+    if (crop.empty() || crop.size() >= model.crop.size() || !nextWord(line).empty()) {
         return PICKLINE_FAIL(ErrorCode::kParse, "%s:%d: expected 'crop NAME' (1..31 characters)", src,
                              in.number);
     }
     std::memcpy(model.crop.data(), crop.data(), crop.size());
-    if (!in.next(line) || word(line) != "prior_foreground" || !number(word(line), model.priorForeground) ||
-        !word(line).empty()) {
+    if (!in.next(line) || nextWord(line) != "prior_foreground" || !parseNumber(nextWord(line), model.priorForeground) ||
+        !nextWord(line).empty()) {
         return PICKLINE_FAIL(ErrorCode::kParse, "%s:%d: expected 'prior_foreground P'", src, in.number);
     }
     if (!(model.priorForeground > 0.0 && model.priorForeground < 1.0)) {
