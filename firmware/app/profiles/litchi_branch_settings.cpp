@@ -24,9 +24,30 @@ constexpr KeySpec kKeys[] = {
     enumKey<&S::geometry>("geometry", kGeometries,
                           "image stages on the reduced colour label map, or on the depth-aligned map",
                           "depth_aligned is the litchi paper's Sec. II-B; colour_grid keeps thin twigs whole"),
+    numberKey<&S::gridScale>("grid_scale", 1, 8, "px",
+                             "colour_grid: colour pixels per grid cell side (the label map is reduced by it)",
+                             "pipeline choice: 2 keeps 2-6 mm twigs whole at 1.2 m; 3 or 4 are faster and lose recall"),
     boolKey<&S::removeThickBranches>("remove_thick_branches",
                                      "colour_grid: remove main branches (wider than a twig in mm) first",
                                      "main branches share the twig label and would win the pruning"),
+    numberKey<&S::thickCoreHalfWidth_mm>("thick_core_half_width_mm", 0.5, 100, "mm",
+                                         "colour_grid: half-width from which a twig pixel is a main branch",
+                                         "pipeline choice: fruit-bearing twigs are at most 6 mm thick, main branches 18 mm"),
+    boolKey<&S::pointsAlongTwig>("points_along_twig",
+                                 "colour_grid: skeleton depth fitted along each path; false: nearest depth sample per cell",
+                                 "pipeline choice: ToF depth drops out on thin twigs"),
+    numberKey<&S::pointSpacing_mm>("point_spacing_mm", 0.5, 50, "mm",
+                                   "points_along_twig: path length per 3D skeleton point",
+                                   "about one grid cell at the far end of the working range"),
+    numberKey<&S::depthOutlier_mm>("depth_outlier_mm", 1, 500, "mm",
+                                   "points_along_twig: a depth seed this far from the path's depth fit is dropped",
+                                   "a twig's depth varies by a few mm; leaves and fruit behind it by more"),
+    numberKey<&S::minPathLength_mm>("min_path_length_mm", 0, 1000, "mm",
+                                    "points_along_twig: skeleton regions shorter than this give no points (0 keeps all)",
+                                    "pipeline choice: the stalk pieces fruits cut off around a bunch"),
+    numberKey<&S::fruitSeedRadius_cells>("fruit_seed_radius_cells", 0, 6, "cells",
+                                         "points_along_twig: a path without depth on twig takes seeds from fruit within this radius (0: none)",
+                                         "pipeline choice: the bunch a twig bears is where ToF depth survives"),
     numberKey<&S::fruitWindow_px>("fruit_window_px", 0, 31, "px",
                                   "side of the window searched for fruit around a twig pixel (odd); 0: per geometry",
                                   "litchi paper Sec. II-B-2 step (2): 7x7"),
@@ -73,7 +94,14 @@ const SectionSpec& litchiBranchSection() { return kSection; }
 pipelines::LitchiBranchParams litchiBranchParams(const Config& config, const LitchiBranchSettings& s) {
     pipelines::LitchiBranchParams p;
     p.geometry = s.geometry;
+    p.grid.scale = s.gridScale;
     p.removeThickBranches = s.removeThickBranches;
+    p.thickBranches.coreHalfWidth_mm = static_cast<float>(s.thickCoreHalfWidth_mm);
+    p.pointsAlongTwig = s.pointsAlongTwig;
+    p.skeletonPoints.spacing_mm = static_cast<float>(s.pointSpacing_mm);
+    p.skeletonPoints.outlier_mm = static_cast<float>(s.depthOutlier_mm);
+    p.skeletonPoints.minPathLength_mm = static_cast<float>(s.minPathLength_mm);
+    p.skeletonPoints.fruitRadius = s.fruitSeedRadius_cells;
     p.registration.minDepth_mm = config.registration.minDepth_mm;
     p.registration.maxDepth_mm = config.registration.maxDepth_mm;
     p.holeFill.connectivity = s.holeFillConnectivity;

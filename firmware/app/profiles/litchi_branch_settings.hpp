@@ -12,7 +12,14 @@ namespace pickline {
 
 struct LitchiBranchSettings {
     pipelines::LitchiBranchGeometry geometry = pipelines::LitchiBranchGeometry::kColourGrid;
+    int gridScale = 2;                    // colour_grid: colour pixels per grid cell side
     bool removeThickBranches = true;      // main branches are labelled twig too; see the pipeline
+    double thickCoreHalfWidth_mm = 5.0;   // twigs are at most 6 mm thick, main branches 18 mm
+    bool pointsAlongTwig = true;          // colour_grid: depth carried along each skeleton path
+    double pointSpacing_mm = 2.0;
+    double depthOutlier_mm = 12.0;
+    double minPathLength_mm = 30.0;       // shorter skeleton regions (stalk pieces) give no points
+    int fruitSeedRadius_cells = 6;        // 0: no depth seeds from the bunch a twig bears
     int fruitWindow_px = 0;               // 0: the paper's 7x7 at depth resolution, per geometry
     int holeFillConnectivity = 4;         // imfill's 2-D default (paper ref. [45])
     int maxSpurLength_px = 0;             // 0: 10 px at depth resolution, per geometry
