@@ -108,7 +108,11 @@ int main(int argc, char** argv) {
     if (replays.empty() && wantsFrames) replays = defaultReplays(scenes);
     pickline::bench::registerStageBenchmarks();
     pickline::bench::registerProfileBenchmarks(replays);
-    benchmark::RunSpecifiedBenchmarks();
+    const std::size_t ran = benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();
+    if (ran == 0) {
+        std::fprintf(stderr, "pickline-bench: no benchmark matched the filter\n");
+        return 1;
+    }
     return pickline::bench::benchmarkFailures() == 0 ? 0 : 1;
 }

@@ -12,11 +12,14 @@
 
 #include "algorithms/clustering/adaptive_dbscan.hpp"
 #include "algorithms/clustering/dbscan.hpp"
+#include "algorithms/clustering/density_peaks.hpp"
 #include "algorithms/clustering/euclidean_clustering.hpp"
 #include "algorithms/clustering/grid_index.hpp"
 #include "algorithms/core/labels.hpp"
 #include "algorithms/core/point_cloud.hpp"
+#include "algorithms/core/random.hpp"
 #include "algorithms/fitting/pca_line.hpp"
+#include "algorithms/fitting/ransac_segments.hpp"
 #include "algorithms/morphology/fruitless_twig_filter.hpp"
 #include "algorithms/morphology/hole_fill.hpp"
 #include "algorithms/registration/depth_registration.hpp"
@@ -26,6 +29,8 @@
 #include "drivers/replay/replay_source.hpp"
 #include "firmware/app/profile_registry.hpp"
 #include "firmware/app/profile_settings.hpp"
+#include "firmware/app/segmenter_registry.hpp"
+#include "firmware/app/command_line.hpp"
 #include "firmware/app/frame_targets.hpp"
 #include "firmware/config/config.hpp"
 #include "tools/bench/npy_file.hpp"
@@ -223,6 +228,61 @@ void pcaLines(benchmark::State& state, const char* workload) {
     state.counters["lines"] = fitted;
 }
 
+// Density peaks (citrus paper Sec. 2.2.3) with the paper's parameters on a fruit cloud.
+void densityPeaks(benchmark::State& state, const char* workload) {
+    const Cloud c = makeCloud(spec(workload));
+    CloudAndLabels data;
+    PointCloud& cloud = data.cloud;
+    clustering::DensityPeaks peaks;
+    std::span<std::int32_t>& labels = data.labels;
+    clustering::DensityPeaksParams params;
+    params.maxPoints = c.size();
+    params.maxClusters = 4096;
+    auto arena = configureTwice("density_peaks", [&](Arena& a) -> Status {
+        PICKLINE_TRY(data.carve(c.size(), a));
+        return peaks.configure(params, a);
+    });
+    fillCloud(c, cloud);
+    std::uint32_t clusters = 0;
+    for (auto _ : state) {
+        auto r = peaks.process(cloud, labels);
+        if (!r) return failed(state, r.error());
+        clusters = r->clusterCount;
+    }
+    state.counters["points"] = static_cast<double>(c.size());
+    state.counters["clusters"] = clusters;
+}
+
+// RANSAC multiple 3D segments (guava paper Sec. 2.2.3, the guava_pose defaults) on a twig cloud;
+// the generator is re-seeded every run, as the profile does every frame.
+void ransacSegments(benchmark::State& state, const char* workload) {
+    const Cloud c = makeCloud(spec(workload));
+    CloudAndLabels data;
+    PointCloud& cloud = data.cloud;
+    fitting::RansacSegments ransac;
+    fitting::RansacSegmentsParams params;
+    params.maxPoints = c.size();
+    params.maxSegments = 256;
+    std::span<fitting::Segment3> segments;
+    auto arena = configureTwice("ransac_segments", [&](Arena& a) -> Status {
+        PICKLINE_TRY(data.carve(c.size(), a));
+        auto out = a.allocate<fitting::Segment3>(params.maxSegments, "bench.segments");
+        if (!out) return std::unexpected(out.error());
+        segments = *out;
+        return ransac.configure(params, a);
+    });
+    fillCloud(c, cloud);
+    std::uint32_t found = 0;
+    for (auto _ : state) {
+        Random random(kWorkloadSeed);
+        auto r = ransac.detect(cloud, random, segments, data.labels);
+        if (!r) return failed(state, r.error());
+        found = r->segments;
+    }
+    state.counters["points"] = static_cast<double>(c.size());
+    state.counters["segments"] = found;
+}
+
 // ---- masks ---------------------------------------------------------------------------------
 
 template <typename Thinning>
@@ -391,6 +451,27 @@ void litchiStage(benchmark::State& state, const ReplayFrames* f, int stage) {
     state.counters["depth_px"] = static_cast<double>(stages.w) * stages.h;
 }
 
+// ---- segmenters ---------------------------------------------------------------------------
+
+// The configuration's segmenter (--config: pipeline.segmenter with its model files) on the
+// replay's colour frames, one frame per iteration, as the frame loop calls it.
+void segmenterSuite(benchmark::State& state, const ReplayFrames* f, std::shared_ptr<Segmenter> segmenter) {
+    std::vector<std::uint8_t> labels(static_cast<std::size_t>(f->colourWidth) * static_cast<std::size_t>(f->colourHeight));
+    auto arena = configureTwice(segmenter->description(), [&](Arena& a) -> Status {
+        return segmenter->configure(f->colourWidth, f->colourHeight, a);
+    });
+    const LabelView out = LabelView::packed(labels.data(), f->colourWidth, f->colourHeight);
+    std::size_t next = 0;
+    for (auto _ : state) {
+        const auto colour = ConstColourView::packed(f->colour[next].data(), f->colourWidth, f->colourHeight);
+        next = (next + 1) % f->colour.size();
+        arena->resetFrame();
+        if (auto s = segmenter->segment(colour, out); !s) return failed(state, s.error());
+        benchmark::ClobberMemory();
+    }
+    state.counters["colour_px"] = static_cast<double>(f->colourWidth) * f->colourHeight;
+}
+
 // ---- whole profiles ------------------------------------------------------------------------
 
 const char* profileForCrop(const std::string& crop) {
@@ -456,6 +537,30 @@ void wholeProfile(benchmark::State& state, const ReplayFrames* f, const ProfileE
     state.counters["arena_MiB"] = static_cast<double>(arena->capacity()) / (1024.0 * 1024.0);
 }
 
+// The segmenter --config names (null without --config or with `truth`); start-up code, so a
+// model that does not load ends the run with its message.
+struct ConfiguredSegmenter {
+    std::shared_ptr<Segmenter> segmenter;
+    const char* kind = "";  // the configuration's name for it: gmm, dnn
+};
+
+ConfiguredSegmenter configuredSegmenter() {
+    if (configPath().empty()) return {};
+    ProfileSettings settings;
+    const std::vector<SectionBinding> sections = bindProfileSections(settings);
+    auto config = loadConfig(configPath().c_str(), sections);
+    if (!config) {
+        std::fprintf(stderr, "pickline-bench: %s\n", config.error().message());
+        std::exit(1);
+    }
+    auto made = makeSegmenter(*config, settings);
+    if (!made) {
+        std::fprintf(stderr, "pickline-bench: %s\n", made.error().message());
+        std::exit(1);
+    }
+    return {std::shared_ptr<Segmenter>(std::move(*made)), segmenterName(config->pipeline.segmenter)};
+}
+
 int& fixedIterations() {
     static int n = 0;
     return n;
@@ -492,6 +597,10 @@ void registerStageBenchmarks() {
     for (const char* w : {"fruit_20000", "fruit_50000", "fruit_100000"}) {
         add((std::string("euclidean/") + w), euclidean, w)->Unit(benchmark::kMicrosecond);
     }
+    add("density_peaks/fruit_20000", densityPeaks, "fruit_20000")->Unit(benchmark::kMicrosecond);
+    for (const char* w : {"twig_800", "twig_5000"}) {
+        add((std::string("ransac_segments/") + w), ransacSegments, w)->Unit(benchmark::kMicrosecond);
+    }
     for (const char* w : {"mask_512x424", "mask_1920x1080"}) {
         add((std::string("thinning/") + w), thinning<skeleton::ZhangSuenThinning>, w)
             ->Unit(benchmark::kMicrosecond);
@@ -509,7 +618,12 @@ void registerProfileBenchmarks(const std::vector<std::string>& replayDirs) {
         if (!loadFrames(dir, f)) continue;
         replays.push_back(std::move(f));
     }
+    const ConfiguredSegmenter segmenter = configuredSegmenter();
     for (const ReplayFrames& f : replays) {
+        if (segmenter.segmenter) {
+            add(std::string("segment/") + segmenter.kind + "/" + f.name, segmenterSuite, &f, segmenter.segmenter)
+                ->Unit(benchmark::kMillisecond);
+        }
         if (f.crop == "litchi") {
             for (int s = 0; s < 6; ++s) {
                 const std::string name = std::string("litchi_stage/") + kStageNames[s] + "/" + f.name;
