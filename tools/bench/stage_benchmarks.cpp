@@ -121,26 +121,34 @@ void gridBuild(benchmark::State& state, const char* workload) {
     state.counters["points"] = static_cast<double>(c.size());
 }
 
-void dbscanFixed(benchmark::State& state, const char* workload) {
+// A clustering stage on a workload cloud: configure(arena, points) carves the stage, cluster(cloud,
+// labels) runs it once and returns its result (with clusterCount).
+template <typename Configure, typename Cluster>
+void clusteringSuite(benchmark::State& state, const char* workload, const char* what, Configure&& configure,
+                     Cluster&& cluster) {
     const Cloud c = makeCloud(spec(workload));
     CloudAndLabels data;
-    PointCloud& cloud = data.cloud;
-    clustering::Dbscan dbscan;
-    std::span<std::int32_t>& labels = data.labels;
-    auto arena = configureTwice("dbscan", [&](Arena& a) -> Status {
+    auto arena = configureTwice(what, [&](Arena& a) -> Status {
         PICKLINE_TRY(data.carve(c.size(), a));
-        return dbscan.configure(c.size(), a);
+        return configure(a, c.size());
     });
-    fillCloud(c, cloud);
-    const auto params = twigDbscanParams();
+    fillCloud(c, data.cloud);
     std::uint32_t clusters = 0;
     for (auto _ : state) {
-        auto r = dbscan.process(cloud, params, labels);
+        auto r = cluster(data.cloud, data.labels);
         if (!r) return failed(state, r.error());
         clusters = r->clusterCount;
     }
     state.counters["points"] = static_cast<double>(c.size());
     state.counters["clusters"] = clusters;
+}
+
+void dbscanFixed(benchmark::State& state, const char* workload) {
+    clustering::Dbscan dbscan;
+    const auto params = twigDbscanParams();
+    clusteringSuite(
+        state, workload, "dbscan", [&](Arena& a, std::size_t n) { return dbscan.configure(n, a); },
+        [&](const PointCloud& cloud, std::span<std::int32_t> labels) { return dbscan.process(cloud, params, labels); });
 }
 
 void dbscanAdaptive(benchmark::State& state, const char* workload) {
@@ -176,25 +184,11 @@ clustering::EuclideanClusteringParams fruitClusteringParams() {
 }
 
 void euclidean(benchmark::State& state, const char* workload) {
-    const Cloud c = makeCloud(spec(workload));
-    CloudAndLabels data;
-    PointCloud& cloud = data.cloud;
     clustering::EuclideanClustering clustering;
-    std::span<std::int32_t>& labels = data.labels;
-    auto arena = configureTwice("euclidean", [&](Arena& a) -> Status {
-        PICKLINE_TRY(data.carve(c.size(), a));
-        return clustering.configure(c.size(), a);
-    });
-    fillCloud(c, cloud);
     const auto params = fruitClusteringParams();
-    std::uint32_t clusters = 0;
-    for (auto _ : state) {
-        auto r = clustering.process(cloud, params, labels);
-        if (!r) return failed(state, r.error());
-        clusters = r->clusterCount;
-    }
-    state.counters["points"] = static_cast<double>(c.size());
-    state.counters["clusters"] = clusters;
+    clusteringSuite(
+        state, workload, "euclidean", [&](Arena& a, std::size_t n) { return clustering.configure(n, a); },
+        [&](const PointCloud& cloud, std::span<std::int32_t> labels) { return clustering.process(cloud, params, labels); });
 }
 
 void pcaLines(benchmark::State& state, const char* workload) {
@@ -230,27 +224,16 @@ void pcaLines(benchmark::State& state, const char* workload) {
 
 // Density peaks (citrus paper Sec. 2.2.3) with the paper's parameters on a fruit cloud.
 void densityPeaks(benchmark::State& state, const char* workload) {
-    const Cloud c = makeCloud(spec(workload));
-    CloudAndLabels data;
-    PointCloud& cloud = data.cloud;
     clustering::DensityPeaks peaks;
-    std::span<std::int32_t>& labels = data.labels;
     clustering::DensityPeaksParams params;
-    params.maxPoints = c.size();
     params.maxClusters = 4096;
-    auto arena = configureTwice("density_peaks", [&](Arena& a) -> Status {
-        PICKLINE_TRY(data.carve(c.size(), a));
-        return peaks.configure(params, a);
-    });
-    fillCloud(c, cloud);
-    std::uint32_t clusters = 0;
-    for (auto _ : state) {
-        auto r = peaks.process(cloud, labels);
-        if (!r) return failed(state, r.error());
-        clusters = r->clusterCount;
-    }
-    state.counters["points"] = static_cast<double>(c.size());
-    state.counters["clusters"] = clusters;
+    clusteringSuite(
+        state, workload, "density_peaks",
+        [&](Arena& a, std::size_t n) {
+            params.maxPoints = n;
+            return peaks.configure(params, a);
+        },
+        [&](const PointCloud& cloud, std::span<std::int32_t> labels) { return peaks.process(cloud, labels); });
 }
 
 // RANSAC multiple 3D segments (guava paper Sec. 2.2.3, the guava_pose defaults) on a twig cloud;
