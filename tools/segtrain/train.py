@@ -2,7 +2,7 @@
 """Trains, exports, evaluates and times the background / fruit / twig segmentation model that the
 firmware's DNN segmenter runs through OpenCV dnn (models/seg/README.md).
 
-  generate   renders the training, validation and held-out replay folders with pickline-scenegen
+  generate   renders the training and held-out replay folders with pickline-scenegen
              (all three crops, both sensors, three lights; seeds listed by `generate --list`)
   train      trains on replay folders and/or LabelMe folders, checkpointing every epoch, then
              exports ONNX, checks OpenCV dnn against PyTorch, writes the card and the fixture
@@ -13,7 +13,8 @@ firmware's DNN segmenter runs through OpenCV dnn (models/seg/README.md).
   rasterise  writes the label maps of a LabelMe folder as PNGs (to look at them)
 
   /usr/bin/python3 tools/segtrain/train.py generate --scenegen build/host-release/tools/scenegen/pickline-scenegen --out /tmp/segtrain
-  /usr/bin/python3 tools/segtrain/train.py train --train /tmp/segtrain/train-* --val /tmp/segtrain/val-* \
+  /usr/bin/python3 tools/segtrain/train.py train --train /tmp/segtrain/train-* \
+      --val scenes/litchi-kinect-v2 scenes/guava-d435i scenes/citrus-d435i \
       --out models/seg/demo-seg.onnx --fixture tests/data/segmentation/demo-seg-fixture \
       --checkpoint /tmp/segtrain/demo-seg.ckpt
   /usr/bin/python3 tools/segtrain/train.py evaluate --model models/seg/demo-seg.onnx /tmp/segtrain/held-*
@@ -38,16 +39,17 @@ CROPS = ("litchi", "guava", "citrus")
 SENSORS = ("kinect-v2", "d435i")
 LIGHTS = ("overcast", "sunny", "backlit")
 # Seeds no test uses (tests and other models use 1-303, 2024, 5101-5302, 7001, 31337), seed =
-# base + 100 * crop + 10 * sensor + light. Training has every crop, sensor and light; validation
-# and held-out have every crop and sensor, each under one light (rotating, so all three occur).
-SPLITS = {"train": 6000, "held": 7500, "val": 6500}
+# base + 100 * crop + 10 * sensor + light. Training has every crop, sensor and light; held-out
+# has every crop and sensor, each under one light (rotating, so all three occur). Validation
+# during training (monitoring only) can use the bundled scenes/ folders, seeds of their own.
+SPLITS = {"train": 6000, "held": 7500}
 
 
 def split_folders(root, split):
     out = []
     for c, crop in enumerate(CROPS):
         for s, sensor in enumerate(SENSORS):
-            lights = range(len(LIGHTS)) if split == "train" else [(c + s + (split == "held")) % len(LIGHTS)]
+            lights = range(len(LIGHTS)) if split == "train" else [(c + s + 1) % len(LIGHTS)]
             for l in lights:
                 seed = SPLITS[split] + 100 * c + 10 * s + l
                 out.append((os.path.join(root, "%s-%s-%s-%s-s%d" % (split, crop, sensor, LIGHTS[l], seed)),
@@ -56,7 +58,7 @@ def split_folders(root, split):
 
 
 def cmd_generate(args):
-    frames = {"train": args.train_frames, "val": args.val_frames, "held": args.held_frames}
+    frames = {"train": args.train_frames, "held": args.held_frames}
     for split in SPLITS:
         for folder, crop, sensor, light, seed in split_folders(args.out, split):
             cmd = [args.scenegen, "--crop", crop, "--sensor", sensor, "--light", light, "--seed", str(seed),
@@ -291,9 +293,28 @@ def write_fixture(folder, model_path, image, logits, diff):
     logits.astype("<f4").tofile(os.path.join(folder, "logits.f32"))
     with open(os.path.join(folder, "logits.txt"), "w") as f:
         f.write("float32 little-endian nchw %s\n" % " ".join(map(str, logits.shape)))
-    with open(os.path.join(folder, "model.sha256"), "w") as f:
-        f.write("%s  %s\n" % (model_card.sha256_of(model_path), os.path.basename(model_path)))
+    name = os.path.basename(model_path)
+    with open(os.path.join(folder, "README.md"), "w") as f:
+        f.write(FIXTURE_README % {"model": name, "sha256": model_card.sha256_of(model_path),
+                                  "w": image.shape[1], "h": image.shape[0],
+                                  "shape": " x ".join(map(str, logits.shape)), "diff": diff})
     print("wrote the fixture in %s (OpenCV dnn within %.3g of these logits)" % (folder, diff), flush=True)
+
+
+FIXTURE_README = """# OpenCV dnn against PyTorch: fixture of %(model)s
+
+Written by `tools/segtrain/train.py train --fixture` with the model of sha256
+`%(sha256)s`.
+
+- `input.png`: 8-bit RGB, %(w)dx%(h)d, the card's input size (so no resize is involved).
+- `logits.f32`: PyTorch's output for it, float32 little-endian, NCHW, shape in `logits.txt`
+  (`float32 little-endian nchw 1 C H W`; here %(shape)s), channels in the card's `classes` order.
+
+The network's input is the card's preprocessing of `input.png`: value x scale, then
+(v - mean[c]) / std[c] per channel in the card's channel order, NCHW. OpenCV dnn's output for
+that input differed from these logits by at most %(diff).3g when they were written; the tests
+allow 1e-4 (largest absolute difference).
+"""
 
 
 # ---------------------------------------------------------------------------------------------
@@ -372,27 +393,33 @@ def cmd_time(args):
     rng = np.random.default_rng(1)
     colour = rng.integers(0, 256, (args.colour_height, args.colour_width, 3), dtype=np.uint8)
     blob = card_input(card, colour)
+    load = os.getloadavg()[0]
     net.setInput(blob)
     for _ in range(args.warmup):
         net.forward()
-    forward, whole = [], []
+    # Wall time, and the process's CPU time: on a shared machine the CPU time is what the pass
+    # costs one core; the wall time also holds the waits for the other processes.
+    forward, forward_cpu, whole, whole_cpu = [], [], [], []
     for _ in range(args.runs):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         net.setInput(blob)
         net.forward()
         forward.append(time.perf_counter() - t)
+        forward_cpu.append(time.process_time() - c)
     for _ in range(args.runs):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         net.setInput(card_input(card, colour))
         pred = np.argmax(net.forward()[0], 0).astype(np.uint8)
         samples.labels_at_colour_size(pred, args.colour_width, args.colour_height)
         whole.append(time.perf_counter() - t)
+        whole_cpu.append(time.process_time() - c)
     ms = lambda v: "median %.2f ms, min %.2f, max %.2f" % (1e3 * np.median(v), 1e3 * min(v), 1e3 * max(v))
-    print("OpenCV %s dnn, 1 thread, input %dx%d, %d runs after %d warm-up; load average %.2f" %
-          (cv2.__version__, inp["width"], inp["height"], args.runs, args.warmup, os.getloadavg()[0]))
-    print("  forward pass: %s" % ms(forward))
-    print("  with the Python preprocessing from %dx%d, argmax and nearest upscaling: %s" %
-          (args.colour_width, args.colour_height, ms(whole)))
+    print("OpenCV %s dnn, 1 thread, input %dx%d, %d runs after %d warm-up; load average %.2f before, %.2f after" %
+          (cv2.__version__, inp["width"], inp["height"], args.runs, args.warmup, load, os.getloadavg()[0]))
+    print("  forward pass:   wall %s; CPU %s" % (ms(forward), ms(forward_cpu)))
+    print("  with the Python preprocessing from %dx%d, argmax and nearest upscaling:" %
+          (args.colour_width, args.colour_height))
+    print("                  wall %s; CPU %s" % (ms(whole), ms(whole_cpu)))
     return 0
 
 
@@ -416,7 +443,6 @@ def main():
     g.add_argument("--scenegen", required=True, help="the pickline-scenegen executable")
     g.add_argument("--out", required=True, help="folder for the replay folders (e.g. under /tmp)")
     g.add_argument("--train-frames", type=int, default=10)
-    g.add_argument("--val-frames", type=int, default=2)
     g.add_argument("--held-frames", type=int, default=4)
     g.add_argument("--list", action="store_true", help="print the commands only")
 
@@ -432,16 +458,16 @@ def main():
     t.add_argument("--checkpoint", help="saved after every epoch; an existing one is resumed")
     t.add_argument("--width", type=int, default=320, help="network input width (multiple of 16)")
     t.add_argument("--height", type=int, default=192, help="network input height (multiple of 16)")
-    t.add_argument("--epochs", type=int, default=20)
+    t.add_argument("--epochs", type=int, default=32)
     t.add_argument("--steps-per-epoch", type=int, default=25, help="a checkpoint after each epoch")
     t.add_argument("--batch", type=int, default=16, help="windows per step")
-    t.add_argument("--crop", type=int, default=96, help="window size (a multiple of 16)")
+    t.add_argument("--crop", type=int, default=64, help="window size (a multiple of 16)")
     t.add_argument("--lr", type=float, default=4e-3, help="peak of the one-cycle schedule")
     t.add_argument("--weight-decay", type=float, default=1e-4)
     t.add_argument("--weight-power", type=float, default=0.5,
                    help="class weight = frequency ** -power (0: unweighted)")
     t.add_argument("--dice-weight", type=float, default=1.0, help="weight of the (1 - soft Dice) term")
-    t.add_argument("--val-every", type=int, default=1)
+    t.add_argument("--val-every", type=int, default=4)
     t.add_argument("--seed", type=int, default=1)
     t.add_argument("--threads", type=int, default=1, help="torch threads")
     t.add_argument("--opset", type=int, default=11)

@@ -223,7 +223,7 @@ class TrainFromLabelMeTest(unittest.TestCase):
             self.assertEqual(open(os.path.join(fixture, "logits.txt")).read(), "float32 little-endian nchw 1 3 48 64\n")
             self.assertEqual(os.path.getsize(os.path.join(fixture, "logits.f32")), 4 * 3 * 48 * 64)
             # The checkpoint resumes only its own command line.
-            run = subprocess.run(cmd[:-2] + ["3"], capture_output=True, text=True)
+            run = subprocess.run(cmd[:-1] + ["3"], capture_output=True, text=True)
             self.assertNotEqual(run.returncode, 0)
             self.assertIn("was written by another command line", run.stderr + run.stdout)
 
