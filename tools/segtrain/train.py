@@ -269,7 +269,7 @@ def cmd_train(args):
 
 
 def checkpoint_key(args):
-    # A checkpoint resumes only the command line that wrote it (minus where it is kept).
+    # A checkpoint resumes only the command line that wrote it.
     return [a for a in sys.argv[1:]]
 
 
