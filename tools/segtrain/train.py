@@ -347,8 +347,13 @@ def cmd_evaluate(args):
         out_dir = os.path.join(args.pred_out, os.path.basename(folder.rstrip("/"))) if args.pred_out else None
         lines = []
         for name, colour, truth in samples.replay_frames(folder):
-            net.setInput(card_input(card, colour))
-            pred = np.argmax(net.forward()[0], 0).astype(np.uint8)
+            if args.ceiling:
+                # What a perfect network at this output size would score: the truth's majority class.
+                fr = samples.class_fractions(truth, card["output"]["width"], card["output"]["height"])
+                pred = np.argmax(fr, 0).astype(np.uint8)
+            else:
+                net.setInput(card_input(card, colour))
+                pred = np.argmax(net.forward()[0], 0).astype(np.uint8)
             h, w = truth.shape
             full = samples.labels_at_colour_size(pred, w, h)
             conf += samples.confusion(truth, full)
@@ -479,6 +484,8 @@ def main():
     e.add_argument("--pred-out", help="write the predicted label maps here, one folder per replay folder")
     e.add_argument("--evaluator", help="pickline-evaluate: score the written maps with it too")
     e.add_argument("--threads", type=int, default=1)
+    e.add_argument("--ceiling", action="store_true",
+                   help="score the truth's majority class per output pixel instead of the model")
 
     m = sub.add_parser("time", help="OpenCV dnn time per frame on one thread")
     m.add_argument("--model", required=True)
