@@ -184,12 +184,12 @@ def cmd_train(args):
     rng = np.random.default_rng(args.seed)
     torch.set_num_threads(args.threads)
     cv2.setNumThreads(1)
-    class_map = labelme.parse_class_map(args.class_map) if args.labelme else {}
     if args.labelme and not args.class_map:
         raise SystemExit("segtrain: --labelme needs --class-map")
+    class_map = labelme.parse_class_map(args.class_map) if args.labelme else {}
     w, h = args.width, args.height
     t0 = time.time()
-    images, targets, _, names = load_sets(args.train, args.labelme, class_map, w, h, False)
+    images, targets, _, _ = load_sets(args.train, args.labelme, class_map, w, h, False)
     val_images, _, val_full, _ = load_sets(args.val, [], {}, w, h, True) if args.val else (None, None, None, None)
     weights, freq = class_weights(targets, args.weight_power)
     print("training frames %d (%.0f s to load); class shares %s; loss weights %s" %
@@ -377,7 +377,6 @@ def cmd_evaluate(args):
                                 out_dir, "--json", report], check=True, stdout=subprocess.DEVNULL)
                 with open(report) as f:
                     evaluator_total += np.asarray(json.load(f)["segmentation"]["confusion"], np.int64)
-    iou = samples.ious(total)
     print("held out, %d frames, %d pixels at colour resolution: %s" % (frames, total.sum(), iou_text(total)))
     if args.evaluator and args.pred_out:
         # The evaluator counts leaf as background as this tool does; classes 4 and 5 never occur here.
