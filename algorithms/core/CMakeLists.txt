@@ -5,7 +5,9 @@ add_library(pickline_core STATIC
   error.cpp
   labels.cpp
   point_cloud.cpp
-  rigid_transform.cpp)
+  rigid_transform.cpp
+  sha256.cpp
+  toml_text.cpp)
 add_library(pickline::core ALIAS pickline_core)
 pickline_target_defaults(pickline_core)
 target_link_libraries(pickline_core PUBLIC Eigen3::Eigen)

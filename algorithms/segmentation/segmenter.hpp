@@ -9,6 +9,8 @@
 // third-party forward pass, which the implementation must name and measure (DESIGN.md rule 1).
 #pragma once
 
+#include <string>
+
 #include "algorithms/core/arena.hpp"
 #include "algorithms/core/error.hpp"
 #include "algorithms/core/image_view.hpp"
@@ -21,6 +23,9 @@ public:
 
     // "dnn models/demo-seg.onnx", "gmm citrus"; for start-up lines and targets files.
     virtual const char* description() const noexcept = 0;
+    // Further lines for start-up output (pickline --check), such as a model card's summary;
+    // none by default.
+    virtual std::string details() const { return {}; }
 
     // Frames will be colourWidth x colourHeight RGB8 (the camera's negotiated colour size).
     virtual Status configure(int colourWidth, int colourHeight, Arena& arena) = 0;

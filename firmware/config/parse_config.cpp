@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "algorithms/core/toml_text.hpp"
 #include "firmware/config/config.hpp"
 #include "firmware/config/config_schema.hpp"
 #include "firmware/config/key_checks.hpp"
@@ -54,103 +55,6 @@ struct Reader {
     }
 };
 
-// Line of the first byte that cannot be in a text file (NUL, or a control character other than
-// tab, CR, LF), or 0 when there is none.
-std::size_t binaryOffset(std::string_view text, std::uint32_t& line) {
-    line = 1;
-    for (std::size_t i = 0; i < text.size(); ++i) {
-        const auto u = static_cast<unsigned char>(text[i]);
-        if (u == '\n') {
-            ++line;
-        }
-        const bool control = u < 0x20 && u != '\t' && u != '\n' && u != '\r';
-        if (control || u == 0x7f) {
-            return i + 1;
-        }
-    }
-    return 0;
-}
-
-// Offset + 1 of the first byte above 0x7F that is not inside a comment (0 if none), and its line.
-// Debian's toml++ 3.3.0 reaches __builtin_unreachable() (undefined behaviour) when it classifies
-// some non-ASCII code points as whitespace or key characters (its issues 190 and 295: found by
-// tests/fuzz/config with "[\xef\xb3\xbf"). Comments are only skipped, so they may hold UTF-8;
-// everywhere else, strings included, pickline's configuration is ASCII. Strings are followed
-// (basic with escapes, literal, and both multi-line forms) so that a '#' inside one is no comment.
-// Length of the UTF-8 sequence that starts at text[i] (lead byte and continuation bytes only; no
-// check for overlong forms), or 0 if none does.
-std::size_t utf8Sequence(std::string_view text, std::size_t i) {
-    const auto lead = static_cast<unsigned char>(text[i]);
-    const std::size_t n = lead >= 0xC2 && lead <= 0xDF ? 2 : lead >= 0xE0 && lead <= 0xEF ? 3
-                        : lead >= 0xF0 && lead <= 0xF4 ? 4 : 0;
-    if (n == 0 || i + n > text.size()) return 0;
-    for (std::size_t k = 1; k < n; ++k) {
-        if ((static_cast<unsigned char>(text[i + k]) & 0xC0) != 0x80) return 0;
-    }
-    return n;
-}
-
-std::size_t nonAsciiOffset(std::string_view text, std::uint32_t& line) {
-    enum class In { kCode, kComment, kBasic, kLiteral, kMultiBasic, kMultiLiteral };
-    In in = In::kCode;
-    line = 1;
-    const auto triple = [&](std::size_t i, char q) {
-        return i + 2 < text.size() && text[i] == q && text[i + 1] == q && text[i + 2] == q;
-    };
-    const std::size_t start = text.starts_with("\xEF\xBB\xBF") ? 3 : 0;  // a byte order mark
-    for (std::size_t i = start; i < text.size(); ++i) {
-        const char c = text[i];
-        if (c == '\n') {
-            ++line;
-            if (in == In::kComment || in == In::kBasic || in == In::kLiteral) in = In::kCode;
-            continue;
-        }
-        if (static_cast<unsigned char>(c) > 0x7F) {
-            // Bytes that are not UTF-8 are left to toml++'s reader, which refuses them before
-            // it classifies anything ("not UTF-8 text").
-            if (in != In::kComment && utf8Sequence(text, i) != 0) return i + 1;
-            continue;
-        }
-        switch (in) {
-            case In::kCode:
-                if (c == '#') {
-                    in = In::kComment;
-                } else if (triple(i, '"')) {
-                    in = In::kMultiBasic;
-                    i += 2;
-                } else if (triple(i, '\'')) {
-                    in = In::kMultiLiteral;
-                    i += 2;
-                } else if (c == '"') {
-                    in = In::kBasic;
-                } else if (c == '\'') {
-                    in = In::kLiteral;
-                }
-                break;
-            case In::kComment: break;
-            case In::kBasic:
-            case In::kMultiBasic:
-                if (c == '\\') {
-                    const bool next = i + 1 < text.size() && text[i + 1] != '\n' &&
-                                      static_cast<unsigned char>(text[i + 1]) <= 0x7F;
-                    if (next) ++i;  // the escaped character
-                } else if (in == In::kBasic ? c == '"' : triple(i, '"')) {
-                    if (in == In::kMultiBasic) i += 2;
-                    in = In::kCode;
-                }
-                break;
-            case In::kLiteral:
-            case In::kMultiLiteral:
-                if (in == In::kLiteral ? c == '\'' : triple(i, '\'')) {
-                    if (in == In::kMultiLiteral) i += 2;
-                    in = In::kCode;
-                }
-                break;
-        }
-    }
-    return 0;
-}
-
 Status checkText(std::string_view text, const char* sourceName) {
     if (text.size() > kMaxConfigBytes) {
         return PICKLINE_FAIL(ErrorCode::kFormat,
@@ -164,7 +68,7 @@ Status checkText(std::string_view text, const char* sourceName) {
                              sourceName, text.size());
     }
     std::uint32_t line = 0;
-    const std::size_t offset = binaryOffset(text, line);
+    const std::size_t offset = binaryByteOffset(text, line);
     if (offset != 0) {
         return PICKLINE_FAIL(ErrorCode::kParse,
                              "%s:%u: binary data (byte 0x%02x at offset %zu); not a TOML text file",
