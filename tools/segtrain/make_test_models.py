@@ -5,7 +5,7 @@ reference output, into tests/data/dnn/ (a few KB in all; committed).
   /usr/bin/python3 tools/segtrain/make_test_models.py [--out tests/data/dnn]
 
 Needs Debian's python3-torch, python3-onnx and python3-numpy. The weights are seeded random
-numbers: these models test the segmenter's plumbing and its checks, not segmentation quality.
+numbers (every class wins somewhere on the test image): these models test the segmenter's plumbing and its checks, not segmentation quality.
 
   tiny_seg.onnx               3 classes, input 64x48, output 32x24 (stride 2); matches its card
   tiny_seg_two_classes.onnx   gives 2 channels; its card names 3 classes (class count mismatch)
@@ -42,6 +42,12 @@ class TinySeg(nn.Module):
             nn.Conv2d(3, 8, 3, stride=stride, padding=1), nn.ReLU(),
             nn.Conv2d(8, 8, 3, padding=1), nn.ReLU(),
             nn.Conv2d(8, classes, 1))
+        # Wider than PyTorch's default initialisation, so that the logits (up to about 10) vary
+        # over the image and every class wins somewhere.
+        for layer in self.body:
+            if isinstance(layer, nn.Conv2d):
+                nn.init.normal_(layer.weight, 0.0, 0.4)
+                nn.init.normal_(layer.bias, 0.0, 0.2)
 
     def forward(self, x):
         return self.body(x)

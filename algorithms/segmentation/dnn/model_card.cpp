@@ -61,10 +61,12 @@ Status onlyKnownKeys(const CardReader& r, const toml::table& table, std::string_
         bool ok = false;
         for (std::string_view k : known) ok = ok || key.str() == k;
         if (!ok) {
-            return std::unexpected(r.at(key.source().begin.line, dotted(section, key.str()),
-                                        "unknown key; a %s%s card has: %s", section.empty() ? "" : "[",
-                                        section.empty() ? "model" : (std::string(section) + "]").c_str(),
-                                        joined(known).c_str()));
+            char where[40] = "a model card";
+            if (!section.empty()) {
+                std::snprintf(where, sizeof where, "[%.*s]", static_cast<int>(section.size()), section.data());
+            }
+            return std::unexpected(r.at(key.source().begin.line, dotted(section, key.str()), "unknown key; %s has: %s",
+                                        where, joined(known).c_str()));
         }
     }
     return {};
