@@ -260,6 +260,7 @@ void printStartup(const Program& p) {
     if (p.line.frames != 0) std::printf("  stop after %llu frames\n", static_cast<unsigned long long>(p.line.frames));
     if (p.segmenter) {
         std::printf("  segmenter: %s\n", p.segmenter->description());
+        if (const std::string details = p.segmenter->details(); !details.empty()) std::fputs(details.c_str(), stdout);
     } else if (!p.loop->format().labels) {
         std::printf("  note: the replay has no labels.png; profiles get no label map\n");
     }

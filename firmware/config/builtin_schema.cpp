@@ -138,7 +138,8 @@ constexpr KeySpec kPipelineKeys[] = {
     enumKey<&P::segmenter>("segmenter", kSegmenterNames,
                            "label map source; truth takes the replay folder's labels",
                            "truth: scores a pipeline apart from segmentation"),
-    pathKey<&P::modelPath>("model_path", "dnn: the ONNX model (its card beside it)", kDesign),
+    pathKey<&P::modelPath>("model_path", "dnn: the ONNX model; its card NAME.card.toml beside NAME.onnx",
+                           "docs/models.md (the card and its checks)"),
 };
 
 using K = LinkConfig;

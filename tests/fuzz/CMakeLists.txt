@@ -68,12 +68,7 @@ pickline_fuzz_target(truth SOURCES truth.cpp LIBS pickline::evaluation)
 pickline_fuzz_target(targets_file SOURCES targets_file.cpp LIBS pickline::evaluation)
 pickline_fuzz_target(png SOURCES png.cpp LIBS pickline::image_io)
 pickline_fuzz_target(pipeline SOURCES pipeline.cpp LIBS pickline::app)
-# Slot for the model card reader (algorithms/segmentation, on its way): add model_card.cpp and
-# corpus/model_card/ here with the library that holds the reader; run-fuzzers.sh lists it as
-# missing until then.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/model_card.cpp)
-  pickline_fuzz_target(model_card SOURCES model_card.cpp LIBS pickline::segmentation)
-endif()
+pickline_fuzz_target(model_card SOURCES model_card.cpp LIBS pickline::segmentation_dnn)
 
 if(PICKLINE_FUZZ)
   list(JOIN PICKLINE_FUZZ_NAMES "\n" names)

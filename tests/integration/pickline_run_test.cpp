@@ -395,5 +395,80 @@ TEST_F(PicklineRunTest, StartUpErrorsExitWithOneAndSayWhy) {
     }
 }
 
+
+// The tiny test model of tests/data/dnn (tools/segtrain/make_test_models.py), from the source root.
+std::string testModel(const char* name) {
+    return std::filesystem::absolute(std::string("tests/data/dnn/") + name).string();
+}
+
+std::string dnnConfig(const std::string& model) {
+    return "[pipeline]\nprofile = \"litchi_branch\"\nsegmenter = \"dnn\"\nmodel_path = \"" + model + "\"\n";
+}
+
+TEST_F(PicklineRunTest, DnnSegmenterRunsEndToEndAndCheckPrintsItsCard) {
+    spec_.frames = 3;
+    writeScene();
+    test::writeTextFile(config_, dnnConfig(testModel("tiny_seg.onnx")));
+    const RunResult check = run({"--config", config_, "--replay", replay_, "--check"});
+    ASSERT_EQ(check.exitCode, 0) << check.out << check.err;
+    EXPECT_NE(check.out.find("segmenter: dnn " + testModel("tiny_seg.onnx")), std::string::npos) << check.out;
+    EXPECT_NE(check.out.find("model card 1 (segmentation): tiny_seg.onnx, sha256 "), std::string::npos) << check.out;
+    EXPECT_NE(check.out.find("input 64x48 rgb"), std::string::npos) << check.out;
+    EXPECT_NE(check.out.find("output 32x24 nchw, classes [background, fruit, twig], argmax"), std::string::npos);
+    EXPECT_NE(check.out.find("trained on: nothing: seeded random weights"), std::string::npos) << check.out;
+    EXPECT_NE(check.out.find("configuration OK"), std::string::npos);
+
+    const RunResult r = run({"--config", config_, "--replay", replay_});
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    EXPECT_NE(r.out.find("3 frames captured, 3 processed"), std::string::npos) << r.out;
+    // The segment stage ran once a frame (a failed segmentation would show as an error line).
+    std::istringstream lines(r.out);
+    bool segmentRow = false;
+    for (std::string l; std::getline(lines, l);) {
+        if (l.rfind("segment ", 0) == 0) {
+            segmentRow = true;
+            EXPECT_NE(l.find(" 3 "), std::string::npos) << l;
+        }
+        EXPECT_EQ(l.find("dnn:"), std::string::npos) << l;
+    }
+    EXPECT_TRUE(segmentRow) << r.out;
+}
+
+TEST_F(PicklineRunTest, DnnModelOrCardProblemsExitWithOneAndSayWhy) {
+    writeScene();
+    const std::string noCard = dir_.file("nocard.onnx");
+    std::filesystem::copy_file(testModel("tiny_seg.onnx"), noCard);
+    // A model whose bytes changed after its card was written.
+    const std::string corrupt = dir_.file("tiny_seg.onnx");
+    std::filesystem::copy_file(testModel("tiny_seg.onnx"), corrupt);
+    std::filesystem::copy_file(testModel("tiny_seg.card.toml"), dir_.file("tiny_seg.card.toml"));
+    std::string bytes = test::readTextFile(corrupt);
+    bytes[bytes.size() - 9] = static_cast<char>(bytes[bytes.size() - 9] ^ 1);
+    test::writeTextFile(corrupt, bytes);
+    struct Case {
+        std::string model;
+        std::string expect;
+    };
+    const Case cases[] = {
+        {dir_.file("absent.onnx"), dir_.file("absent.card.toml") + ": cannot open the model card"},
+        {noCard, dir_.file("nocard.card.toml") + ": cannot open the model card"},
+        {corrupt, corrupt + ": sha256 "},
+        {testModel("tiny_seg_two_classes.onnx"),
+         testModel("tiny_seg_two_classes.onnx") + ": output [1, 2, 24, 32] does not match its card"},
+        {testModel("tiny_seg_wrong_size.onnx"),
+         testModel("tiny_seg_wrong_size.onnx") + ": output [1, 3, 48, 64] does not match its card"},
+    };
+    for (const Case& c : cases) {
+        test::writeTextFile(config_, dnnConfig(c.model));
+        for (const char* mode : {"--check", "--frames"}) {
+            std::vector<std::string> args = {"--config", config_, "--replay", replay_, mode};
+            if (std::string(mode) == "--frames") args.push_back("1");
+            const RunResult r = run(args);
+            EXPECT_EQ(r.exitCode, 1) << c.expect << "\n" << r.out << r.err;
+            EXPECT_NE(r.err.find("pickline: " + c.expect), std::string::npos) << r.err;
+        }
+    }
+}
+
 }  // namespace
 }  // namespace pickline
