@@ -1,6 +1,7 @@
 // pickline-bench: the per-stage and per-profile suites (Google Benchmark) on this machine, the same
 // on the board. Usage:
-//   pickline-bench [--replay DIR]... [--scenes DIR] [--config FILE] [--iterations N] [--write-workloads DIR] [benchmark flags]
+//   pickline-bench [--replay DIR]... [--scenes DIR] [--config FILE] [--iterations N] [--write-workloads DIR]
+//                  [--dnn-model FILE.onnx]... [benchmark flags]
 // --replay     replay folders for the frame-stage and whole-profile suites (repeatable); without
 //              one, litchi (Kinect V2 and D435i), guava and citrus scenes are rendered into
 //              --scenes (default /tmp/pickline-bench-scenes) unless they are there already
@@ -8,6 +9,8 @@
 //              tools/bench/peers.py, then exits
 // --config     the whole-profile suites take their parameters from FILE (e.g.
 //              /etc/pickline/pickline.toml on a board), else from the built-in defaults
+// --dnn-model  the DNN segmenter suites (dnn_segment/, dnn_forward/) on this model, its card
+//              beside it (repeatable; e.g. tests/data/dnn/tiny_seg.onnx, models/seg/demo-seg.onnx)
 // --iterations exactly N iterations per benchmark (for instruction counts by difference)
 // Google Benchmark's own flags (--benchmark_filter, --benchmark_out, ...) pass through.
 #include <benchmark/benchmark.h>
@@ -67,6 +70,7 @@ std::vector<std::string> defaultReplays(const std::string& root) {
 
 int main(int argc, char** argv) {
     std::vector<std::string> replays;
+    std::vector<std::string> models;
     std::string scenes = "/tmp/pickline-bench-scenes";
     std::string workloads;
     std::string filter;
@@ -75,13 +79,14 @@ int main(int argc, char** argv) {
         const std::string a = argv[i];
         const bool hasValue = i + 1 < argc;
         if (a == "--replay" && hasValue) replays.emplace_back(argv[++i]);
+        else if (a == "--dnn-model" && hasValue) models.emplace_back(argv[++i]);
         else if (a == "--scenes" && hasValue) scenes = argv[++i];
         else if (a == "--write-workloads" && hasValue) workloads = argv[++i];
         else if (a == "--config" && hasValue) pickline::bench::setProfileConfig(argv[++i]);
         else if (a == "--iterations" && hasValue) pickline::bench::setFixedIterations(std::atoi(argv[++i]));
         else if (a == "--help" || a == "-h") {
             std::printf("usage: pickline-bench [--replay DIR]... [--scenes DIR] [--config FILE] [--iterations N] [--write-workloads DIR] "
-                        "[--benchmark_filter=REGEX] [--benchmark_out=FILE --benchmark_out_format=json]\n");
+                        "[--dnn-model FILE.onnx]... [--benchmark_filter=REGEX] [--benchmark_out=FILE --benchmark_out_format=json]\n");
             return 0;
         } else {
             if (a.rfind("--benchmark_filter=", 0) == 0) filter = a.substr(std::strlen("--benchmark_filter="));
@@ -107,6 +112,7 @@ int main(int argc, char** argv) {
                              filter.front() == '-';
     if (replays.empty() && wantsFrames) replays = defaultReplays(scenes);
     pickline::bench::registerStageBenchmarks();
+    pickline::bench::registerSegmenterBenchmarks(models);
     pickline::bench::registerProfileBenchmarks(replays);
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();

@@ -20,6 +20,7 @@
 #include "algorithms/morphology/fruitless_twig_filter.hpp"
 #include "algorithms/morphology/hole_fill.hpp"
 #include "algorithms/registration/depth_registration.hpp"
+#include "algorithms/segmentation/dnn/dnn_segmenter.hpp"
 #include "algorithms/skeleton/branch_pruning.hpp"
 #include "algorithms/skeleton/burr_removal.hpp"
 #include "algorithms/skeleton/zhang_suen.hpp"
@@ -391,6 +392,48 @@ void litchiStage(benchmark::State& state, const ReplayFrames* f, int stage) {
     state.counters["depth_px"] = static_cast<double>(stages.w) * stages.h;
 }
 
+// ---- segmenters ----------------------------------------------------------------------------
+
+// A colour frame of w x h: a smooth gradient with a disc, the same every run.
+std::vector<Rgb8> segmenterFrame(int w, int h) {
+    std::vector<Rgb8> img(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            const bool disc = (x - w / 3) * (x - w / 3) + (y - h / 3) * (y - h / 3) < (h / 5) * (h / 5);
+            img[static_cast<std::size_t>(y * w + x)] =
+                disc ? Rgb8{200, 30, 40}
+                     : Rgb8{static_cast<std::uint8_t>(60 + 40 * x / w), static_cast<std::uint8_t>(120 + 100 * y / h),
+                            static_cast<std::uint8_t>(200 - 120 * y / h)};
+        }
+    }
+    return img;
+}
+
+// DnnSegmenter::segment() on colour frames of w x h (0: the card's input size, so that the resize
+// is a copy): resize, normalisation, forward pass, decision and upscaling, as the frame loop runs it.
+// With forwardOnly, setInput + forward alone.
+void dnnSegment(benchmark::State& state, std::string model, int w, int h, bool forwardOnly) {
+    auto seg = segmentation::DnnSegmenter::load(model);
+    if (!seg) return failed(state, seg.error());
+    if (w == 0) {
+        w = seg->card().input.width;
+        h = seg->card().input.height;
+    }
+    auto arena = configureTwice("dnn_segment", [&](Arena& a) -> Status { return seg->configure(w, h, a); });
+    const std::vector<Rgb8> colour = segmenterFrame(w, h);
+    std::vector<std::uint8_t> labels(colour.size());
+    const ConstColourView in = ConstColourView::packed(colour.data(), w, h);
+    const LabelView out = LabelView::packed(labels.data(), w, h);
+    if (auto s = seg->segment(in, out); !s) return failed(state, s.error());
+    for (auto _ : state) {
+        const Status s = forwardOnly ? seg->runNet() : seg->segment(in, out);
+        if (!s) return failed(state, s.error());
+        benchmark::ClobberMemory();
+    }
+    state.counters["input_px"] = static_cast<double>(seg->card().input.width) * seg->card().input.height;
+    state.counters["colour_px"] = static_cast<double>(w) * h;
+}
+
 // ---- whole profiles ------------------------------------------------------------------------
 
 const char* profileForCrop(const std::string& crop) {
@@ -499,6 +542,15 @@ void registerStageBenchmarks() {
     add("thinning_reference/mask_512x424", thinning<skeleton::ZhangSuenReference>,
                                  "mask_512x424")
         ->Unit(benchmark::kMicrosecond);
+}
+
+void registerSegmenterBenchmarks(const std::vector<std::string>& models) {
+    for (const std::string& m : models) {
+        const std::string name = m.substr(m.rfind('/') + 1);
+        add("dnn_segment/" + name + "/input_size", dnnSegment, m, 0, 0, false)->Unit(benchmark::kMicrosecond);
+        add("dnn_segment/" + name + "/640x480", dnnSegment, m, 640, 480, false)->Unit(benchmark::kMicrosecond);
+        add("dnn_forward/" + name, dnnSegment, m, 0, 0, true)->Unit(benchmark::kMicrosecond);
+    }
 }
 
 void registerProfileBenchmarks(const std::vector<std::string>& replayDirs) {

@@ -18,6 +18,9 @@ void setProfileConfig(const std::string& path);
 void registerStageBenchmarks();
 // Benchmarks that could not run (a stage failed or refused its input); main exits 1 when any did.
 int benchmarkFailures();
+// The DNN segmenter on each ONNX model (its card beside it): segment() at the card's input size
+// and on a 640x480 frame, and the forward pass alone.
+void registerSegmenterBenchmarks(const std::vector<std::string>& models);
 // One benchmark per (folder, profile for its crop) pair, over every frame of the folder.
 void registerProfileBenchmarks(const std::vector<std::string>& replayDirs);
 

@@ -90,6 +90,9 @@ Expected<DnnSegmenter> DnnSegmenter::load(const std::string& modelPath) noexcept
         if (net.empty()) {
             return PICKLINE_FAIL(ErrorCode::kFormat, "%s: OpenCV dnn read no layers from the model", modelPath.c_str());
         }
+        // One core, as every stage of the frame loop (DESIGN.md, data flow): OpenCV's parallel_for_
+        // would otherwise spread the layers over worker threads that compete with capture.
+        cv::setNumThreads(1);
         net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
         net.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
         DnnSegmenter seg(std::move(*card), std::move(net), modelPath);

@@ -5,7 +5,8 @@
 // model file's sha256 against it, reads the net (cv::dnn::readNetFromONNX) and runs one forward
 // pass on a zero input of the card's input size, refusing an output whose shape is not
 // [1, classes, output.height, output.width]. That pass also lets dnn allocate its own blobs, so
-// that later frames reuse them.
+// that later frames reuse them. load() sets OpenCV to one thread (cv::setNumThreads(1), a
+// process-wide setting): the net runs on the frame loop's core like every other stage.
 //
 // configure() carves the per-frame buffers from the arena: the resized colour frame (input size,
 // RGB8) with its resampling tables (colour_resampler.hpp), the NCHW float blob (wrapped once in a
