@@ -2,10 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <exception>
 #include <fstream>
-#include <iterator>
+#include <string>
 #include <vector>
 
 #include "algorithms/core/labels.hpp"

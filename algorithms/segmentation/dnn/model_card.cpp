@@ -10,7 +10,6 @@
 #include <cstdio>
 #include <fstream>
 #include <initializer_list>
-#include <iterator>
 
 #include "algorithms/core/labels.hpp"
 #include "algorithms/core/toml_text.hpp"
