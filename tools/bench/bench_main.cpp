@@ -114,7 +114,11 @@ int main(int argc, char** argv) {
     pickline::bench::registerStageBenchmarks();
     pickline::bench::registerSegmenterBenchmarks(models);
     pickline::bench::registerProfileBenchmarks(replays);
-    benchmark::RunSpecifiedBenchmarks();
+    const std::size_t ran = benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();
+    if (ran == 0) {
+        std::fprintf(stderr, "pickline-bench: no benchmark matched the filter\n");
+        return 1;
+    }
     return pickline::bench::benchmarkFailures() == 0 ? 0 : 1;
 }
