@@ -16,7 +16,7 @@ firmware's DNN segmenter runs through OpenCV dnn (models/seg/README.md).
   /usr/bin/python3 tools/segtrain/train.py train --train /tmp/segtrain/train-* \
       --val scenes/litchi-kinect-v2 scenes/guava-d435i scenes/citrus-d435i \
       --out models/seg/demo-seg.onnx --fixture tests/data/segmentation/demo-seg-fixture \
-      --checkpoint /tmp/segtrain/demo-seg.ckpt
+      --checkpoint /tmp/segtrain/demo-seg-e48-c80.ckpt --epochs 48 --crop 80
   /usr/bin/python3 tools/segtrain/train.py evaluate --model models/seg/demo-seg.onnx /tmp/segtrain/held-*
 """
 import argparse
@@ -462,10 +462,10 @@ def main():
     t.add_argument("--checkpoint", help="saved after every epoch; an existing one is resumed")
     t.add_argument("--width", type=int, default=320, help="network input width (multiple of 16)")
     t.add_argument("--height", type=int, default=192, help="network input height (multiple of 16)")
-    t.add_argument("--epochs", type=int, default=32)
+    t.add_argument("--epochs", type=int, default=48)
     t.add_argument("--steps-per-epoch", type=int, default=25, help="a checkpoint after each epoch")
     t.add_argument("--batch", type=int, default=16, help="windows per step")
-    t.add_argument("--crop", type=int, default=64, help="window size (a multiple of 16)")
+    t.add_argument("--crop", type=int, default=80, help="window size (a multiple of 16)")
     t.add_argument("--lr", type=float, default=4e-3, help="peak of the one-cycle schedule")
     t.add_argument("--weight-decay", type=float, default=1e-4)
     t.add_argument("--weight-power", type=float, default=0.5,
