@@ -198,7 +198,7 @@ class CommittedModelTest(unittest.TestCase):
 
 class TrainFromLabelMeTest(unittest.TestCase):
     """Two steps of training from a LabelMe folder, then export, the OpenCV-dnn check, card and
-    fixture (tiny sizes: this checks the path, not the model)."""
+    fixture (tiny sizes: this checks the path, not the model), and the same again from scratch."""
 
     def test_trains_exports_and_writes_card_and_fixture(self):
         scene = os.path.join(ROOT, "scenes", "litchi-kinect-v2")
@@ -226,6 +226,12 @@ class TrainFromLabelMeTest(unittest.TestCase):
             run = subprocess.run(cmd[:-1] + ["3"], capture_output=True, text=True)
             self.assertNotEqual(run.returncode, 0)
             self.assertIn("was written by another command line", run.stderr + run.stdout)
+            # The same command from scratch gives the same model, byte for byte (fixed seeds, one thread).
+            again = os.path.join(d, "again.onnx")
+            run = subprocess.run(cmd[:cmd.index("--out") + 1] + [again] + cmd[cmd.index("--width"):],
+                                 capture_output=True, text=True)
+            self.assertEqual(run.returncode, 0, run.stdout + run.stderr)
+            self.assertEqual(model_card.sha256_of(again), model_card.sha256_of(model))
 
 
 if __name__ == "__main__":
