@@ -2,8 +2,10 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
+#include <cstring>
 
 namespace pickline {
 
@@ -30,6 +32,21 @@ void sleepUntilNs(std::int64_t t_ns) noexcept {
     }
 }
 
+// Copies a view's rows to or from a packed buffer of width * height pixels.
+template <typename Pixel>
+void copyRows(const ImageView<Pixel>& view, std::uint8_t* packed, bool toView) noexcept {
+    const std::size_t rowBytes = static_cast<std::size_t>(view.width()) * sizeof(Pixel);
+    for (int y = 0; y < view.height(); ++y) {
+        auto* row = reinterpret_cast<std::uint8_t*>(view.row(y));
+        std::uint8_t* cached = packed + rowBytes * static_cast<std::size_t>(y);
+        if (toView) {
+            std::memcpy(row, cached, rowBytes);
+        } else {
+            std::memcpy(cached, row, rowBytes);
+        }
+    }
+}
+
 std::string resolve(const std::string& dir, const std::string& relative) {
     if (relative.empty() || relative.front() == '/') return relative;
     return dir.empty() || dir.back() == '/' ? dir + relative : dir + "/" + relative;
@@ -49,6 +66,7 @@ Expected<std::unique_ptr<ReplaySource>> ReplaySource::open(const std::string& di
     s->calibration_ = *calibration;
     s->options_ = options;
     s->paths_.reserve(s->manifest_.frames.size());
+    s->cache_.reserve(s->manifest_.frames.size());
     for (const ReplayFrameEntry& e : s->manifest_.frames) {
         s->paths_.push_back({resolve(dir, e.colour), resolve(dir, e.depth), resolve(dir, e.labels),
                              resolve(dir, e.instances)});
@@ -85,12 +103,71 @@ Expected<CameraFormat> ReplaySource::configure(Arena& arena) noexcept {
     auto reader = PngReader::create(arena, options_.maxPngBytes, PngReader::scratchBytesFor(widest));
     if (!reader) return std::unexpected(reader.error());
     reader_ = *reader;
+    cache_.clear();  // capacity reserved by open(): no allocation here
+    cacheHits_ = 0;
+    const std::size_t entry = cacheEntryBytes();
+    if (options_.loop && entry > 0) {
+        const std::size_t slots = std::min(options_.cacheBytes / entry, manifest_.frames.size());
+        const std::size_t colour = static_cast<std::size_t>(format_.colourWidth) * static_cast<std::size_t>(format_.colourHeight);
+        const std::size_t depth = static_cast<std::size_t>(format_.depthWidth) * static_cast<std::size_t>(format_.depthHeight);
+        for (std::size_t i = 0; i < slots; ++i) {
+            CachedFrame c;
+            auto a = arena.allocate<std::uint8_t>(colour * sizeof(Rgb8), "replay.cache.colour");
+            if (!a) return std::unexpected(a.error());
+            auto b = arena.allocate<std::uint8_t>(depth * sizeof(std::uint16_t), "replay.cache.depth");
+            if (!b) return std::unexpected(b.error());
+            c.colour = *a;
+            c.depth = *b;
+            if (format_.labels) {
+                auto l = arena.allocate<std::uint8_t>(colour, "replay.cache.labels");
+                if (!l) return std::unexpected(l.error());
+                c.labels = *l;
+            }
+            cache_.push_back(c);
+        }
+    }
     configured_ = !arena.isSizing();
     next_ = 0;
     sequence_ = 0;
     loopOffset_us_ = 0;
     start_ns_ = -1;
     return format_;
+}
+
+std::size_t ReplaySource::cacheEntryBytes() const noexcept {
+    const std::size_t colour = static_cast<std::size_t>(format_.colourWidth) * static_cast<std::size_t>(format_.colourHeight);
+    const std::size_t depth = static_cast<std::size_t>(format_.depthWidth) * static_cast<std::size_t>(format_.depthHeight);
+    return colour * sizeof(Rgb8) + depth * sizeof(std::uint16_t) + (format_.labels ? colour : 0);
+}
+
+bool ReplaySource::fromCache(std::size_t index, RgbdFrame& frame) noexcept {
+    if (index >= cache_.size() || !cache_[index].filled || frame.hasInstances) return false;
+    const CachedFrame& c = cache_[index];
+    if (frame.hasLabels && !c.hasLabels) return false;
+    copyRows(frame.colour, c.colour.data(), true);
+    copyRows(frame.depth, c.depth.data(), true);
+    if (frame.hasLabels) copyRows(frame.labels, c.labels.data(), true);
+    ++cacheHits_;
+    return true;
+}
+
+void ReplaySource::toCache(std::size_t index, const RgbdFrame& frame) noexcept {
+    if (index >= cache_.size()) return;
+    CachedFrame& c = cache_[index];
+    copyRows(frame.colour, c.colour.data(), false);
+    copyRows(frame.depth, c.depth.data(), false);
+    c.hasLabels = frame.hasLabels && !c.labels.empty();
+    if (c.hasLabels) copyRows(frame.labels, c.labels.data(), false);
+    c.filled = true;
+}
+
+std::size_t ReplaySource::formatStats(char* out, std::size_t size) const noexcept {
+    if (cache_.empty() || size == 0) return 0;
+    const int n = std::snprintf(out, size, "replay cache: %zu of %zu frames kept (%.1f MiB), %llu grabs served from it",
+                                cache_.size(), manifest_.frames.size(),
+                                static_cast<double>(cache_.size() * cacheEntryBytes()) / (1024.0 * 1024.0),
+                                static_cast<unsigned long long>(cacheHits_));
+    return n <= 0 ? 0 : (static_cast<std::size_t>(n) < size ? static_cast<std::size_t>(n) : size - 1);
 }
 
 bool ReplaySource::waitUntilDue(const ReplayFrameEntry& entry, int timeout_ms) noexcept {
@@ -146,6 +223,7 @@ GrabResult ReplaySource::grab(RgbdFrame& frame, int timeout_ms) noexcept {
         return GrabResult::timeout();
     }
     const FramePaths& paths = paths_[next_];
+    const std::size_t index = next_;
     ++next_;
 
     frame.frameId = entry.index;
@@ -156,12 +234,17 @@ GrabResult ReplaySource::grab(RgbdFrame& frame, int timeout_ms) noexcept {
     frame.hasLabels = !paths.labels.empty() && !frame.labels.empty();
     frame.hasInstances = !paths.instances.empty() && !frame.instances.empty();
     frame.status = FrameStatus::kError;
+    if (fromCache(index, frame)) {
+        frame.status = FrameStatus::kOk;
+        return GrabResult::frame();
+    }
     auto decoded = decode(paths, frame);
     if (!decoded) {
         Error e = decoded.error();
         e.prefix("frame %d: ", entry.index);
         return GrabResult::failed(e);
     }
+    if (!frame.hasInstances) toCache(index, frame);
     frame.status = FrameStatus::kOk;
     return GrabResult::frame();
 }

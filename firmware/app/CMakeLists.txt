@@ -9,12 +9,14 @@ add_library(pickline_app STATIC
   camera_factory.cpp
   command_line.cpp
   frame_loop.cpp
+  fault_injection.cpp
   frame_ring.cpp
   loop_control.cpp
   pickline_app.cpp
   profile_registry.cpp
   profile_settings.cpp
   segmenter_registry.cpp
+  startup_hold.cpp
   stage_profiler.cpp
   targets_json.cpp
   text_buffer.cpp

@@ -33,6 +33,7 @@ Expected<std::unique_ptr<CameraSource>> makeReplay(const Config& config) {
     replay.paced = c.paced;
     replay.loop = c.loop;
     replay.maxPngBytes = config.limits.maxPngBytes;
+    replay.cacheBytes = static_cast<std::size_t>(c.replayCache_mib) << 20;
     auto source = ReplaySource::open(c.replayDir, replay);
     if (!source) return std::unexpected(source.error());
     return std::unique_ptr<CameraSource>(std::move(*source));

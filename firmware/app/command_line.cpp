@@ -11,7 +11,8 @@ namespace pickline {
 namespace {
 
 enum class Flag { kConfig, kReplay, kProfile, kSegmenter, kFrames, kTargetsOut, kProfileOut,
-                  kSerial, kCandumpOut, kPaced, kFast, kLoop, kCheck, kHelp };
+                  kSerial, kCandumpOut, kPaced, kFast, kLoop, kCheck, kHelp, kInjectFaults, kFaultRate,
+                  kWaitForFix, kRetryMs };
 
 struct FlagSpec {
     const char* name;
@@ -27,6 +28,8 @@ constexpr FlagSpec kFlags[] = {
     {"--fast", Flag::kFast, false},          {"--loop", Flag::kLoop, false},
     {"--check", Flag::kCheck, false},        {"--help", Flag::kHelp, false},
     {"--serial", Flag::kSerial, true},       {"--candump-out", Flag::kCandumpOut, true},
+    {"--inject-faults", Flag::kInjectFaults, true}, {"--fault-rate", Flag::kFaultRate, true},
+    {"--wait-for-fix", Flag::kWaitForFix, false}, {"--retry-ms", Flag::kRetryMs, true},
 };
 
 Status setValue(CommandLine& out, Flag flag, const std::string& value) {
@@ -58,6 +61,39 @@ Status setValue(CommandLine& out, Flag flag, const std::string& value) {
             out.frames = n;
             break;
         }
+        case Flag::kInjectFaults: {
+            std::uint64_t n = 0;
+            const char* end = value.data() + value.size();
+            const auto r = std::from_chars(value.data(), end, n);
+            if (r.ec != std::errc() || r.ptr != end) {
+                return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "'%s' is not a whole number (the seed)",
+                                     value.c_str());
+            }
+            out.injectSeed = n;
+            break;
+        }
+        case Flag::kRetryMs: {
+            int n = 0;
+            const char* end = value.data() + value.size();
+            const auto r = std::from_chars(value.data(), end, n);
+            if (r.ec != std::errc() || r.ptr != end || n < 10 || n > 600000) {
+                return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "'%s' is not a whole number of ms from 10 to 600000",
+                                     value.c_str());
+            }
+            out.retry_ms = n;
+            break;
+        }
+        case Flag::kFaultRate: {
+            double r = 0.0;
+            const char* end = value.data() + value.size();
+            const auto parsed = std::from_chars(value.data(), end, r);
+            if (parsed.ec != std::errc() || parsed.ptr != end || !(r >= 0.0 && r <= 1.0)) {
+                return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "'%s' is not a probability from 0 to 1",
+                                     value.c_str());
+            }
+            out.faultRate = r;
+            break;
+        }
         default: break;
     }
     return {};
@@ -69,6 +105,7 @@ void setSwitch(CommandLine& out, Flag flag) {
         case Flag::kFast: out.paced = false; break;
         case Flag::kLoop: out.loop = true; break;
         case Flag::kCheck: out.check = true; break;
+        case Flag::kWaitForFix: out.waitForFix = true; break;
         case Flag::kHelp: out.help = true; break;
         default: break;
     }
@@ -167,6 +204,7 @@ std::string usageText() {
         "usage: pickline --config FILE [--replay DIR] [--profile NAME] [--segmenter dnn|gmm|truth]\n"
         "                [--frames N] [--targets-out FILE] [--profile-out FILE] [--paced|--fast]\n"
         "                [--serial DEV | --candump-out FILE] [--loop] [--check] [--help]\n"
+        "                [--wait-for-fix [--retry-ms N]] [--inject-faults SEED [--fault-rate R]]\n"
         "\n"
         "  --config FILE       the firmware configuration (TOML)\n"
         "  --replay DIR        replay a recorded or generated folder as the camera\n"
@@ -180,6 +218,12 @@ std::string usageText() {
         "  --paced, --fast     replay at the recorded rate, or as fast as possible\n"
         "  --loop              replay again after the last frame\n"
         "  --check             start up, print the configuration and exit\n"
+        "  --wait-for-fix      a configuration or model file that fails at start-up is reported to the\n"
+        "                      controller (FAULT, heartbeats, fault line) and retried until it works\n"
+        "  --retry-ms N        how often --wait-for-fix tries again (default 2000)\n"
+        "  --inject-faults SEED  soak and test runs: seeded random camera stalls, corrupt and short\n"
+        "                      frames, camera losses and link write failures (docs/soak.md)\n"
+        "  --fault-rate R      injected camera faults per grab (default 0.01; link: R/4 per message)\n"
         "\n"
         "profiles:\n";
     for (const ProfileEntry& e : profileRegistry()) {

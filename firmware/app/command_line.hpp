@@ -22,6 +22,10 @@ struct CommandLine {
     std::string candumpOut;                 // --candump-out FILE: the CAN frames into a candump log
     std::optional<bool> paced;              // --paced / --fast: replay pacing
     bool loop = false;                      // --loop: replay again after the last frame
+    std::optional<std::uint64_t> injectSeed; // --inject-faults SEED: seeded camera and link faults
+    double faultRate = 0.01;                // --fault-rate R: injected camera faults per grab
+    bool waitForFix = false;                // --wait-for-fix: a bad configuration or model holds, not exits
+    int retry_ms = 2000;                    // --retry-ms N: how often --wait-for-fix tries again
     bool check = false;                     // --check: start up, report, exit without running
     bool help = false;                      // --help
 };

@@ -261,9 +261,14 @@ void FrameLoop::sendToController(const FrameSlot& slot, const char* error) noexc
                                    : std::uint16_t{PL_FAULT_BAD_FRAME};
     if (error != nullptr) {
         // The fault is latched for the heartbeat and the fault line, and sent after FRAME.
-        faultBits_ = static_cast<std::uint16_t>(faultBits_ | PL_FAULT_BIT(code));
-        if (faultCounts_[code] < 0xFFFF) ++faultCounts_[code];
-        updateFaultLine();
+        latchFault(code, error);
+    }
+    if (slot.outcome == GrabOutcome::kFrame) {
+        // A frame captured whole: whatever kept the camera from giving one has gone.
+        clearFault(PL_FAULT_CAMERA_TIMEOUT, 0);
+        clearFault(PL_FAULT_CAMERA_LOST, 0);
+        clearFault(PL_FAULT_BAD_FRAME, 0);
+        if (error == nullptr) clearFault(PL_FAULT_PIPELINE, 0);
     }
     if (options_.link == nullptr) return;
     const int refs = options_.baseFromCamera != nullptr ? 2 : 1;

@@ -20,6 +20,12 @@
 // frames are counted. A link that fails is not waited for: messages are dropped and counted
 // while it is down, reported on the console at most once a second, and a FAULT message tells the
 // controller how many were lost once the link takes messages again.
+//
+// Faults clear themselves when their cause goes (each clear is a FAULT with active = 0 and a
+// console line; the fault line drops with the last one): camera faults (timeout, lost, bad
+// frame) with the next frame captured whole, PIPELINE with the next frame the profile
+// processes, the link's faults when it takes messages again (or, after a hung-up peer, once it
+// is reopened and polled), BAD_COMMAND with the next valid command. CLEAR_FAULTS clears all.
 #pragma once
 
 #include <atomic>
@@ -61,6 +67,7 @@ struct FrameLoopOptions {
     TriggerKind trigger = TriggerKind::kFreeRun;
     GpioLines* gpio = nullptr;      // ready/fault outputs, trigger input (borrowed; null: none)
     int heartbeat_ms = 0;           // HEARTBEAT period on the link; 0: none
+    int frameTimeout_ms = 1000;     // camera.frame_timeout_ms, for the console's stall message
 };
 
 struct ControlCounts {
@@ -131,7 +138,14 @@ private:
     void handleCommand(const pl_command& command) noexcept;
     void answer(const pl_command& command, std::uint8_t result) noexcept;
     void raiseFault(std::uint16_t code, std::uint32_t frameId, std::uint16_t detail) noexcept;
+    // Latches `code` without a FAULT message (the caller sends one); the console hears of it
+    // when it was not latched yet.
+    void latchFault(std::uint16_t code, const char* why) noexcept;
+    // A latched fault whose cause went away: FAULT with active = 0 (detail: what the caller
+    // counted), console line, fault line low when it was the last one.
+    void clearFault(std::uint16_t code, std::uint16_t detail) noexcept;
     void clearFaults() noexcept;
+    void linkBack(std::int64_t now_ns) noexcept;
     bool mayProcess() const noexcept;
     void skipStale() noexcept;
     void setReady(bool ready) noexcept;
@@ -186,9 +200,11 @@ private:
     std::int64_t start_ns_ = 0;
     std::int64_t nextHeartbeat_ns_ = 0;
     std::uint64_t seenReceiveErrors_ = 0;   // link receive errors + refused commands seen so far
+    std::uint64_t seenTimeouts_ = 0;        // capture timeouts seen so far
     ControlCounts control_;
     // Link health (pipeline thread).
     bool linkDown_ = false;
+    bool downByPoll_ = false;               // the outage began with a failed poll (peer gone)
     std::int64_t retryAt_ns_ = 0;
     std::int64_t lastReport_ns_ = 0;
     std::uint64_t failuresUnreported_ = 0;

@@ -27,6 +27,7 @@ std::uint8_t FrameLoop::faultSeverity(std::uint16_t code) noexcept {
         case PL_FAULT_CAMERA_LOST:
         case PL_FAULT_LINK_WRITE:
         case PL_FAULT_LINK_BUS_OFF:
+        case PL_FAULT_LINK_PEER_LOST:
         case PL_FAULT_CONFIG:
         case PL_FAULT_MODEL: return 2;
         default: return 1;
@@ -59,8 +60,9 @@ void FrameLoop::resetControl() noexcept {
     nextHeartbeat_ns_ = start_ns_;
     seenReceiveErrors_ =
         options_.link != nullptr ? options_.link->stats().receiveErrors + options_.link->stats().commandsRejected : 0;
+    seenTimeouts_ = 0;
     control_ = {};
-    linkDown_ = false;
+    linkDown_ = downByPoll_ = false;
     retryAt_ns_ = lastReport_ns_ = 0;
     failuresUnreported_ = failuresThisOutage_ = 0;
     lastLinkFault_ = 0;
@@ -130,15 +132,44 @@ void FrameLoop::serviceControl() noexcept {
         linesSet_ = true;
     }
     const std::int64_t now = monotonicNs();
+    // A camera that gives no frame in time (a stall): latched and told once per stall; the next
+    // whole frame clears it.
+    const std::uint64_t timeouts = timeouts_.load(std::memory_order_relaxed);
+    if (timeouts != seenTimeouts_) {
+        seenTimeouts_ = timeouts;
+        if ((faultBits_ & PL_FAULT_BIT(PL_FAULT_CAMERA_TIMEOUT)) == 0) {
+            writeText("pickline: fault camera_timeout: no frame from %s for %d ms\n", source_->description(),
+                      options_.frameTimeout_ms);
+            raiseFault(PL_FAULT_CAMERA_TIMEOUT, lastFrameId_, saturate16(timeouts));
+        }
+    }
     ControllerLink* link = options_.link;
     if (link != nullptr && (!linkDown_ || now >= retryAt_ns_)) {
-        auto polled = link->poll(&FrameLoop::onCommand, this, 0);
-        if (!polled) {
+        bool reopened = true;
+        if (linkDown_ && downByPoll_ && link->stats().peerLost) {
+            auto r = link->reconnect();
+            if (!r) {
+                reopened = false;
+                retryAt_ns_ = now + kLinkRetryNs;
+                std::snprintf(linkError_, sizeof linkError_, "%s", r.error().message());
+            }
+        }
+        auto polled = reopened ? link->poll(&FrameLoop::onCommand, this, 0) : Status{};
+        if (reopened && !polled) {
             // A controller that hung up: its commands are gone until the link comes back.
-            if (!linkDown_) ++control_.linkOutages;
+            if (!linkDown_) {
+                ++control_.linkOutages;
+                downByPoll_ = true;
+                lastLinkFault_ = link->stats().peerLost ? std::uint16_t{PL_FAULT_LINK_PEER_LOST}
+                                                        : std::uint16_t{PL_FAULT_LINK_WRITE};
+                std::snprintf(linkError_, sizeof linkError_, "%s", polled.error().message());
+                latchFault(lastLinkFault_, linkError_);
+            }
             linkDown_ = true;
             retryAt_ns_ = now + kLinkRetryNs;
             std::snprintf(linkError_, sizeof linkError_, "%s", polled.error().message());
+        } else if (reopened && linkDown_ && downByPoll_) {
+            linkBack(now);  // reopened and read again: the peer is back
         }
         // The link's intake has answered broken frames (one FAULT per poll) and refused
         // commands (a NACK each) already; the loop counts them and latches the fault.
@@ -147,9 +178,7 @@ void FrameLoop::serviceControl() noexcept {
         if (bad != seenReceiveErrors_) {
             control_.badCommands += bad - seenReceiveErrors_;
             seenReceiveErrors_ = bad;
-            faultBits_ = static_cast<std::uint16_t>(faultBits_ | PL_FAULT_BIT(PL_FAULT_BAD_COMMAND));
-            if (faultCounts_[PL_FAULT_BAD_COMMAND] < 0xFFFF) ++faultCounts_[PL_FAULT_BAD_COMMAND];
-            updateFaultLine();
+            latchFault(PL_FAULT_BAD_COMMAND, "a broken or refused command from the controller");
         }
     }
     if (options_.trigger == TriggerKind::kGpio && options_.gpio != nullptr) {
@@ -173,6 +202,8 @@ void FrameLoop::onCommand(void* self, const pl_command& command, std::uint8_t) {
 }
 
 void FrameLoop::handleCommand(const pl_command& c) noexcept {
+    // A valid command: the controller speaks the protocol again.
+    clearFault(PL_FAULT_BAD_COMMAND, 0);
     switch (c.command) {
         case PL_CMD_TRIGGER:
             if (options_.trigger != TriggerKind::kCommand || paused_) {
@@ -237,6 +268,33 @@ void FrameLoop::answer(const pl_command& c, std::uint8_t result) noexcept {
     (void)sendToLink(m);
 }
 
+void FrameLoop::latchFault(std::uint16_t code, const char* why) noexcept {
+    if (code >= 16) return;
+    if ((faultBits_ & PL_FAULT_BIT(code)) == 0) {
+        writeText("pickline: fault %s (%s): %s\n", faultCodeName(code), severityOf(code) >= 2 ? "error" : "warning",
+                  why != nullptr ? why : "-");
+    }
+    faultBits_ = static_cast<std::uint16_t>(faultBits_ | PL_FAULT_BIT(code));
+    if (faultCounts_[code] < 0xFFFF) ++faultCounts_[code];
+    updateFaultLine();
+}
+
+void FrameLoop::clearFault(std::uint16_t code, std::uint16_t detail) noexcept {
+    if (code >= 16 || (faultBits_ & PL_FAULT_BIT(code)) == 0) return;
+    faultBits_ = static_cast<std::uint16_t>(faultBits_ & ~PL_FAULT_BIT(code));
+    updateFaultLine();
+    writeText("pickline: fault %s cleared (%u times since start)\n", faultCodeName(code), faultCounts_[code]);
+    pl_message m{};
+    m.type = PL_MSG_FAULT;
+    m.u.fault.code = code;
+    m.u.fault.active = 0;
+    m.u.fault.severity = severityOf(code);
+    m.u.fault.count = faultCounts_[code];
+    m.u.fault.frame_id = lastFrameId_;
+    m.u.fault.detail = detail;
+    (void)sendToLink(m);
+}
+
 void FrameLoop::raiseFault(std::uint16_t code, std::uint32_t frameId, std::uint16_t detail) noexcept {
     if (code >= 16) return;
     faultBits_ = static_cast<std::uint16_t>(faultBits_ | PL_FAULT_BIT(code));
@@ -298,34 +356,35 @@ bool FrameLoop::sendToLink(const pl_message& message) noexcept {
         ++control_.linkFailures;
         ++failuresUnreported_;
         ++failuresThisOutage_;
-        lastLinkFault_ = link->stats().peerLost && std::strcmp(link->name(), "can") == 0 ? PL_FAULT_LINK_BUS_OFF
-                                                                                          : PL_FAULT_LINK_WRITE;
-        faultBits_ = static_cast<std::uint16_t>(faultBits_ | PL_FAULT_BIT(lastLinkFault_));
-        if (faultCounts_[lastLinkFault_] < 0xFFFF) ++faultCounts_[lastLinkFault_];
-        updateFaultLine();
+        const bool can = std::strcmp(link->name(), "can") == 0;
+        lastLinkFault_ = !link->stats().peerLost ? std::uint16_t{PL_FAULT_LINK_WRITE}
+                         : can                   ? std::uint16_t{PL_FAULT_LINK_BUS_OFF}
+                                                 : std::uint16_t{PL_FAULT_LINK_PEER_LOST};
+        downByPoll_ = false;
         std::snprintf(linkError_, sizeof linkError_, "%s", sent.error().message());
+        latchFault(lastLinkFault_, linkError_);
         reportLink(now, false);
         return false;
     }
-    if (linkDown_) {
-        // Back: tell the controller what it missed, then carry on.
-        linkDown_ = false;
-        const std::uint64_t lost = failuresThisOutage_;
-        failuresThisOutage_ = 0;
-        reportLink(now, true);
-        writeText("pickline: link %s is back; %llu messages were lost while it was down\n", link->name(),
-                  static_cast<unsigned long long>(lost));
-        pl_message f{};
-        f.type = PL_MSG_FAULT;
-        f.u.fault.code = lastLinkFault_ != 0 ? lastLinkFault_ : std::uint16_t{PL_FAULT_LINK_WRITE};
-        f.u.fault.active = 1;
-        f.u.fault.severity = 2;
-        f.u.fault.count = faultCounts_[f.u.fault.code];
-        f.u.fault.frame_id = lastFrameId_;
-        f.u.fault.detail = saturate16(lost);
-        (void)link->send(f);  // if this one fails too, the next send finds the link down again
-    }
+    if (linkDown_) linkBack(now);
     return true;
+}
+
+// The link takes messages again: tell the controller what it missed (the link's faults, each
+// with active = 0 and the number of messages lost as detail), then carry on.
+void FrameLoop::linkBack(std::int64_t now_ns) noexcept {
+    ControllerLink* link = options_.link;
+    linkDown_ = downByPoll_ = false;
+    const std::uint64_t lost = failuresThisOutage_;
+    failuresThisOutage_ = 0;
+    reportLink(now_ns, true);
+    writeText("pickline: link %s is back; %llu messages were lost while it was down\n", link->name(),
+              static_cast<unsigned long long>(lost));
+    for (const std::uint16_t code : {std::uint16_t{PL_FAULT_LINK_WRITE}, std::uint16_t{PL_FAULT_LINK_BUS_OFF},
+                                     std::uint16_t{PL_FAULT_LINK_PEER_LOST}}) {
+        clearFault(code, saturate16(lost));  // if this send fails, the link is down again
+        if (linkDown_) return;
+    }
 }
 
 void FrameLoop::reportLink(std::int64_t now_ns, bool force) noexcept {

@@ -19,7 +19,9 @@
 #include "drivers/gpio/gpio_lines.hpp"
 #include "firmware/app/camera_factory.hpp"
 #include "firmware/app/command_line.hpp"
+#include "firmware/app/fault_injection.hpp"
 #include "firmware/app/frame_loop.hpp"
+#include "firmware/app/startup_hold.hpp"
 #include "firmware/link/controller_link.hpp"
 #include "firmware/protocol/message_text.hpp"
 #include "firmware/app/profile_registry.hpp"
@@ -89,6 +91,11 @@ struct Program {
     std::unique_ptr<Arena> arena;
     int targetsFd = -1;
     std::unique_ptr<ControllerLink> link;
+    // --inject-faults: the camera and the link the loop sees wrap the real ones.
+    std::unique_ptr<FaultyCamera> faultyCamera;
+    std::unique_ptr<FaultyLink> faultyLink;
+    CameraSource& camera() const { return faultyCamera ? *faultyCamera : *source; }
+    bool configValid = false;  // the configuration loaded and passed validateConfig()
 };
 
 Status chooseSourceAndProfile(Program& p) {
@@ -199,6 +206,7 @@ void fillLoopOptions(Program& p) {
     o.maxFrames = p.line.frames;
     o.trigger = c.trigger;
     o.heartbeat_ms = c.link.heartbeat_ms;
+    o.frameTimeout_ms = c.camera.frameTimeout_ms;
 }
 
 // The link to the end-effector controller from [link]; opened before the loop so that a missing
@@ -226,15 +234,28 @@ Status openLink(Program& p) {
     return {};
 }
 
+// --inject-faults SEED: seeded faults from the camera and the link (fault_injection.hpp).
+void injectFaults(Program& p) {
+    if (!p.line.injectSeed) return;
+    FaultInjectionOptions o;
+    o.seed = *p.line.injectSeed;
+    o.rate = p.line.faultRate;
+    p.faultyCamera = std::make_unique<FaultyCamera>(*p.source, o);
+    if (p.link) {
+        p.faultyLink = std::make_unique<FaultyLink>(*p.link, o);
+        p.options.link = p.faultyLink.get();
+    }
+}
+
 // The sizing pass learns the exact size; then the one allocation, and the real configuration.
 Status configureWithOneArena(Program& p) {
     p.loop = std::make_unique<FrameLoop>();
     Arena sizing = Arena::sizing();
-    PICKLINE_TRY(p.loop->configure(p.config, p.options, *p.source, p.profiles, sizing));
+    PICKLINE_TRY(p.loop->configure(p.config, p.options, p.camera(), p.profiles, sizing));
     auto arena = Arena::create(sizing.used());
     if (!arena) return std::unexpected(arena.error());
     p.arena = std::make_unique<Arena>(std::move(*arena));
-    PICKLINE_TRY(p.loop->configure(p.config, p.options, *p.source, p.profiles, *p.arena));
+    PICKLINE_TRY(p.loop->configure(p.config, p.options, p.camera(), p.profiles, *p.arena));
     if (p.arena->used() != sizing.used()) {
         return PICKLINE_FAIL(ErrorCode::kInternal, "arena: sizing pass counted %zu bytes, configuration used %zu",
                              sizing.used(), p.arena->used());
@@ -281,6 +302,12 @@ void printStartup(const Program& p) {
                     c.handEye.to == HandEyeKind::kFlange ? "flange" : "base", t.x(), t.y(), t.z());
     }
     std::printf("source: %s\n", p.source->description());
+    if (p.line.injectSeed) {
+        std::printf("  faults injected on purpose: seed %llu, %g camera faults per grab, %g link faults per "
+                    "message%s\n",
+                    static_cast<unsigned long long>(*p.line.injectSeed), p.line.faultRate, p.line.faultRate / 4.0,
+                    p.faultyLink ? "" : " (no link configured)");
+    }
     std::printf("arena: %.1f MiB (%zu bytes) in one allocation; %u frame slots of %.1f MiB\n",
                 static_cast<double>(p.arena->capacity()) * mib, p.arena->capacity(), p.loop->ring().slotCount(),
                 static_cast<double>(p.loop->ring().slotBytes()) * mib);
@@ -385,6 +412,109 @@ Status writeProfile(const FrameLoop& loop, const std::string& path) {
 
 }  // namespace
 
+// Start-up up to a configured frame loop. With `check` (--check, or the probe of --wait-for-fix)
+// the targets file, the link and the GPIO lines are left alone. A failure says which fault it is:
+// CONFIG (the file, the flags, what they name), MODEL (a model file the segmenter or a profile
+// reads: not found, unreadable or malformed) or CAMERA_LOST (the camera refused to open).
+Status startUp(Program& p, const std::vector<SectionBinding>& sections, std::uint16_t& fault) {
+    fault = PL_FAULT_CONFIG;
+    auto config = loadConfig(p.line.configPath.c_str(), sections);
+    if (!config) return std::unexpected(config.error());
+    p.config = std::move(*config);
+    PICKLINE_TRY(applyCommandLine(p.line, p.config));
+    PICKLINE_TRY(validateConfig(p.config));
+    p.configValid = true;
+    PICKLINE_TRY(chooseSourceAndProfile(p));
+    PICKLINE_TRY(makeSelectableProfiles(p));
+    fault = PL_FAULT_MODEL;
+    PICKLINE_TRY(makeSegmenterIfNeeded(p));
+    fault = PL_FAULT_CONFIG;
+    fillLoopOptions(p);
+    PICKLINE_TRY(makeHandEye(p));
+    if (!p.config.output.targetsOut.empty()) {
+        // Opened before configuring so that the loop writes to it; --check leaves it untouched.
+        if (!p.line.check) {
+            p.targetsFd = ::open(p.config.output.targetsOut.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+            if (p.targetsFd < 0) {
+                return std::unexpected(Error::fromErrno(ErrorCode::kIo, errno, "--targets-out %s",
+                                                        p.config.output.targetsOut.c_str()));
+            }
+        }
+        p.options.targetsFd = p.targetsFd;
+    }
+    if (!p.line.check) {
+        PICKLINE_TRY(openLink(p));
+        PICKLINE_TRY(openGpio(p));
+    }
+    injectFaults(p);
+    auto configured = configureWithOneArena(p);
+    if (!configured) {
+        // The profiles read their model files here (the citrus SVM); the camera opens here too.
+        switch (configured.error().code()) {
+            case ErrorCode::kDevice: fault = PL_FAULT_CAMERA_LOST; break;
+            case ErrorCode::kNotFound:
+            case ErrorCode::kParse:
+            case ErrorCode::kFormat:
+            case ErrorCode::kIo: fault = PL_FAULT_MODEL; break;
+            default: break;
+        }
+        return configured;
+    }
+    return {};
+}
+
+// --wait-for-fix: a start-up that fails on the configuration or a model holds (startup_hold.hpp)
+// until a check-mode start-up succeeds. The controller is reached through the link of the
+// configuration when it was valid, else through the one the flags name (--serial, --candump-out).
+struct FixProbe {
+    const CommandLine* line = nullptr;
+};
+
+Status probeStartUp(const CommandLine& line, std::uint16_t& fault, std::unique_ptr<Program>* keep) {
+    auto p = std::make_unique<Program>();
+    p->line = line;
+    p->line.check = true;
+    const std::vector<SectionBinding> sections = bindProfileSections(p->settings);
+    Status s = startUp(*p, sections, fault);
+    if (keep != nullptr) *keep = std::move(p);
+    return s;
+}
+
+Status retryStartUp(void* context) {
+    std::uint16_t fault = 0;
+    return probeStartUp(*static_cast<FixProbe*>(context)->line, fault, nullptr);
+}
+
+int waitForFix(const CommandLine& line) {
+    std::uint16_t fault = 0;
+    std::unique_ptr<Program> probe;
+    Status s = probeStartUp(line, fault, &probe);
+    if (s) return kExitOk;
+    // The hold's link and lines, opened here and closed before the real start-up opens its own.
+    Program devices;
+    devices.line = line;
+    if (probe->configValid) {
+        devices.config = probe->config;
+    } else {
+        (void)applyCommandLine(line, devices.config);  // the flags' link over the defaults
+    }
+    probe.reset();
+    if (auto l = openLink(devices); !l) std::fprintf(stderr, "pickline: no link while waiting: %s\n", l.error().message());
+    if (auto g = openGpio(devices); !g) std::fprintf(stderr, "pickline: no GPIO while waiting: %s\n", g.error().message());
+    StartupHoldOptions o;
+    o.link = devices.link.get();
+    o.gpio = devices.gpio.get();
+    o.consoleFd = STDOUT_FILENO;
+    o.heartbeat_ms = devices.config.link.heartbeat_ms;
+    o.retry_ms = line.retry_ms;
+    StartupHold hold(o);
+    installSignals();
+    FixProbe context{&line};
+    Status held = hold.hold(fault, s.error(), &retryStartUp, &context, gStop);
+    if (!held) return startupError(held.error());
+    return kExitOk;
+}
+
 int runPickline(int argc, const char* const* argv) {
     auto line = parseCommandLine(argc, argv);
     if (!line) {
@@ -395,35 +525,15 @@ int runPickline(int argc, const char* const* argv) {
         std::fputs(usageText().c_str(), stdout);
         return kExitOk;
     }
+    if (line->waitForFix && !line->check) {
+        if (const int rc = waitForFix(*line); rc != kExitOk) return rc;
+        if (gStop.load()) return kExitOk;
+    }
     Program p;
     p.line = *line;
     const std::vector<SectionBinding> sections = bindProfileSections(p.settings);
-    auto config = loadConfig(p.line.configPath.c_str(), sections);
-    if (!config) return startupError(config.error());
-    p.config = std::move(*config);
-    if (auto s = applyCommandLine(p.line, p.config); !s) return startupError(s.error());
-    if (auto s = validateConfig(p.config); !s) return startupError(s.error());
-    if (auto s = chooseSourceAndProfile(p); !s) return startupError(s.error());
-    if (auto s = makeSelectableProfiles(p); !s) return startupError(s.error());
-    if (auto s = makeSegmenterIfNeeded(p); !s) return startupError(s.error());
-    fillLoopOptions(p);
-    if (auto s = makeHandEye(p); !s) return startupError(s.error());
-    if (!p.config.output.targetsOut.empty()) {
-        // Opened before configuring so that the loop writes to it; --check leaves it untouched.
-        if (!p.line.check) {
-            p.targetsFd = ::open(p.config.output.targetsOut.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-            if (p.targetsFd < 0) {
-                return startupError(Error::fromErrno(ErrorCode::kIo, errno, "--targets-out %s",
-                                                     p.config.output.targetsOut.c_str()));
-            }
-        }
-        p.options.targetsFd = p.targetsFd;
-    }
-    if (!p.line.check) {
-        if (auto s = openLink(p); !s) return startupError(s.error());
-        if (auto s = openGpio(p); !s) return startupError(s.error());
-    }
-    if (auto s = configureWithOneArena(p); !s) return startupError(s.error());
+    std::uint16_t fault = 0;
+    if (auto s = startUp(p, sections, fault); !s) return startupError(s.error());
     printStartup(p);
     if (p.line.check) {
         std::printf("effective configuration:\n%s", describeConfig(p.config, sections).c_str());
@@ -433,7 +543,12 @@ int runPickline(int argc, const char* const* argv) {
     installSignals();
     runThreads(*p.loop, p.config.camera.frameTimeout_ms);
     printSummary(*p.loop);
-    if (char stats[512]; p.source->formatStats(stats, sizeof stats) != 0) std::printf("pickline: %s\n", stats);
+    if (char stats[512]; p.camera().formatStats(stats, sizeof stats) != 0) std::printf("pickline: %s\n", stats);
+    if (p.faultyLink) {
+        std::printf("pickline: link faults injected: %llu outages, %llu sends refused\n",
+                    static_cast<unsigned long long>(p.faultyLink->injectedOutages()),
+                    static_cast<unsigned long long>(p.faultyLink->injectedFailures()));
+    }
     if (p.link) {
         const LinkStats& ls = p.link->stats();
         std::printf("pickline: link %s: %llu messages sent, %llu send failures%s\n", p.link->name(),

@@ -27,6 +27,7 @@ struct CameraConfig {
     std::string replayDir;          // replay: the folder (REPLAY-FORMAT.md)
     bool paced = false;             // replay: real-time pacing by t_us, else as fast as possible
     bool loop = false;              // replay: start again after the last frame
+    int replayCache_mib = 64;       // replay with loop: decoded frames kept, at most this many MiB
     std::string depthDevice = "/dev/video0";   // v4l2
     std::string colourDevice = "/dev/video2";  // v4l2
     int frameTimeout_ms = 1000;     // capture: a frame later than this is a timeout

@@ -22,7 +22,8 @@ const char* messageTypeName(std::uint8_t type) noexcept {
 const char* faultCodeName(std::uint16_t code) noexcept {
     static const char* const kNames[] = {"none", "camera_timeout", "camera_lost", "bad_frame",
                                          "pipeline", "capacity", "link_write", "link_bus_off",
-                                         "config", "model", "frame_dropped", "bad_command"};
+                                         "config", "model", "frame_dropped", "bad_command",
+                                         "link_peer_lost"};
     return code < sizeof kNames / sizeof kNames[0] ? kNames[code] : "unknown";
 }
 

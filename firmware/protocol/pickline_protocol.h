@@ -106,7 +106,8 @@ typedef enum {
     PL_FAULT_CONFIG = 8,
     PL_FAULT_MODEL = 9,
     PL_FAULT_FRAME_DROPPED = 10,
-    PL_FAULT_BAD_COMMAND = 11
+    PL_FAULT_BAD_COMMAND = 11,
+    PL_FAULT_LINK_PEER_LOST = 12  /* the serial peer hung up (or its device vanished) */
 } pl_fault_code;
 
 typedef struct { int16_t x, y, z; } pl_vec3;  /* 0.1 mm, or 1e-4 for unit vectors */

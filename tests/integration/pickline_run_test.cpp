@@ -395,5 +395,124 @@ TEST_F(PicklineRunTest, StartUpErrorsExitWithOneAndSayWhy) {
     }
 }
 
+// --wait-for-fix: start-up that fails on the configuration (invalid after a restart) or on a model
+// file (corrupt) is told to the controller over the link (FAULT with the code, heartbeats in state
+// fault), PINGs are answered meanwhile, and once the file is fixed the fault clears by itself
+// (FAULT active = 0) and the run begins.
+class WaitForFixTest : public PicklineRunTest {
+protected:
+    // The FAULT messages of `code` the controller has read, in order.
+    static std::vector<pl_fault> faults(const PtyController& ctl, std::uint16_t code) {
+        std::vector<pl_fault> out;
+        for (const pl_message& m : ctl.received) {
+            if (m.type == PL_MSG_FAULT && m.u.fault.code == code) out.push_back(m.u.fault);
+        }
+        return out;
+    }
+    void holdThenFix(const std::string& broken, std::uint16_t code, const std::string& fixPath,
+                     const std::string& fixText, const std::string& expectReason) {
+        writeScene();
+        PtyController ctl;
+        ASSERT_FALSE(ctl.slaveName.empty());
+        test::writeTextFile(config_, broken);
+        const pid_t pid = start({"--config", config_, "--replay", replay_, "--serial", ctl.slaveName, "--frames", "2",
+                                 "--wait-for-fix", "--retry-ms", "100"});
+        ASSERT_GT(pid, 0);
+        const bool raised = ctl.readUntil([&] { return !faults(ctl, code).empty(); }, 10000);
+        ctl.command(PL_CMD_PING, 21);
+        ctl.command(PL_CMD_TRIGGER, 22);
+        const bool answered = ctl.readUntil([&] { return ctl.count(PL_MSG_ACK) >= 2; }, 5000);
+        test::writeTextFile(fixPath, fixText);
+        const bool cleared = ctl.readUntil(
+            [&] { return faults(ctl, code).size() >= 2 && ctl.count(PL_MSG_FRAME) >= 2; }, 15000);
+        const RunResult r = finish(pid);
+        ASSERT_TRUE(raised) << r.out << r.err;
+        ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+        const auto f = faults(ctl, code);
+        ASSERT_GE(f.size(), 2u) << r.out;
+        EXPECT_EQ(f.front().active, 1);
+        EXPECT_EQ(f.front().severity, 2);
+        EXPECT_EQ(f.back().active, 0);
+        EXPECT_TRUE(answered) << r.out;
+        EXPECT_TRUE(cleared) << r.out;
+        std::vector<pl_ack> acks;
+        for (const pl_message& m : ctl.received) {
+            if (m.type == PL_MSG_ACK) acks.push_back(m.u.ack);
+        }
+        ASSERT_GE(acks.size(), 2u);
+        EXPECT_EQ(acks[0].token, 21);
+        EXPECT_EQ(acks[0].result, PL_ACK_OK);
+        EXPECT_EQ(acks[1].token, 22);
+        EXPECT_EQ(acks[1].result, PL_ACK_REFUSED);  // nothing to trigger while start-up fails
+        EXPECT_NE(r.out.find(expectReason), std::string::npos) << r.out;
+        EXPECT_NE(r.out.find(std::string("pickline: fault ") + (code == PL_FAULT_CONFIG ? "config" : "model") +
+                             " cleared"),
+                  std::string::npos)
+            << r.out;
+        EXPECT_NE(r.out.find("2 frames captured, 2 processed"), std::string::npos) << r.out;
+    }
+};
+
+TEST_F(WaitForFixTest, InvalidConfigurationOnRestartIsReportedUntilFixed) {
+    const std::string good = "[pipeline]\nprofile = \"inspect\"\nsegmenter = \"truth\"\n";
+    holdThenFix(good + "[camera]\nframe_timeout_ms = 0\n", PL_FAULT_CONFIG, config_, good,
+                "camera.frame_timeout_ms = 0 ms is out of range");
+}
+
+TEST_F(WaitForFixTest, CorruptGmmModelIsReportedUntilReplaced) {
+    const char* root = std::getenv("PICKLINE_SOURCE_DIR");
+    const std::string models = std::string(root != nullptr ? root : ".") + "/models/gmm/litchi.gmm";
+    const std::string model = dir_.file("litchi.gmm");
+    test::writeTextFile(model, "not a gmm file\n\x01\x02");
+    const std::string cfg = "[pipeline]\nprofile = \"litchi_branch\"\nsegmenter = \"gmm\"\n[gmm]\npath = \"" + model +
+                            "\"\n";
+    holdThenFix(cfg, PL_FAULT_MODEL, model, test::readTextFile(models), "gmm.path");
+}
+
+TEST_F(WaitForFixTest, CorruptSvmModelIsReportedUntilReplaced) {
+    const char* root = std::getenv("PICKLINE_SOURCE_DIR");
+    const std::string models = std::string(root != nullptr ? root : ".") + "/models/citrus/citrus-svm.txt";
+    const std::string model = dir_.file("citrus-svm.txt");
+    test::writeTextFile(model, "svm 3\ngamma nan\n");
+    const std::string cfg = "[pipeline]\nprofile = \"citrus_fruit\"\nsegmenter = \"truth\"\n[citrus_fruit]\nsvm_path = \"" +
+                            model + "\"\n";
+    holdThenFix(cfg, PL_FAULT_MODEL, model, test::readTextFile(models), "citrus-svm.txt");
+}
+
+TEST_F(PicklineRunTest, WithoutWaitForFixABadConfigurationStillExitsWithOne) {
+    writeScene();
+    test::writeTextFile(config_, "[camera]\nframe_timeout_ms = 0\n");
+    const RunResult r = run({"--config", config_, "--replay", replay_});
+    EXPECT_EQ(r.exitCode, 1) << r.out << r.err;
+}
+
+// --inject-faults: a looped replay with seeded faults runs to the end, every injected bad frame is
+// a reported frame error and the counters add up.
+TEST_F(PicklineRunTest, InjectedFaultsAreAllReportedAndTheRunCompletes) {
+    writeScene();
+    const std::string p = dir_.file("profile.json");
+    const std::string log = dir_.file("can.log");
+    const RunResult r = run({"--config", config_, "--replay", replay_, "--loop", "--frames", "300", "--profile-out", p,
+                             "--candump-out", log, "--inject-faults", "11", "--fault-rate", "0.1"});
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    EXPECT_NE(r.out.find("faults injected on purpose: seed 11"), std::string::npos) << r.out;
+    const Json prof = Json::parse(test::readTextFile(p), nullptr, false);
+    ASSERT_FALSE(prof.is_discarded());
+    EXPECT_EQ(prof["frames"]["captured"], 300);
+    EXPECT_EQ(prof["frames"]["processed"], 300);
+    unsigned long long stalls = 0, corrupt = 0, shortFrames = 0, vanishings = 0, lost = 0;
+    const std::size_t at = r.out.find("faults injected: ");
+    ASSERT_NE(at, std::string::npos) << r.out;
+    ASSERT_EQ(std::sscanf(r.out.c_str() + at,
+                          "faults injected: %llu stalls, %llu corrupt, %llu short, %llu vanishings (%llu grabs lost)",
+                          &stalls, &corrupt, &shortFrames, &vanishings, &lost),
+              5)
+        << r.out;
+    EXPECT_GT(corrupt + shortFrames + lost, 0u);
+    EXPECT_EQ(prof["frames"]["errors"].get<unsigned long long>(), corrupt + shortFrames + lost);
+    EXPECT_NE(r.out.find(std::to_string(stalls) + " timeouts"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("pickline: fault camera_lost cleared"), std::string::npos) << r.out;
+}
+
 }  // namespace
 }  // namespace pickline

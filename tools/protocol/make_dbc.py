@@ -52,6 +52,11 @@ MESSAGES = [
 
 SENDER = {"COMMAND": "Controller"}
 
+# pl_fault_code in pickline_protocol.h
+FAULT_CODES = [(0, "none"), (1, "camera_timeout"), (2, "camera_lost"), (3, "bad_frame"), (4, "pipeline"),
+               (5, "capacity"), (6, "link_write"), (7, "link_bus_off"), (8, "config"), (9, "model"),
+               (10, "frame_dropped"), (11, "bad_command"), (12, "link_peer_lost")]
+
 
 def fmt(x):
     return repr(float(x)).rstrip("0").rstrip(".") if x != int(x) else str(int(x))
@@ -107,9 +112,11 @@ def build(base):
     out.append('BA_DEF_DEF_ "VFrameFormat" "StandardCAN";')
     for fd_id in fd_ids:
         out.append(f'BA_ "VFrameFormat" BO_ {fd_id} 14;')
-    out.append('VAL_ {} code 0 "none" 1 "camera_timeout" 2 "camera_lost" 3 "bad_frame" 4 "pipeline" '
-               '5 "capacity" 6 "link_write" 7 "link_bus_off" 8 "config" 9 "model" 10 "frame_dropped" '
-               '11 "bad_command" ;'.format(base))
+    # The fault codes (pl_fault_code), on FAULT's code and HEARTBEAT's active_fault, classic and FD.
+    for offset, name in ((0x00, "code"), (0x03, "active_fault")):
+        for fd in (0, FD_OFFSET):
+            out.append(f"VAL_ {base + fd + offset} {name} " +
+                       " ".join(f'{code} "{text}"' for code, text in FAULT_CODES) + " ;")
     return "\n".join(out) + "\n"
 
 

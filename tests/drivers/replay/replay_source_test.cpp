@@ -296,5 +296,70 @@ TEST_F(ReplaySourceTest, ManyFramesAfterWarmUpAllocateNothing) {
     EXPECT_EQ(errors, 80);
 }
 
+// A looped replay keeps its decoded frames: later passes are copies, pixel for pixel the same,
+// and a file spoiled after the first pass no longer matters for a cached frame.
+TEST_F(ReplaySourceTest, LoopedFramesComeFromTheCacheUnchanged) {
+    spec_.frames = 3;
+    write();
+    ReplayOptions o;
+    o.loop = true;
+    o.cacheBytes = 1u << 20;
+    openSource(o);
+    EXPECT_EQ(source_->cacheSlots(), 3u);
+    std::vector<std::vector<Rgb8>> colour;
+    std::vector<std::vector<std::uint16_t>> depth;
+    std::vector<std::vector<std::uint8_t>> labels;
+    for (int i = 0; i < 3; ++i) {
+        ASSERT_EQ(grab().outcome(), GrabOutcome::kFrame);
+        colour.push_back(storage_->colour);
+        depth.push_back(storage_->depth);
+        labels.push_back(storage_->labels);
+    }
+    EXPECT_EQ(source_->cacheHits(), 0u);
+    std::filesystem::remove(framePath(1, "colour"));
+    for (int i = 0; i < 6; ++i) {
+        std::fill(storage_->colour.begin(), storage_->colour.end(), Rgb8{1, 2, 3});
+        std::fill(storage_->depth.begin(), storage_->depth.end(), 7);
+        std::fill(storage_->labels.begin(), storage_->labels.end(), 9);
+        ASSERT_EQ(grab().outcome(), GrabOutcome::kFrame) << i;
+        EXPECT_EQ(storage_->frame.frameId, i % 3);
+        EXPECT_TRUE(storage_->colour == colour[static_cast<std::size_t>(i % 3)]);
+        EXPECT_TRUE(storage_->depth == depth[static_cast<std::size_t>(i % 3)]);
+        EXPECT_TRUE(storage_->labels == labels[static_cast<std::size_t>(i % 3)]);
+        EXPECT_TRUE(storage_->frame.hasLabels);
+    }
+    EXPECT_EQ(source_->cacheHits(), 6u);
+    char stats[256];
+    ASSERT_GT(source_->formatStats(stats, sizeof stats), 0u);
+    EXPECT_NE(std::string(stats).find("3 of 3 frames kept"), std::string::npos) << stats;
+}
+
+// The bound holds: room for one frame caches frame 0 only; the rest are decoded every pass, and a
+// frame that failed is not kept (it fails again, as the file says).
+TEST_F(ReplaySourceTest, CacheKeepsOnlyWhatItsBoundHolds) {
+    spec_.frames = 3;
+    write();
+    corrupt(framePath(0, "depth"));
+    const std::size_t entry = static_cast<std::size_t>(spec_.colourWidth * spec_.colourHeight) * 4 +
+                              static_cast<std::size_t>(spec_.depthWidth * spec_.depthHeight) * 2;
+    ReplayOptions o;
+    o.loop = true;
+    o.cacheBytes = entry + entry / 2;
+    openSource(o);
+    EXPECT_EQ(source_->cacheSlots(), 1u);
+    for (int pass = 0; pass < 3; ++pass) {
+        EXPECT_EQ(grab().outcome(), GrabOutcome::kError) << pass;  // frame 0, corrupt every time
+        EXPECT_EQ(grab().outcome(), GrabOutcome::kFrame);
+        EXPECT_EQ(grab().outcome(), GrabOutcome::kFrame);
+    }
+    EXPECT_EQ(source_->cacheHits(), 0u);
+
+    // Without loop there is no cache, whatever the bound.
+    o.loop = false;
+    o.cacheBytes = 1u << 20;
+    openSource(o);
+    EXPECT_EQ(source_->cacheSlots(), 0u);
+}
+
 }  // namespace
 }  // namespace pickline

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <string>
 #include <thread>
 #include <vector>
@@ -15,63 +16,11 @@
 #include "firmware/app/frame_loop.hpp"
 #include "firmware/app/profiles/inspect_profile.hpp"
 #include "tests/drivers/replay/replay_fixture.hpp"
+#include "tests/firmware/app/fake_controller_link.hpp"
 #include "tests/support/alloc_guard.hpp"
 
 namespace pickline {
 namespace {
-
-// A controller at the other end: commands go in through the link's own intake, every message
-// pickline sends is kept (capacity reserved, so sending allocates nothing).
-class FakeLink final : public ControllerLink {
-public:
-    FakeLink() {
-        sent.reserve(4096);
-        inbox.reserve(64);
-    }
-    const char* name() const noexcept override { return "fake"; }
-    Status send(const pl_message& message) noexcept override {
-        if (failSends) {
-            ++stats_.sendFailures;
-            return PICKLINE_FAIL(ErrorCode::kIo, "fake link: write failed");
-        }
-        ++stats_.messagesSent;
-        if (sent.size() < sent.capacity()) sent.push_back(message);
-        return {};
-    }
-    Status poll(CommandHandler handler, void* context, int) noexcept override {
-        for (const pl_command& c : inbox) {
-            pl_message m{};
-            m.type = PL_MSG_COMMAND;
-            m.u.command = c;
-            intake_.take(1, m, 0, handler, context, stats_);
-        }
-        inbox.clear();
-        for (int i = 0; i < garbage; ++i) intake_.take(PL_E_CRC, pl_message{}, 0, handler, context, stats_);
-        garbage = 0;
-        sendAnswers();
-        return {};
-    }
-
-    void command(std::uint8_t code, std::uint8_t arg, std::uint16_t token) {
-        inbox.push_back(pl_command{code, arg, token});
-    }
-    std::vector<pl_message> ofType(std::uint8_t type) const {
-        std::vector<pl_message> out;
-        for (const pl_message& m : sent) {
-            if (m.type == type) out.push_back(m);
-        }
-        return out;
-    }
-    pl_ack lastAck() const {
-        const auto acks = ofType(PL_MSG_ACK);
-        return acks.empty() ? pl_ack{0xFF, 0xFF, 0} : acks.back().u.ack;
-    }
-
-    std::vector<pl_message> sent;
-    std::vector<pl_command> inbox;
-    int garbage = 0;
-    bool failSends = false;
-};
 
 // One fruit per frame at a fixed camera-frame point, for the base-frame messages.
 class OneFruitProfile final : public Profile {
@@ -158,7 +107,7 @@ protected:
     Config config_;
     FrameLoopOptions options_;
     InspectProfile inspect_;
-    FakeLink link_;
+    test::FakeLink link_;
     FakeGpioLines gpio_;
     std::unique_ptr<ReplaySource> source_;
     std::unique_ptr<UnpluggableSource> unpluggable_;
@@ -429,6 +378,62 @@ TEST_F(LoopControlTest, ServingTheControllerAllocatesNothing) {
     }
     EXPECT_EQ(guard.total(), 0u);
     EXPECT_EQ(loop_->counts().processed, 6u);
+}
+
+// Every command the wire can carry (each code 0..255 with each argument 0..255) reaches the loop
+// through the intake: each is answered with its token, only the six known commands with a valid
+// argument are acted on, and none of them opens a file, allocates or leaves the loop in a state
+// the protocol does not name. (A command is three bytes: code, argument, token; no command can
+// name a path, and the loop reads no file after start-up.)
+TEST_F(LoopControlTest, NoCommandOfTheWholeCommandSpaceOpensAFileOrAllocates) {
+    OneFruitProfile fruit;
+    options_.trigger = TriggerKind::kCommand;
+    start({&inspect_, &fruit});
+    const auto openFiles = [] {
+        std::size_t n = 0;
+        for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator("/proc/self/fd")) ++n;
+        return n;
+    };
+    const std::size_t filesBefore = openFiles();
+    link_.sent.clear();
+    std::size_t asked = 0;
+    std::size_t answered = 0;
+    std::size_t ok = 0;
+    {
+        test::AllocationGuard guard;
+        for (int code = 0; code < 256; ++code) {
+            for (int arg = 0; arg < 256; arg += 4) {
+                // Four per poll: the intake answers at most four refusals per poll.
+                for (int k = 0; k < 4; ++k) {
+                    link_.command(static_cast<std::uint8_t>(code), static_cast<std::uint8_t>(arg + k),
+                                  static_cast<std::uint16_t>(code * 256 + arg + k));
+                }
+                asked += 4;
+                loop_->serviceControl();
+                for (const pl_message& m : link_.sent) {
+                    if (m.type != PL_MSG_ACK) continue;
+                    ++answered;
+                    ok += m.u.ack.result == PL_ACK_OK;
+                    EXPECT_EQ(m.u.ack.token >> 8, code);
+                }
+                link_.sent.clear();
+                link_.command(PL_CMD_RESUME, 0, 0);  // undo a PAUSE, so later triggers are taken
+                loop_->serviceControl();
+                link_.sent.clear();
+            }
+        }
+        EXPECT_EQ(guard.total(), 0u);
+    }
+    EXPECT_EQ(openFiles(), filesBefore);
+    EXPECT_EQ(answered, asked);
+    // Acted on: TRIGGER, PAUSE, RESUME, CLEAR_FAULTS and PING with argument 0, and SELECT_PROFILE
+    // of the two configured profiles (the other protocol profiles are refused by the loop).
+    EXPECT_EQ(ok, 5u + 2u);
+    EXPECT_FALSE(loop_->paused());
+    const char* active = loop_->activeProfile().name();
+    EXPECT_TRUE(std::string(active) == "inspect" || std::string(active) == "citrus_fruit") << active;
+    EXPECT_EQ(loop_->controlCounts().badCommands + loop_->controlCounts().refused + loop_->controlCounts().commands,
+              asked + 256 * 64);  // the RESUMEs too
 }
 
 }  // namespace

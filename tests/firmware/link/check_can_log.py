@@ -1,16 +1,35 @@
 #!/usr/bin/env python3
 """Reads a candump log with python-can, decodes each pickline message with canmatrix against the
-DBC, and checks every signal against the expected values. Usage: check_can_log.py DBC LOG JSON"""
+DBC, and checks every signal against the expected values; also that the DBC names every fault code
+of pickline_protocol.h (beside the DBC) on FAULT and HEARTBEAT, classic and FD, as the header does.
+Usage: check_can_log.py DBC LOG JSON"""
 import json
+import os
+import re
 import sys
 
 import can
 import canmatrix.formats
 
 
+def check_fault_codes(db, dbc_path):
+    header = open(os.path.join(os.path.dirname(dbc_path), "pickline_protocol.h")).read()
+    enum = re.search(r"typedef enum \{([^}]*)\} pl_fault_code;", header).group(1)
+    codes = {int(v): n.lower() for n, v in re.findall(r"PL_FAULT_(\w+) = (\d+)", enum)}
+    if len(codes) < 13:
+        sys.exit(f"pl_fault_code: only {len(codes)} codes parsed from the header")
+    for frame_name, signal in (("FAULT", "code"), ("FAULT_FD", "code"), ("HEARTBEAT", "active_fault"),
+                               ("HEARTBEAT_FD", "active_fault")):
+        values = {int(k): v for k, v in db.frame_by_name(frame_name).signal_by_name(signal).values.items()}
+        if values != codes:
+            sys.exit(f"{frame_name}.{signal} value table {values} differs from pl_fault_code {codes}")
+    print(f"{len(codes)} fault codes named alike in the DBC and the header")
+
+
 def main():
     dbc_path, log_path, json_path = sys.argv[1:4]
     db = canmatrix.formats.loadp_flat(dbc_path)
+    check_fault_codes(db, dbc_path)
     expected = json.load(open(json_path))
     frames = list(can.CanutilsLogReader(log_path))
     decoded = []
