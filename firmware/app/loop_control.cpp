@@ -138,15 +138,16 @@ void FrameLoop::serviceControl() noexcept {
     if (timeouts != seenTimeouts_) {
         seenTimeouts_ = timeouts;
         if ((faultBits_ & PL_FAULT_BIT(PL_FAULT_CAMERA_TIMEOUT)) == 0) {
-            writeText("pickline: fault camera_timeout: no frame from %s for %d ms\n", source_->description(),
-                      options_.frameTimeout_ms);
+            writeText("pickline: fault camera_timeout (warning): no frame from %s in %d ms\n",
+                      source_->description(), options_.frameTimeout_ms);
             raiseFault(PL_FAULT_CAMERA_TIMEOUT, lastFrameId_, saturate16(timeouts));
         }
     }
     ControllerLink* link = options_.link;
     if (link != nullptr && (!linkDown_ || now >= retryAt_ns_)) {
         bool reopened = true;
-        if (linkDown_ && downByPoll_ && link->stats().peerLost) {
+        if (linkDown_ && link->stats().peerLost) {
+            // A hung-up peer (found by a read or a write): reopen the line before reading it.
             auto r = link->reconnect();
             if (!r) {
                 reopened = false;

@@ -14,7 +14,7 @@
 
 #include <array>
 #include <chrono>
-#include <deque>
+#include <initializer_list>
 #include <filesystem>
 #include <string>
 #include <thread>
@@ -26,6 +26,7 @@
 #include "drivers/replay/replay_source.hpp"
 #include "firmware/app/frame_loop.hpp"
 #include "firmware/app/profiles/inspect_profile.hpp"
+#include "firmware/protocol/message_text.hpp"
 #include "tests/drivers/replay/replay_fixture.hpp"
 #include "tests/firmware/app/fake_controller_link.hpp"
 #include "tests/support/alloc_guard.hpp"
@@ -42,8 +43,7 @@ public:
     const char* description() const noexcept override { return "scripted camera"; }
     Expected<CameraFormat> configure(Arena& arena) noexcept override { return inner_.configure(arena); }
     GrabResult grab(RgbdFrame& frame, int timeout_ms) noexcept override {
-        const Act act = script.empty() ? Act::kFrame : script.front();
-        if (!script.empty()) script.pop_front();
+        const Act act = head_ == tail_ ? Act::kFrame : acts_[head_++ % acts_.size()];
         switch (act) {
             case Act::kStall: return GrabResult::timeout();
             case Act::kGone:
@@ -62,10 +62,19 @@ public:
         }
         return inner_.grab(frame, timeout_ms);
     }
-    std::deque<Act> script;
+    // Queues what the next grabs do (a fixed ring: scripting allocates nothing).
+    void queue(std::initializer_list<Act> acts) noexcept {
+        for (Act a : acts) acts_[tail_++ % acts_.size()] = a;
+    }
+    void repeat(Act act, int n) noexcept {
+        for (int i = 0; i < n; ++i) acts_[tail_++ % acts_.size()] = act;
+    }
 
 private:
     CameraSource& inner_;
+    std::array<Act, 64> acts_{};
+    std::size_t head_ = 0;
+    std::size_t tail_ = 0;
 };
 
 class FaultInjectionTest : public ::testing::Test {
@@ -105,7 +114,9 @@ protected:
     // One capture and, when a frame was handed over, its processing; then the control half.
     CaptureStep step() {
         const CaptureStep s = loop_->captureStep(50);
-        if (s == CaptureStep::kHandedOver) EXPECT_TRUE(loop_->processStep());
+        if (s == CaptureStep::kHandedOver) {
+            EXPECT_TRUE(loop_->processStep());
+        }
         loop_->serviceControl();
         return s;
     }
@@ -151,7 +162,7 @@ protected:
 TEST_F(FaultInjectionTest, CameraStallIsATimeoutFaultThatClearsWithTheNextFrame) {
     start();
     ASSERT_EQ(step(), CaptureStep::kHandedOver);
-    camera_->script = {Act::kStall};
+    camera_->queue({Act::kStall});
     ASSERT_EQ(step(), CaptureStep::kTimeout);
     EXPECT_NE(loop_->faultBits() & PL_FAULT_BIT(PL_FAULT_CAMERA_TIMEOUT), 0u);
     EXPECT_TRUE(gpio_.fault());
@@ -168,7 +179,7 @@ TEST_F(FaultInjectionTest, CameraStallIsATimeoutFaultThatClearsWithTheNextFrame)
 TEST_F(FaultInjectionTest, StoppedCameraIsReportedOnceWhileTheLoopServesOn) {
     options_.heartbeat_ms = 1;
     start();
-    camera_->script.assign(20, Act::kStall);
+    camera_->repeat(Act::kStall, 20);
     for (int i = 0; i < 20; ++i) {
         ASSERT_EQ(step(), CaptureStep::kTimeout);
         if (i % 5 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(2));
@@ -187,7 +198,7 @@ TEST_F(FaultInjectionTest, StoppedCameraIsReportedOnceWhileTheLoopServesOn) {
 
 TEST_F(FaultInjectionTest, ShortAndCorruptBuffersAreBadFramesAndTheNextFrameClearsThem) {
     start();
-    camera_->script = {Act::kShort, Act::kCorrupt};
+    camera_->queue({Act::kShort, Act::kCorrupt});
     ASSERT_EQ(step(), CaptureStep::kHandedOver);
     EXPECT_NE(loop_->faultBits() & PL_FAULT_BIT(PL_FAULT_BAD_FRAME), 0u);
     EXPECT_TRUE(gpio_.fault());
@@ -211,7 +222,7 @@ TEST_F(FaultInjectionTest, ShortAndCorruptBuffersAreBadFramesAndTheNextFrameClea
 
 TEST_F(FaultInjectionTest, VanishedCameraIsAnErrorUntilItReturns) {
     start();
-    camera_->script = {Act::kGone, Act::kGone, Act::kGone};
+    camera_->queue({Act::kGone, Act::kGone, Act::kGone});
     for (int i = 0; i < 3; ++i) ASSERT_EQ(step(), CaptureStep::kHandedOver);
     EXPECT_EQ(loop_->heartbeat().state, PL_STATE_FAULT);
     EXPECT_EQ(loop_->heartbeat().active_fault, PL_FAULT_CAMERA_LOST);
@@ -313,13 +324,16 @@ TEST_F(FaultInjectionTest, FaultsAndRecoveriesAllocateNothing) {
     ASSERT_EQ(step(), CaptureStep::kHandedOver);
     test::AllocationGuard guard;
     for (int i = 0; i < 20; ++i) {
-        camera_->script = {Act::kStall, Act::kShort, Act::kGone, Act::kFrame};
+        camera_->queue({Act::kStall, Act::kShort, Act::kGone, Act::kFrame});
         link_.garbage = 1;
-        link_.command(PL_CMD_PING, 0, 1);
         for (int k = 0; k < 4; ++k) step();
+        link_.command(PL_CMD_PING, 0, 1);  // a valid command after the garbage clears BAD_COMMAND
+        loop_->serviceControl();
+        link_.sent.clear();
     }
     EXPECT_EQ(guard.total(), 0u);
     EXPECT_EQ(loop_->faultBits(), 0u);
+    EXPECT_FALSE(gpio_.fault());
 }
 
 // A real serial line: the controller's end of a pseudo-terminal closes (the peer hangs up) and a

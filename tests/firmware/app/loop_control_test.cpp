@@ -232,7 +232,7 @@ TEST_F(LoopControlTest, LiveTriggerSkipsFramesGrabbedBeforeIt) {
 }
 
 TEST_F(LoopControlTest, ReadyAndFaultLinesFollowTheLoop) {
-    test::writeTextFile(dir_.file("frames/000001.depth.png"), "garbage");
+    test::writeTextFile(dir_.file("frames/000005.depth.png"), "garbage");
     start();
     loop_->serviceControl();
     EXPECT_TRUE(gpio_.ready());
@@ -240,7 +240,7 @@ TEST_F(LoopControlTest, ReadyAndFaultLinesFollowTheLoop) {
     captureAll();
     processAll();
     EXPECT_TRUE(gpio_.ready());
-    EXPECT_TRUE(gpio_.fault());  // frame 1 failed: a bad-frame fault is latched
+    EXPECT_TRUE(gpio_.fault());  // the last frame failed: a bad-frame fault is latched
     EXPECT_NE(loop_->faultBits() & PL_FAULT_BIT(PL_FAULT_BAD_FRAME), 0u);
     EXPECT_EQ(loop_->heartbeat().active_fault, PL_FAULT_BAD_FRAME);
     link_.command(PL_CMD_PAUSE, 0, 1);

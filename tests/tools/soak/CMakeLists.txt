@@ -1,5 +1,6 @@
-# The soak script: its RSS check on recorded samples (a leak must fail it, a flat run pass), and a
-# short soak of the built pickline on a bundled scene that fails when RSS grows.
+# The soak script: its RSS check on recorded samples (a leak must fail it, a flat run pass), a
+# short soak of the built pickline on a bundled scene that fails when RSS grows, and a short faulted
+# soak of every profile whose counters must add up.
 if(NOT CMAKE_CROSSCOMPILING)
   add_test(NAME Soak.FlatSamplesPass
            COMMAND /usr/bin/python3 tools/soak/pickline-soak --analyse tests/tools/soak/flat_rss.csv
@@ -16,4 +17,12 @@ if(NOT CMAKE_CROSSCOMPILING)
                    --max-growth-kib 512 --out ${CMAKE_CURRENT_BINARY_DIR}/short
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(Soak.ShortRunKeepsRssFlat PROPERTIES TIMEOUT 300)
+  # Every profile on its bundled scene with faults injected at 5 % of the grabs: no crash, and every
+  # injected fault reported (the counters add up). Too short for the RSS check.
+  add_test(NAME Soak.ShortFaultedRunAddsUp
+           COMMAND /usr/bin/python3 tools/soak/pickline-soak --pickline $<TARGET_FILE:pickline>
+                   --frames 300 --inject-faults 11 --fault-rate 0.05 --jobs 3 --interval-s 0.2 --no-rss-check
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/faulted
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Soak.ShortFaultedRunAddsUp PROPERTIES TIMEOUT 300)
 endif()
