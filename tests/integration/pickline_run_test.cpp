@@ -466,7 +466,7 @@ TEST_F(WaitForFixTest, CorruptGmmModelIsReportedUntilReplaced) {
     test::writeTextFile(model, "not a gmm file\n\x01\x02");
     const std::string cfg = "[pipeline]\nprofile = \"litchi_branch\"\nsegmenter = \"gmm\"\n[gmm]\npath = \"" + model +
                             "\"\n";
-    holdThenFix(cfg, PL_FAULT_MODEL, model, test::readTextFile(models), "gmm.path");
+    holdThenFix(cfg, PL_FAULT_MODEL, model, test::readTextFile(models), "not a pickline GMM file");
 }
 
 TEST_F(WaitForFixTest, CorruptSvmModelIsReportedUntilReplaced) {

@@ -305,6 +305,7 @@ TEST_F(ReplaySourceTest, LoopedFramesComeFromTheCacheUnchanged) {
     o.loop = true;
     o.cacheBytes = 1u << 20;
     openSource(o);
+    storage_->frame.instances = InstanceView();  // as the frame ring: truth instances are not cached
     EXPECT_EQ(source_->cacheSlots(), 3u);
     std::vector<std::vector<Rgb8>> colour;
     std::vector<std::vector<std::uint16_t>> depth;
@@ -346,6 +347,7 @@ TEST_F(ReplaySourceTest, CacheKeepsOnlyWhatItsBoundHolds) {
     o.loop = true;
     o.cacheBytes = entry + entry / 2;
     openSource(o);
+    storage_->frame.instances = InstanceView();
     EXPECT_EQ(source_->cacheSlots(), 1u);
     for (int pass = 0; pass < 3; ++pass) {
         EXPECT_EQ(grab().outcome(), GrabOutcome::kError) << pass;  // frame 0, corrupt every time

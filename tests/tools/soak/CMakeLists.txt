@@ -13,7 +13,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   set_tests_properties(Soak.GrowingSamplesFail PROPERTIES WILL_FAIL TRUE)
   add_test(NAME Soak.ShortRunKeepsRssFlat
            COMMAND /usr/bin/python3 tools/soak/pickline-soak --pickline $<TARGET_FILE:pickline>
-                   --replay scenes/citrus-d435i --profile inspect --frames 500 --interval-s 0.2
+                   --replay scenes/citrus-d435i --profile inspect --frames 1500 --interval-s 0.2
                    --max-growth-kib 512 --out ${CMAKE_CURRENT_BINARY_DIR}/short
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(Soak.ShortRunKeepsRssFlat PROPERTIES TIMEOUT 300)
