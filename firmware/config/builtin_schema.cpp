@@ -66,7 +66,7 @@ constexpr KeySpec kCameraKeys[] = {
     numberKey<&C::replayCache_mib>("replay_cache_mib", 0, 4096, "MiB",
                                    "replay with loop: decoded frames kept in the arena so that later "
                                    "passes copy them instead of decoding the PNGs again; 0: none",
-                                   "docs/soak.md (the bundled scenes take 9-27 MiB)"),
+                                   "docs/soak.md (the bundled scenes take 8.6 to 25 MiB)"),
     stringKey<&C::depthDevice>("depth_device", 255, "v4l2: depth video device", "V4L2 default"),
     stringKey<&C::colourDevice>("colour_device", 255, "v4l2: colour video device", "V4L2 default"),
     numberKey<&C::frameTimeout_ms>("frame_timeout_ms", 10, 60000, "ms",
