@@ -1,17 +1,18 @@
 #!/usr/bin/env bash
 # The test command (README, .ci/run): installs what it needs, then builds and runs every suite in
 # three builds — x86_64 Release, x86_64 with AddressSanitizer + UndefinedBehaviorSanitizer, and
-# aarch64 cross-compiled with the tests under qemu-aarch64. Every build replays the fuzz corpora
-# (tests/fuzz) as tests. On request, a short fuzz stage: every libFuzzer target for about a
-# minute in all (tools/fuzz/run-fuzzers.sh --total 60; a crash fails the run; skipped with a
-# message where libFuzzer is not installed). It needs its own instrumented build, which does not
-# fit CI's time budget beside the other three, so it is not in the default set.
-#   tools/run-tests.sh [host] [sanitize] [aarch64] [fuzz]     (default: host sanitize aarch64)
+# aarch64 cross-compiled with the tests under qemu-aarch64 — and a short fuzz stage. Every build
+# replays the fuzz corpora (tests/fuzz) as tests. The fuzz stage runs every libFuzzer target for
+# about a minute in all (tools/fuzz/run-fuzzers.sh --total 60; a crash fails the run; skipped with
+# a message where libFuzzer is not installed); its build is the `fuzz` build preset, which builds
+# only the fuzzer executables (target pickline-fuzzers) and the libraries they link, instrumented:
+# about FUZZ_CPU of CPU cold (docs/fuzzing figures in README), some FUZZ_WALL on two cores.
+#   tools/run-tests.sh [host] [sanitize] [aarch64] [fuzz]     (default: all four)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 builds=("$@")
-[ ${#builds[@]} -eq 0 ] && builds=(host sanitize aarch64)
+[ ${#builds[@]} -eq 0 ] && builds=(host sanitize aarch64 fuzz)
 
 need_arm=0
 for b in "${builds[@]}"; do
