@@ -13,6 +13,7 @@ numbers (every class wins somewhere on the test image): these models test the se
   tiny_seg_input.rgb          a 64x48 RGB8 test image, rows top to bottom (9216 bytes)
   tiny_seg_logits.f32         tiny_seg's output on that image in PyTorch: float32 little-endian,
                               [1, 3, 24, 32] in NCHW order, after the card's scale, mean and std
+                              (in float32)
 
 The mismatched models carry their correct sha256, so that the shape check is what refuses them.
 """
@@ -69,9 +70,11 @@ def test_image():
 
 
 def normalised(img):
-    """The card's preprocessing: (pixel * scale - mean[c]) / std[c] in float64, then float32 NCHW."""
-    v = (img.astype(np.float64) * SCALE - np.array(MEAN)) / np.array(STD)
-    return torch.from_numpy(v.transpose(2, 0, 1)[None].astype(np.float32).copy())
+    """The card's preprocessing in float32, step by step: (pixel * scale - mean[c]) / std[c], NCHW
+    (as tools/segtrain/train.py and DnnSegmenter compute it)."""
+    v = img.astype(np.float32) * np.float32(SCALE)
+    v = (v - np.asarray(MEAN, np.float32)) / np.asarray(STD, np.float32)
+    return torch.from_numpy(np.ascontiguousarray(v.transpose(2, 0, 1)[None]))
 
 
 def export(model, path):

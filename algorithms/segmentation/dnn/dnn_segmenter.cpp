@@ -50,10 +50,13 @@ DnnSegmenter::DnnSegmenter(ModelCard card, cv::dnn::Net net, std::string modelPa
     const ModelCard::Input& in = card_.input;
     for (int c = 0; c < 3; ++c) {
         const auto k = static_cast<std::size_t>(c);
+        const auto scale = static_cast<float>(in.scale);
+        const auto mean = static_cast<float>(in.mean[k]);
+        const auto sd = static_cast<float>(in.stdDev[k]);
         for (int v = 0; v < 256; ++v) {
-            // The same arithmetic as tools/segtrain/make_test_models.py: double, then float.
-            normalise_[k][static_cast<std::size_t>(v)] =
-                static_cast<float>((v * in.scale - in.mean[k]) / in.stdDev[k]);
+            // In float32, step by step, as the training tools do it (numpy float32 in
+            // tools/segtrain), so that the network sees the very input it was checked on.
+            normalise_[k][static_cast<std::size_t>(v)] = (static_cast<float>(v) * scale - mean) / sd;
         }
     }
     for (std::size_t c = 0; c < card_.output.labels.size(); ++c) {

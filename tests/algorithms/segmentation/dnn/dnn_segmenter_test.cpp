@@ -14,6 +14,7 @@
 
 #include "algorithms/core/labels.hpp"
 #include "algorithms/core/sha256.hpp"
+#include "drivers/image_io/png.hpp"
 #include "tests/drivers/replay/replay_fixture.hpp"
 #include "tests/support/alloc_guard.hpp"
 
@@ -268,6 +269,40 @@ TEST(DnnSegmenter, FramesOfAnotherSizeAreErrorsNotCrashes) {
                                LabelView::packed(labels.data(), 32, 24)).has_value());
     EXPECT_EQ(std::string(c->seg.description()), "dnn " + kModel);
     EXPECT_THAT(c->seg.details(), HasSubstr("output 32x24 nchw, classes [background, fruit, twig], argmax"));
+}
+
+// The demo model of models/seg (tools/segtrain/train.py) through the segmenter: its card passes
+// every load-time check, and OpenCV dnn's logits after the segmenter's own preprocessing equal
+// the PyTorch logits the training tool wrote (tests/data/segmentation/demo-seg-fixture, 1e-4
+// absolute, as its README states).
+TEST(DnnSegmenter, DemoModelLoadsAndMatchesItsPyTorchFixture) {
+    const std::string fixture = "tests/data/segmentation/demo-seg-fixture/";
+    auto c = loadConfigured("models/seg/demo-seg.onnx", 320, 192);
+    ASSERT_TRUE(c);
+    const ModelCard& card = c->seg.card();
+    ASSERT_EQ(card.input.width, 320);
+    ASSERT_EQ(card.input.height, 192);
+    auto scratch = Arena::create(std::size_t{4} << 20);
+    ASSERT_TRUE(scratch.has_value());
+    auto png = PngReader::create(*scratch, std::size_t{1} << 20, PngReader::scratchBytesFor(320));
+    ASSERT_TRUE(png.has_value());
+    std::vector<Rgb8> img(320 * 192);
+    const auto read = png->readRgb8((fixture + "input.png").c_str(), ColourView::packed(img.data(), 320, 192));
+    ASSERT_TRUE(read.has_value()) << read.error().message();
+    ASSERT_TRUE(c->seg.forward(ConstColourView::packed(img.data(), 320, 192)).has_value());
+    const std::vector<char> b = readBytes(fixture + "logits.f32");
+    const std::size_t count = static_cast<std::size_t>(card.classCount()) * static_cast<std::size_t>(card.output.width) *
+                              static_cast<std::size_t>(card.output.height);
+    ASSERT_EQ(b.size(), count * sizeof(float));
+    ASSERT_EQ(c->seg.logits().total(), count);
+    std::vector<float> ref(count);
+    std::memcpy(ref.data(), b.data(), b.size());
+    const float* ours = c->seg.logits().ptr<float>();
+    float worst = 0.0f;
+    for (std::size_t i = 0; i < count; ++i) worst = std::max(worst, std::abs(ours[i] - ref[i]));
+    std::printf("demo-seg: max |logit difference| from PyTorch %.3g over %zu logits\n", static_cast<double>(worst),
+                count);
+    EXPECT_LE(worst, kLogitTolerance);
 }
 
 std::string hexOf(std::string_view bytes) {
