@@ -208,10 +208,12 @@ TEST(DnnSegmenter, ThresholdDecisionTakesTheMostProbableClassOverItsThreshold) {
     std::printf("threshold decision: %d pixels checked, %d with no class over its threshold\n", checked, background);
 }
 
-TEST(DnnSegmenter, AllocatesNothingOutsideTheForwardPass) {
-    // A camera-sized frame, so that the resize and the upscaling do real work.
+// Counts what one model's per-frame path allocates over `frames` frames after warm-up, on a
+// camera-sized frame (so that the resize and the upscaling do real work), prints it, and checks
+// that everything outside setInput + forward allocates nothing.
+void expectNothingOutsideTheForwardPass(const std::string& model, int frames) {
     constexpr int kW = 640, kH = 480;
-    auto c = loadConfigured(kModel, kW, kH);
+    auto c = loadConfigured(model, kW, kH);
     ASSERT_TRUE(c);
     std::vector<Rgb8> colour(static_cast<std::size_t>(kW * kH));
     for (std::size_t i = 0; i < colour.size(); ++i) {
@@ -220,10 +222,9 @@ TEST(DnnSegmenter, AllocatesNothingOutsideTheForwardPass) {
     std::vector<std::uint8_t> labels(colour.size());
     const ConstColourView in = ConstColourView::packed(colour.data(), kW, kH);
     const LabelView out = LabelView::packed(labels.data(), kW, kH);
-    for (int i = 0; i < 10; ++i) ASSERT_TRUE(c->seg.segment(in, out).has_value());  // warm-up
-    constexpr int kFrames = 200;
+    for (int i = 0; i < 5; ++i) ASSERT_TRUE(c->seg.segment(in, out).has_value());  // warm-up
     std::uint64_t outside = 0, net = 0, netNew = 0, netMin = UINT64_MAX, netMax = 0;
-    for (int i = 0; i < kFrames; ++i) {
+    for (int i = 0; i < frames; ++i) {
         test::AllocationGuard g;
         ASSERT_TRUE(c->seg.preprocess(in).has_value());
         outside += g.total();
@@ -241,17 +242,25 @@ TEST(DnnSegmenter, AllocatesNothingOutsideTheForwardPass) {
     test::AllocationGuard whole;
     ASSERT_TRUE(c->seg.segment(in, out).has_value());
     const std::uint64_t oneSegment = whole.total();
-    std::printf("dnn segment(), %dx%d colour -> %dx%d net -> %dx%d labels, over %d frames after warm-up: "
+    const ModelCard& card = c->seg.card();
+    std::printf("dnn segment() of %s, %dx%d colour -> %dx%d net -> %dx%d labels, over %d frames after warm-up: "
                 "setInput + forward %.2f allocations per frame (%llu..%llu; %s%.2f by operator new), "
                 "%llu outside them; one whole segment(): %llu\n",
-                kW, kH, kInW, kInH, kOutW, kOutH, kFrames, static_cast<double>(net) / kFrames,
-                static_cast<unsigned long long>(netMin), static_cast<unsigned long long>(netMax),
+                model.c_str(), kW, kH, card.input.width, card.input.height, card.output.width, card.output.height,
+                frames, static_cast<double>(net) / frames, static_cast<unsigned long long>(netMin),
+                static_cast<unsigned long long>(netMax),
                 test::allocationCountsFromSanitizer() ? "sanitizer hook, kinds not told apart; " : "",
-                static_cast<double>(netNew) / kFrames, static_cast<unsigned long long>(outside),
+                static_cast<double>(netNew) / frames, static_cast<unsigned long long>(outside),
                 static_cast<unsigned long long>(oneSegment));
     EXPECT_EQ(outside, 0u);
     EXPECT_GE(oneSegment, netMin);
     EXPECT_LE(oneSegment, netMax) << "segment() allocates only what its forward pass does";
+}
+
+TEST(DnnSegmenter, AllocatesNothingOutsideTheForwardPass) {
+    expectNothingOutsideTheForwardPass(kModel, 200);
+    // The demo model of models/seg (tools/segtrain): fewer frames, each some 20 ms.
+    expectNothingOutsideTheForwardPass("models/seg/demo-seg.onnx", 20);
 }
 
 TEST(DnnSegmenter, FramesOfAnotherSizeAreErrorsNotCrashes) {
