@@ -51,10 +51,10 @@ Status DensityPeaks::configure(const DensityPeaksParams& params, Arena& arena) n
                              params.kernelCutoff);
     }
     if (params.maxPoints == 0 || params.dcSamplePoints < 2 || params.maxClusters == 0 ||
-        !(params.rhoMin >= 0.0) || !(params.deltaMin_mm >= 0.0)) {
+        !(params.rhoMin >= 0.0) || !(params.deltaMin_mm >= 0.0) || !(params.dcMax_mm >= 0.0)) {
         return PICKLINE_FAIL(ErrorCode::kInvalidArgument,
                              "density peaks: maxPoints, maxClusters must be positive, dcSamplePoints >= 2, "
-                             "rhoMin and deltaMin >= 0");
+                             "rhoMin, deltaMin and dcMax >= 0");
     }
     params_ = params;
     kernel_.configure(params.kernelCutoff);
@@ -154,7 +154,8 @@ Expected<DensityPeaksResult> DensityPeaks::process(const PointCloud& cloud,
         result.outliers = labels[0] == 0 ? 0 : 1;
         return result;
     }
-    const float dc = estimateDc(cloud);
+    float dc = estimateDc(cloud);
+    if (params_.dcMax_mm > 0.0) dc = std::min(dc, std::max(static_cast<float>(params_.dcMax_mm), GridIndex::kMinCellSize_mm));
     result.dc_mm = dc;
     const float radius = static_cast<float>(params_.kernelCutoff) * dc;
     const float radius2 = radius * radius;

@@ -4,7 +4,10 @@
 //   delta_i = distance to the nearest point of higher density            (eq. 5)
 //   centres: rho >= rhoMin and delta >= deltaMin                         (eq. 6, paper: 3 and 20)
 //   every other point, in order of decreasing density, takes the cluster of its nearest denser point.
-// d_c is the dcQuantile (paper: 2 %) quantile of the pairwise distances.
+// d_c is the dcQuantile (paper: 2 %) quantile of the pairwise distances, and at most dcMax_mm when
+// that is set (beyond the paper: the quantile of a frame with many fruits spread over the view is
+// a large part of a fruit's radius, so the density of the points where two fruits touch, which
+// counts both, outgrows each fruit's own peak and the two merge).
 //
 // Made fast and bounded, not an n x n matrix:
 //  - d_c: the quantile of a histogram (4096 bins over the sample's extent, linear inside the bin)
@@ -42,6 +45,7 @@ namespace pickline::clustering {
 
 struct DensityPeaksParams {
     double dcQuantile = 0.02;        // citrus paper Sec. 2.2.3 (Rodriguez & Laio: 1-2 %)
+    double dcMax_mm = 0.0;           // d_c at most this; 0: the quantile alone (the paper)
     double rhoMin = 3.0;             // citrus paper Sec. 2.2.3: 3
     double deltaMin_mm = 20.0;       // citrus paper Sec. 2.2.3: 20
     double kernelCutoff = 3.0;       // kernel cut off at this many d_c

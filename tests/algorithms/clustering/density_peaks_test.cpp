@@ -166,6 +166,36 @@ TEST(DensityPeaks, DcIsThePairwiseDistanceQuantile) {
     EXPECT_NEAR(r->dc_mm, exact, 0.2f);
 }
 
+TEST(DensityPeaks, DcMaxCapsTheQuantileAndThePartitionFollowsIt) {
+    DensityPeaksParams params;
+    params.maxPoints = 2000;
+    DpRun free = configured(params);
+    makeFruitCloud(fourFruits(), free.cloud);
+    auto quantile = free.dp.process(free.cloud, free.labels);
+    ASSERT_TRUE(quantile.has_value());
+    // A cap above the quantile changes nothing; below it, d_c is the cap.
+    params.dcMax_mm = static_cast<double>(quantile->dc_mm) + 5.0;
+    DpRun above = configured(params);
+    makeFruitCloud(fourFruits(), above.cloud);
+    auto a = above.dp.process(above.cloud, above.labels);
+    ASSERT_TRUE(a.has_value());
+    EXPECT_EQ(a->dc_mm, quantile->dc_mm);
+    params.dcMax_mm = static_cast<double>(quantile->dc_mm) / 2.0;
+    ASSERT_GT(params.dcMax_mm, 2.0);
+    DpRun capped = configured(params);
+    makeFruitCloud(fourFruits(), capped.cloud);
+    auto c = capped.dp.process(capped.cloud, capped.labels);
+    ASSERT_TRUE(c.has_value());
+    EXPECT_EQ(c->dc_mm, static_cast<float>(params.dcMax_mm));
+    const Reference ref = referenceDensityPeaks(capped.cloud, c->dc_mm, params.kernelCutoff, params.rhoMin,
+                                                params.deltaMin_mm, &capped.dp.kernel());
+    for (std::size_t i = 0; i < capped.cloud.size(); ++i) ASSERT_EQ(capped.labels[i], ref.labels[i]) << i;
+    EXPECT_GE(c->clusterCount, 4u);
+    DensityPeaks dp;
+    Arena sizing = Arena::sizing();
+    EXPECT_FALSE(dp.configure({.dcMax_mm = -1.0}, sizing).has_value());
+}
+
 TEST(DensityPeaks, PartitionEqualsTheNSquaredReferenceWithTheSameKernel) {
     for (std::uint64_t seed = 1; seed <= 6; ++seed) {
         DensityPeaksParams params;
