@@ -1,13 +1,21 @@
-// pickline-citrus-features --replay DIR [--replay DIR ...] --out FILE [--gmm MODEL] [--stride N]
-//                          [--svm MODEL]
+// pickline-citrus-features --replay DIR [--replay DIR ...] --out FILE [--gmm MODEL] [--svm MODEL]
+//                          [--no-svm] [--stride N] [--min-cluster-points N] [--dc-quantile Q]
+//                          [--dc-max MM] [--rho-min R] [--delta-min MM] [--duplicate-share S]
+//                          [--duplicate-residual MM] [--svm-threshold T]
 //
-// Runs the citrus fruit pipeline (algorithms/pipelines/citrus_fruit) with its default parameters
-// and the given candidate stride over every frame of the replay folders, on the truth label maps
-// or, with --gmm, on the GMM-Bayes segmenter's, and writes one line per cluster of at least
-// min_cluster_points points:
-//   <folder> <frame> <centre x y z mm> <points> <decision> <366 features>
-// (decision: the --svm model's value, 0 without one). tools/citrus/train_svm.py labels the
-// clusters against each frame's truth.json and trains the SVM on them. Tool code: may allocate.
+// Runs the citrus fruit pipeline (algorithms/pipelines/citrus_fruit) over every frame of the
+// replay folders, on the truth label maps or, with --gmm, on the GMM-Bayes segmenter's, and writes
+// one line per cluster of at least min_cluster_points points:
+//   <folder> <frame> <centre x y z mm> <points> <decision> <reported> <fruit x y z mm> <radius mm>
+//   <366 features>
+// (centre: the cluster's mean; decision: the SVM's value, 0 without one; reported: 1 when the
+// pipeline reports it as a fruit (accepted, not a duplicate); fruit and radius: the
+// localisation the pipeline reports for it, also for rejected clusters). Parameters: the
+// pipeline's defaults (those of the [citrus_fruit] keys), each flag overriding one of them as the
+// key of the same name does; the GMM's posterior threshold is the paper's 0.2. --no-svm drops a
+// --svm given before it (for the clusters a new SVM is trained on).
+// tools/citrus/train_svm.py labels the clusters against each frame's truth.json and trains the SVM
+// on them. Tool code: may allocate.
 #include <algorithm>
 #include <cstdio>
 #include <ctime>
@@ -30,7 +38,9 @@ using namespace pickline;
 int usage() {
     std::fprintf(stderr,
                  "usage: pickline-citrus-features --replay DIR [--replay DIR ...] --out FILE [--gmm MODEL] "
-                 "[--stride N] [--svm MODEL]\n");
+                 "[--svm MODEL] [--no-svm] [--stride N] [--min-cluster-points N] [--dc-quantile Q] [--dc-max MM] "
+                 "[--rho-min R] [--delta-min MM] "
+                 "[--duplicate-share S] [--duplicate-residual MM] [--svm-threshold T]\n");
     return 2;
 }
 
@@ -50,24 +60,42 @@ int fail(const Error& e) {
 int main(int argc, char** argv) {
     std::vector<std::string> folders;
     std::string outPath, gmmPath, svmPath;
-    int stride = 2;
-    for (int i = 1; i + 1 < argc; i += 2) {
+    pipelines::CitrusFruitParams params;
+    params.clustering.maxPoints = 30000;  // [citrus_fruit] max_candidates
+    const double posteriorThreshold = 0.2;  // citrus paper Sec. 2.2.2, as board/host-replay/citrus.toml
+    bool noSvm = false;
+    for (int i = 1; i < argc; ++i) {
         const std::string flag = argv[i];
-        if (flag == "--replay") folders.emplace_back(argv[i + 1]);
-        else if (flag == "--out") outPath = argv[i + 1];
-        else if (flag == "--gmm") gmmPath = argv[i + 1];
-        else if (flag == "--svm") svmPath = argv[i + 1];
-        else if (flag == "--stride") stride = std::atoi(argv[i + 1]);
+        if (flag == "--no-svm") {
+            noSvm = true;
+            continue;
+        }
+        if (i + 1 >= argc) return usage();
+        const char* value = argv[++i];
+        if (flag == "--replay") folders.emplace_back(value);
+        else if (flag == "--out") outPath = value;
+        else if (flag == "--gmm") gmmPath = value;
+        else if (flag == "--svm") svmPath = value;
+        else if (flag == "--stride") params.pixelStride = std::atoi(value);
+        else if (flag == "--min-cluster-points") params.minClusterPoints = static_cast<std::uint32_t>(std::atoi(value));
+        else if (flag == "--dc-quantile") params.clustering.dcQuantile = std::atof(value);
+        else if (flag == "--dc-max") params.clustering.dcMax_mm = std::atof(value);
+        else if (flag == "--rho-min") params.clustering.rhoMin = std::atof(value);
+        else if (flag == "--delta-min") params.clustering.deltaMin_mm = std::atof(value);
+        else if (flag == "--duplicate-residual") params.duplicateResidual_mm = std::atof(value);
+        else if (flag == "--duplicate-share") params.duplicateShare = std::atof(value);
+        else if (flag == "--svm-threshold") params.svmThreshold = std::atof(value);
         else return usage();
     }
-    if (folders.empty() || outPath.empty() || argc % 2 == 0) return usage();
+    if (noSvm) svmPath.clear();
+    if (folders.empty() || outPath.empty()) return usage();
     std::optional<segmentation::GmmSegmenter> gmm;
     if (!gmmPath.empty()) {
         auto text = readText(gmmPath);
         if (!text) return std::fprintf(stderr, "cannot read %s\n", gmmPath.c_str()), 1;
         auto model = segmentation::parseGmmModel(*text, gmmPath.c_str());
         if (!model) return fail(model.error());
-        auto seg = segmentation::GmmSegmenter::create(*model, {});
+        auto seg = segmentation::GmmSegmenter::create(*model, {.posteriorThreshold = posteriorThreshold});
         if (!seg) return fail(seg.error());
         gmm.emplace(std::move(*seg));
     }
@@ -92,8 +120,6 @@ int main(int argc, char** argv) {
         const int dw = calibration->depth.intrinsics.width, dh = calibration->depth.intrinsics.height;
         auto arena = Arena::create(std::size_t{256} << 20);
         if (!arena) return fail(arena.error());
-        pipelines::CitrusFruitParams params;
-        params.pixelStride = stride;
         params.svm = svm ? &*svm : nullptr;
         pipelines::CitrusFruitPipeline pipeline;
         if (auto c = pipeline.configure(params, calibration->depth, calibration->colour,
@@ -134,9 +160,11 @@ int main(int argc, char** argv) {
             const auto list = pipeline.clusters();
             for (std::size_t c = 0; c < list.size(); ++c) {
                 const pipelines::CitrusCluster& k = list[c];
-                std::fprintf(out, "%s %d %.3f %.3f %.3f %u %.9g", dir.c_str(), f.index,
+                std::fprintf(out, "%s %d %.3f %.3f %.3f %u %.9g %d %.3f %.3f %.3f %.3f", dir.c_str(), f.index,
                              static_cast<double>(k.centre_mm[0]), static_cast<double>(k.centre_mm[1]),
-                             static_cast<double>(k.centre_mm[2]), k.points, k.decision);
+                             static_cast<double>(k.centre_mm[2]), k.points, k.decision, k.accepted && !k.duplicate ? 1 : 0,
+                             static_cast<double>(k.fruit.centre_mm.x()), static_cast<double>(k.fruit.centre_mm.y()),
+                             static_cast<double>(k.fruit.centre_mm.z()), static_cast<double>(k.fruit.radius_mm));
                 for (const float v : pipeline.features(c)) std::fprintf(out, " %.9g", static_cast<double>(v));
                 std::fputc('\n', out);
                 ++clusters;

@@ -7,12 +7,12 @@ reads (standard scaling, support vectors in scaled units, dual coefficients, int
 check fixture: feature vectors with scikit-learn's decision values, which a test compares with
 the firmware's.
 
-Labels come from each frame's truth.json: a cluster is a fruit when its mean lies within the
-radius of a visible true fruit's centre and it is the largest such cluster of that fruit (a
-second cluster on one fruit is a duplicate, so a negative). Clusters near only hidden fruit are
-left out.
+Labels come from each frame's truth.json: a cluster is a fruit when the centre the pipeline
+localises for it lies within the radius of a visible true fruit's centre (the evaluator's gate)
+and it is the largest such cluster of that fruit (a second cluster on one fruit is a duplicate, so
+a negative). Clusters near only hidden fruit are left out.
 
-  build/host-release/tools/citrus/pickline-citrus-features --gmm models/gmm/citrus.gmm \\
+  build/host-release/tools/citrus/pickline-citrus-features --config board/host-replay/citrus.toml --no-svm \\
       --replay /tmp/train-a --replay /tmp/train-b --out /tmp/features.txt
   /usr/bin/python3 tools/citrus/train_svm.py /tmp/features.txt --out models/citrus/citrus-svm.txt \\
       --check tests/algorithms/pipelines/fixtures/citrus_svm_check.txt
@@ -48,8 +48,9 @@ def load(path):
     with open(path) as f:
         for line in f:
             w = line.split()
-            rows.append((w[0], int(w[1]), np.array([float(v) for v in w[2:5]]), int(w[5])))
-            x.append([float(v) for v in w[7:7 + FEATURES]])
+            # folder, frame, localised centre, points
+            rows.append((w[0], int(w[1]), np.array([float(v) for v in w[8:11]]), int(w[5])))
+            x.append([float(v) for v in w[12:12 + FEATURES]])
     return rows, np.array(x)
 
 

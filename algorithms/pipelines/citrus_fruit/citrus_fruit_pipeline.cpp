@@ -19,6 +19,11 @@ Status CitrusFruitPipeline::configure(const CitrusFruitParams& params, const Cam
                              "citrus fruit: min cluster points %u must be >= 4 and 0 < min radius < max radius",
                              params.minClusterPoints);
     }
+    if (!(params.duplicateShare >= 0.0) || !(params.duplicateResidual_mm >= 0.0)) {
+        return PICKLINE_FAIL(ErrorCode::kOutOfRange,
+                             "citrus fruit: duplicate share %g and duplicate residual %g mm must be >= 0",
+                             params.duplicateShare, params.duplicateResidual_mm);
+    }
     if (params.svm != nullptr && params.svm->features() != kCitrusFeatureSize) {
         return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "citrus fruit: the SVM takes %zu features, the pipeline makes %zu",
                              params.svm->features(), kCitrusFeatureSize);
@@ -165,6 +170,54 @@ void CitrusFruitPipeline::describe(ConstColourView colour, std::span<const std::
         std::span<float, ViewpointHistograms::kSize>(out + 3 + HogDescriptor::kSize, ViewpointHistograms::kSize));
 }
 
+bool CitrusFruitPipeline::locateSphere(std::span<const std::uint32_t> idx, const double mean[3],
+                                       FruitPose& pose) noexcept {
+    // The camera sees a cap of the fruit: the fitted centre lies behind the cap's mean along the
+    // viewing ray, by at most about one radius, and the radius is at least about half the cap's
+    // width. A fit that breaks this (a flat or two-fruit cluster) is not used: the cap's mean is
+    // moved back by half the extent radius (a hemisphere's mean lies r/2 in front of its centre)
+    // instead.
+    Sphere s;
+    const double extent = static_cast<double>(pose.radius_mm);
+    const double len = std::sqrt(mean[0] * mean[0] + mean[1] * mean[1] + mean[2] * mean[2]);
+    const double ray[3] = {mean[0] / len, mean[1] / len, mean[2] / len};
+    bool ok = fitSphere(cloud_.x(), cloud_.y(), cloud_.z(), idx, params_.sphere, residuals_, keep_, s) &&
+              s.radius >= params_.minRadius_mm && s.radius <= params_.maxRadius_mm;
+    if (ok) {
+        const double d[3] = {s.centre[0] - mean[0], s.centre[1] - mean[1], s.centre[2] - mean[2]};
+        const double behind = d[0] * ray[0] + d[1] * ray[1] + d[2] * ray[2];
+        const double off = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        ok = behind > -2.0 && off <= 1.1 * s.radius + 2.0 && s.radius <= 1.6 * extent + 5.0 &&
+             s.radius >= 0.6 * extent;
+    }
+    if (ok) {
+        pose.centre_mm = {static_cast<float>(s.centre[0]), static_cast<float>(s.centre[1]),
+                          static_cast<float>(s.centre[2])};
+        pose.radius_mm = static_cast<float>(s.radius);
+        return true;
+    }
+    const double back = 0.5 * extent;
+    pose.centre_mm = {static_cast<float>(mean[0] + back * ray[0]), static_cast<float>(mean[1] + back * ray[1]),
+                      static_cast<float>(mean[2] + back * ray[2])};
+    return false;
+}
+
+double CitrusFruitPipeline::meanResidual(std::span<const std::uint32_t> idx, const FruitPose& fruit) const noexcept {
+    const float* x = cloud_.x();
+    const float* y = cloud_.y();
+    const float* z = cloud_.z();
+    const double c[3] = {static_cast<double>(fruit.centre_mm.x()), static_cast<double>(fruit.centre_mm.y()),
+                         static_cast<double>(fruit.centre_mm.z())};
+    double sum = 0.0;
+    for (const std::uint32_t i : idx) {
+        const double dx = static_cast<double>(x[i]) - c[0];
+        const double dy = static_cast<double>(y[i]) - c[1];
+        const double dz = static_cast<double>(z[i]) - c[2];
+        sum += std::fabs(std::sqrt(dx * dx + dy * dy + dz * dz) - static_cast<double>(fruit.radius_mm));
+    }
+    return idx.empty() ? 0.0 : sum / static_cast<double>(idx.size());
+}
+
 void CitrusFruitPipeline::localise(std::uint32_t clusters, ConstColourView colour, std::span<FruitPose> fruits,
                                    CitrusFruitReport& report) noexcept {
     groupClusters(clusters);
@@ -184,6 +237,7 @@ void CitrusFruitPipeline::localise(std::uint32_t clusters, ConstColourView colou
         ++clusterCount_;
         info = CitrusCluster{};
         info.points = count;
+        info.first = begin;
         describe(colour, idx, feature, info);
         if (params_.svm != nullptr) {
             info.decision = params_.svm->decision({feature, kCitrusFeatureSize});
@@ -202,48 +256,52 @@ void CitrusFruitPipeline::localise(std::uint32_t clusters, ConstColourView colou
         }
         for (double& m : mean) m /= static_cast<double>(count);
         for (int k = 0; k < 3; ++k) info.centre_mm[k] = static_cast<float>(mean[k]);
-        if (!info.accepted) {
-            ++report.rejected;
-            continue;
-        }
         FruitPose pose;
         pose.centre_mm = {static_cast<float>(mean[0]), static_cast<float>(mean[1]), static_cast<float>(mean[2])};
         pose.radius_mm = (maxX - minX) / 2.0f;
         pose.confidence = params_.svm != nullptr ? static_cast<float>(1.0 / (1.0 + std::exp(-info.decision))) : 1.0f;
-        if (params_.localisation == CitrusLocalisation::kSphere) {
-            // The camera sees a cap of the fruit: the fitted centre lies behind the cap's mean along
-            // the viewing ray, by at most about one radius, and the radius is at least about half
-            // the cap's width. A fit that breaks this (a flat or two-fruit cluster) is not used:
-            // the cap's mean is moved back by half the extent radius (a hemisphere's mean lies r/2
-            // in front of its centre) instead.
-            Sphere s;
-            const double extent = static_cast<double>(pose.radius_mm);
-            const double len = std::sqrt(mean[0] * mean[0] + mean[1] * mean[1] + mean[2] * mean[2]);
-            const double ray[3] = {mean[0] / len, mean[1] / len, mean[2] / len};
-            bool ok = fitSphere(x, y, z, idx, params_.sphere, residuals_, keep_, s) &&
-                      s.radius >= params_.minRadius_mm && s.radius <= params_.maxRadius_mm;
-            if (ok) {
-                const double d[3] = {s.centre[0] - mean[0], s.centre[1] - mean[1], s.centre[2] - mean[2]};
-                const double behind = d[0] * ray[0] + d[1] * ray[1] + d[2] * ray[2];
-                const double off = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-                ok = behind > -2.0 && off <= 1.1 * s.radius + 2.0 && s.radius <= 1.6 * extent + 5.0 &&
-                     s.radius >= 0.6 * extent;
+        const bool fellBack = params_.localisation == CitrusLocalisation::kSphere && !locateSphere(idx, mean, pose);
+        info.fruit = pose;
+        if (!info.accepted) {
+            ++report.rejected;
+            continue;
+        }
+        if (fellBack) ++report.sphereFallbacks;
+    }
+    // Duplicates: an accepted cluster whose fruit centre lies within duplicateShare of the radius
+    // of a larger accepted cluster's fruit, and whose points lie on that fruit's sphere, is a
+    // piece of that fruit (a leaf across it cut it in two); a touching neighbour is a radius sum
+    // away and its points are off that sphere.
+    if (params_.duplicateShare > 0.0) {
+        for (std::size_t c = 0; c < clusterCount_; ++c) {
+            CitrusCluster& piece = clusters_[c];
+            if (!piece.accepted) continue;
+            for (std::size_t d = 0; d < clusterCount_; ++d) {
+                const CitrusCluster& whole = clusters_[d];
+                if (d == c || !whole.accepted || whole.duplicate) continue;
+                if (whole.points < piece.points || (whole.points == piece.points && d > c)) continue;
+                const float gap = (piece.fruit.centre_mm - whole.fruit.centre_mm).norm();
+                if (static_cast<double>(gap) < params_.duplicateShare * static_cast<double>(whole.fruit.radius_mm) &&
+                    meanResidual({clusterPoints_.data() + piece.first, piece.points}, whole.fruit) <=
+                        params_.duplicateResidual_mm) {
+                    piece.duplicate = true;
+                    break;
+                }
             }
-            if (ok) {
-                pose.centre_mm = {static_cast<float>(s.centre[0]), static_cast<float>(s.centre[1]),
-                                  static_cast<float>(s.centre[2])};
-                pose.radius_mm = static_cast<float>(s.radius);
-            } else {
-                ++report.sphereFallbacks;
-                const double back = 0.5 * extent;
-                pose.centre_mm = {static_cast<float>(mean[0] + back * ray[0]), static_cast<float>(mean[1] + back * ray[1]),
-                                  static_cast<float>(mean[2] + back * ray[2])};
-            }
+        }
+    }
+    for (std::size_t c = 0; c < clusterCount_; ++c) {
+        const CitrusCluster& info = clusters_[c];
+        if (!info.accepted) continue;
+        if (info.duplicate) {
+            ++report.duplicates;
+            continue;
         }
         if (report.fruits >= fruits.size()) {
             ++report.fruitOverflow;
             continue;
         }
+        FruitPose pose = info.fruit;
         pose.id = static_cast<std::int32_t>(report.fruits);
         fruits[report.fruits++] = pose;
     }

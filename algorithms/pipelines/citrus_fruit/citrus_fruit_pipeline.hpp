@@ -6,7 +6,8 @@
 //                  1800 mm) is the registration's far limit
 //   candidates     depth pixels (every pixelStride-th in x and y) whose aligned label is fruit:
 //                  the candidate set Omega_c
-//   clustering     density peaks (Sec. 2.2.3, clustering/density_peaks.hpp)
+//   clustering     density peaks (Sec. 2.2.3, clustering/density_peaks.hpp), d_c capped at
+//                  clustering.dcMax_mm (beyond the paper; see README.md)
 //   features       per cluster of at least minClusterPoints points (Sec. 2.2.4.1), 366 values:
 //                  mean RGB of its points' colour pixels (3), HOG of its colour bounding box
 //                  scaled to 32x32 (324, hog_descriptor.hpp), viewpoint and point-pair angle
@@ -19,6 +20,10 @@
 //                  (centre in front of the cap's mean or more than a radius from it, radius far
 //                  from the cap's half-width) is replaced by the cap's mean moved back along the
 //                  viewing ray by half the x-extent radius
+//
+//   duplicates     beyond the paper: an accepted cluster whose fruit centre lies near a larger
+//                  accepted cluster's fruit (duplicateShare of its radius) and whose points lie on
+//                  that fruit's sphere (duplicateResidual_mm) is a piece of it and is dropped
 //
 // configure() carves every buffer; process() never allocates.
 #pragma once
@@ -56,8 +61,14 @@ inline constexpr std::size_t kCitrusFeatureSize = 3 + HogDescriptor::kSize + Vie
 struct CitrusFruitParams {
     registration::RegistrationParams registration{.minDepth_mm = 200.0, .maxDepth_mm = 1800.0};
     int pixelStride = 2;                    // candidates from every n-th depth pixel in x and y (paper Sec. 4)
-    clustering::DensityPeaksParams clustering;
+    // Paper's density peaks (2 % quantile, rho_min 3, delta_min 20), d_c capped at 6 mm (beyond the
+    // paper: the quantile merges touching neighbours; 0 restores the quantile alone).
+    clustering::DensityPeaksParams clustering{.dcMax_mm = 6.0};
     std::uint32_t minClusterPoints = 12;    // smaller clusters are not fruit; the SVM judges the rest
+    double duplicateShare = 2.0;            // an accepted fruit centred within this share of a larger
+                                            // accepted fruit's radius ...; 0: kept
+    double duplicateResidual_mm = 5.0;      // ... whose points lie this close (mean) to that fruit's
+                                            // sphere is a piece of it
     const RbfSvm* svm = nullptr;            // not owned; null: no classification
     double svmThreshold = 0.0;              // decision value above which a cluster is a fruit
     NormalParams normals;                   // stride set to pixelStride at configure time
@@ -74,6 +85,7 @@ struct CitrusFruitReport {
     clustering::DensityPeaksResult clustering;
     std::uint32_t smallClusters = 0;        // below minClusterPoints
     std::uint32_t rejected = 0;             // classified as not fruit by the SVM
+    std::uint32_t duplicates = 0;           // accepted pieces of a larger accepted cluster's fruit
     std::uint32_t sphereFallbacks = 0;      // kSphere: fits that failed, mean/extent used
     std::uint32_t fruits = 0;
     std::uint32_t fruitOverflow = 0;        // fruits beyond the output span
@@ -83,9 +95,12 @@ struct CitrusFruitReport {
 struct CitrusCluster {
     float centre_mm[3] = {0.0f, 0.0f, 0.0f};  // mean of its points
     std::uint32_t points = 0;
+    std::uint32_t first = 0;                   // its points: candidate indices from clusterPoints_[first]
     std::uint32_t withNormal = 0;
     double decision = 0.0;                     // SVM decision value (0 without a model)
-    bool accepted = false;
+    bool accepted = false;                     // by the SVM
+    bool duplicate = false;                    // accepted, but a piece of a larger accepted cluster's fruit
+    FruitPose fruit;                           // its localisation, also when rejected
 };
 
 class CitrusFruitPipeline {
@@ -113,8 +128,13 @@ public:
 private:
     void gatherCandidates(CitrusFruitReport& report) noexcept;
     void groupClusters(std::uint32_t clusters) noexcept;
+    // Mean distance of the points to the fruit's sphere surface.
+    double meanResidual(std::span<const std::uint32_t> idx, const FruitPose& fruit) const noexcept;
     void describe(ConstColourView colour, std::span<const std::uint32_t> idx, float* out,
                   CitrusCluster& cluster) noexcept;
+    // kSphere: the checked sphere into pose (true), or the fallback from the mean and the x-extent
+    // radius pose holds on entry (false).
+    bool locateSphere(std::span<const std::uint32_t> idx, const double mean[3], FruitPose& pose) noexcept;
     void localise(std::uint32_t clusters, ConstColourView colour, std::span<FruitPose> fruits,
                   CitrusFruitReport& report) noexcept;
 

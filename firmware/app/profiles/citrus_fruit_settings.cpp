@@ -22,6 +22,9 @@ constexpr KeySpec kKeys[] = {
     numberKey<&S::dcQuantile>("dc_quantile", 0.001, 0.5, "",
                               "density peaks: d_c is this quantile of the pairwise distances",
                               "citrus paper Sec. 2.2.3: 2 % (Rodriguez & Laio)"),
+    numberKey<&S::dcMax_mm>("dc_max_mm", 0, 1000, "mm",
+                            "density peaks: d_c is at most this (0: the quantile alone)",
+                            "beyond the paper: the 2 % quantile of a frame with many fruits merges touching ones"),
     numberKey<&S::rhoMin>("rho_min", 0, 100000, "", "density peaks: least density of a cluster centre",
                           "citrus paper Sec. 2.2.3: 3"),
     numberKey<&S::deltaMin_mm>("delta_min_mm", 0, 10000, "mm",
@@ -38,6 +41,14 @@ constexpr KeySpec kKeys[] = {
     numberKey<&S::minClusterPoints>("min_cluster_points", 4, 100000, "points",
                                     "smaller clusters are not fruit (no features are computed for them)",
                                     "pipeline choice"),
+    numberKey<&S::duplicateShare>("duplicate_share", 0, 10, "radii",
+                                  "an accepted fruit centred within this many radii of a larger one ... "
+                                  "(0: every accepted cluster is reported)",
+                                  "beyond the paper: a leaf across a fruit cuts it into two clusters"),
+    numberKey<&S::duplicateResidual_mm>("duplicate_residual_mm", 0, 100, "mm",
+                                        "... whose points lie this close (mean) to the larger one's sphere is a "
+                                        "piece of it, not reported",
+                                        "beyond the paper; a touching neighbour's points lie off that sphere"),
     pathKey<&S::svmPath>("svm_path", "RBF SVM that rejects false clusters (colour, HOG, VFH features); "
                                      "empty: every cluster of min_cluster_points is a fruit",
                          "tools/citrus/train_svm.py, citrus paper Sec. 2.2.4"),
@@ -62,6 +73,7 @@ pipelines::CitrusFruitParams citrusFruitParams(const Config& config, const Citru
     p.registration.maxDepth_mm = s.maxDepth_mm;
     p.pixelStride = s.pixelStride;
     p.clustering.dcQuantile = s.dcQuantile;
+    p.clustering.dcMax_mm = s.dcMax_mm;
     p.clustering.rhoMin = s.rhoMin;
     p.clustering.deltaMin_mm = s.deltaMin_mm;
     p.clustering.kernelCutoff = s.kernelCutoff;
@@ -69,6 +81,8 @@ pipelines::CitrusFruitParams citrusFruitParams(const Config& config, const Citru
     p.clustering.maxPoints = s.maxCandidates;
     p.clustering.maxClusters = config.limits.maxClusters > 0 ? static_cast<std::size_t>(config.limits.maxClusters) : 64;
     p.minClusterPoints = s.minClusterPoints;
+    p.duplicateShare = s.duplicateShare;
+    p.duplicateResidual_mm = s.duplicateResidual_mm;
     p.svmThreshold = s.svmThreshold;
     p.localisation = s.localisation;
     return p;

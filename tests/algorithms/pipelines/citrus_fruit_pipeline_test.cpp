@@ -136,6 +136,68 @@ TEST(CitrusFruitPipeline, PaperLocalisationIsTheMeanAndTheXExtent) {
     }
 }
 
+// Two touching fruits side by side (centres one radius sum apart), as the generator's citrus
+// groups have them.
+const std::vector<Ball> kTouching = {{-31, 0, 620, 30}, {30, 4, 640, 29}};
+
+TEST(CitrusFruitPipeline, TouchingNeighboursAreTwoFruitsWithTheCappedKernel) {
+    CitrusFruitParams paper;  // the paper's clustering: d_c the 2 % quantile alone
+    paper.clustering.dcMax_mm = 0.0;
+    CitrusFruitParams capped;
+    capped.clustering.dcMax_mm = 6.0;
+    const Scene s = render(kTouching);
+    Fixture f;
+    ASSERT_TRUE(f.configure(paper).has_value());
+    auto merged = f.run(s);
+    ASSERT_TRUE(merged.has_value());
+    Fixture g;
+    ASSERT_TRUE(g.configure(capped).has_value());
+    auto r = g.run(s);
+    ASSERT_TRUE(r.has_value());
+    EXPECT_LT(r->clustering.dc_mm, merged->clustering.dc_mm);
+    EXPECT_EQ(r->duplicates, 0u);
+    ASSERT_EQ(r->fruits, 2u) << "paper's d_c " << merged->clustering.dc_mm << " mm: " << merged->fruits << " fruits";
+    for (const Ball& b : kTouching) {
+        const FruitPose* p = nearest(g.fruits, r->fruits, b);
+        ASSERT_NE(p, nullptr);
+        EXPECT_NEAR(p->centre_mm.x(), b.x, 3.0);
+        EXPECT_NEAR(p->centre_mm.y(), b.y, 3.0);
+        EXPECT_NEAR(p->centre_mm.z(), b.z, 3.0);
+        EXPECT_NEAR(p->radius_mm, b.r, 3.0);
+    }
+}
+
+TEST(CitrusFruitPipeline, PiecesOfOneFruitAreReportedOnce) {
+    // A leaf-wide band of background across a fruit (14 rows, 23 mm at 600 mm: more than
+    // delta_min) cuts its candidates in an upper and a lower cluster.
+    const Ball ball{0, 0, 600, 38};
+    Scene s = render({ball});
+    for (int v = 205; v < 219; ++v) {
+        for (int u = 0; u < kW; ++u) {
+            s.labels[static_cast<std::size_t>(v * kW + u)] = kLabelBackground;
+            s.depth[static_cast<std::size_t>(v * kW + u)] = 2600;
+        }
+    }
+    CitrusFruitParams keepAll;
+    keepAll.duplicateShare = 0.0;
+    Fixture f;
+    ASSERT_TRUE(f.configure(keepAll).has_value());
+    auto both = f.run(s);
+    ASSERT_TRUE(both.has_value());
+    ASSERT_EQ(both->fruits, 2u);
+    Fixture g;
+    ASSERT_TRUE(g.configure({}).has_value());
+    auto once = g.run(s);
+    ASSERT_TRUE(once.has_value());
+    EXPECT_EQ(once->duplicates, 1u);
+    ASSERT_EQ(once->fruits, 1u);
+    EXPECT_NEAR(g.fruits[0].centre_mm.z(), ball.z, 4.0);
+    CitrusFruitParams bad;
+    bad.duplicateShare = -1.0;
+    Fixture h;
+    EXPECT_FALSE(h.configure(bad).has_value());
+}
+
 TEST(CitrusFruitPipeline, SteadyStateDoesNotAllocate) {
     Fixture f;
     ASSERT_TRUE(f.configure({}).has_value());
