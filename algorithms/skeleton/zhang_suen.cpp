@@ -31,13 +31,14 @@ bool underLimit(const ZhangSuenParams& params, int subIterations) noexcept {
 Status ZhangSuenThinning::configure(const ZhangSuenParams& params, int maxWidth, int maxHeight,
                                     Arena& arena) noexcept {
     PICKLINE_TRY(checkParams(params));
+    params_ = params;
+    if (params.kernel == Kernel::kVector) return bitplane_.configure(maxWidth, maxHeight, arena);
     PICKLINE_TRY(image_.configure(maxWidth, maxHeight, arena, "zhang-suen.image"));
     auto deleted = arena.allocate<std::uint32_t>(
         static_cast<std::size_t>(maxWidth) * static_cast<std::size_t>(maxHeight),
         "zhang-suen.deleted");
     if (!deleted) return std::unexpected(deleted.error());
     deleted_ = *deleted;
-    params_ = params;
     return {};
 }
 
@@ -102,6 +103,22 @@ void ZhangSuenThinning::deleteFrom(std::uint32_t from) noexcept {
 
 Status ZhangSuenThinning::process(ConstLabelView mask, LabelView skeleton) noexcept {
     PICKLINE_TRY(checkSize(skeleton, mask.width(), mask.height(), "zhang-suen: skeleton"));
+    if (params_.kernel == Kernel::kVector) {
+        if (mask.empty()) {
+            return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "zhang-suen: mask: empty mask");
+        }
+        if (mask.width() > bitplane_.maxWidth() || mask.height() > bitplane_.maxHeight()) {
+            return PICKLINE_FAIL(ErrorCode::kCapacity,
+                                 "zhang-suen: mask %dx%d exceeds the configured %dx%d",
+                                 mask.width(), mask.height(), bitplane_.maxWidth(),
+                                 bitplane_.maxHeight());
+        }
+        const auto r = bitplane_.process(mask, skeleton, 2 * params_.maxIterations);
+        stats_.subIterations = r.subIterations;
+        stats_.deleted = r.deleted;
+        stats_.converged = r.converged;
+        return {};
+    }
     PICKLINE_TRY(image_.load(mask, "zhang-suen: mask"));
     stats_ = {};
     deletedCount_ = 0;

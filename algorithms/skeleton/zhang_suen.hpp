@@ -2,13 +2,16 @@
 // patterns", CACM 27(3), 1984) of a binary mask to one-pixel lines: litchi paper Sec. II-B-2,
 // "skeleton extraction". Pixels outside the image count as background.
 //
-// Two implementations with identical output:
+// Implementations with identical output:
 //  - ZhangSuenReference: the textbook loop, every pixel of the image every sub-iteration, the
-//    deletion conditions evaluated from their definition. The oracle for the fast one.
-//  - ZhangSuenThinning: a 256-entry table of the conditions, a padded image read through row
-//    offsets, and after the first two full sub-iterations only the neighbours of pixels deleted in
-//    the previous two sub-iterations are revisited (a pixel's verdict under a rule can change only
-//    when its neighbourhood has changed since that rule last looked at it).
+//    deletion conditions evaluated from their definition. The oracle for the fast ones.
+//  - ZhangSuenThinning with Kernel::kVector (the default): the bit-plane kernel of
+//    zhang_suen_bitplane.hpp, 64 pixels a word, only words whose neighbourhood changed revisited.
+//  - ZhangSuenThinning with Kernel::kScalar, its scalar reference: a 256-entry table of the
+//    conditions, a padded image read through row offsets, and after the first two full
+//    sub-iterations only the neighbours of pixels deleted in the previous two sub-iterations are
+//    revisited (a pixel's verdict under a rule can change only when its neighbourhood has changed
+//    since that rule last looked at it).
 #pragma once
 
 #include <cstdint>
@@ -17,7 +20,9 @@
 #include "algorithms/core/arena.hpp"
 #include "algorithms/core/error.hpp"
 #include "algorithms/core/image_view.hpp"
+#include "algorithms/core/kernel.hpp"
 #include "algorithms/skeleton/padded_mask.hpp"
+#include "algorithms/skeleton/zhang_suen_bitplane.hpp"
 
 namespace pickline::skeleton {
 
@@ -26,6 +31,9 @@ struct ZhangSuenParams {
     // before on any mask (each iteration peels one layer), this only bounds the worst case.
     // Not in the paper, which runs to convergence; 0 means until nothing changes.
     int maxIterations = 0;
+    // The bit-plane kernel, or the table-driven scalar form it is checked against (identical
+    // output; not in the paper).
+    Kernel kernel = Kernel::kVector;
 };
 
 struct ZhangSuenStats {
@@ -49,7 +57,8 @@ private:
     void deleteFrom(std::uint32_t from) noexcept;
 
     ZhangSuenParams params_;
-    PaddedMask image_;
+    ZhangSuenBitplane bitplane_;  // Kernel::kVector
+    PaddedMask image_;            // Kernel::kScalar, with deleted_
     std::span<std::uint32_t> deleted_;  // every pixel deleted, in order; sub-iterations are runs
     std::uint32_t deletedCount_ = 0;
     ZhangSuenStats stats_;

@@ -4,7 +4,7 @@ pickline_target_defaults(pickline_skeleton_test_support)
 target_link_libraries(pickline_skeleton_test_support PUBLIC pickline::core)
 
 pickline_test(pickline_skeleton_tests
-  SOURCES zhang_suen_test.cpp burr_removal_test.cpp branch_pruning_test.cpp synthetic_twigs_test.cpp
+  SOURCES zhang_suen_test.cpp zhang_suen_bitplane_test.cpp burr_removal_test.cpp branch_pruning_test.cpp synthetic_twigs_test.cpp
           stage_chain_test.cpp
   LIBS pickline::skeleton pickline::morphology pickline_skeleton_test_support)
 
