@@ -1,7 +1,10 @@
 #include "algorithms/clustering/dbscan.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+
+#include "algorithms/clustering/distance_lanes.hpp"
 
 namespace pickline::clustering {
 
@@ -31,6 +34,13 @@ constexpr std::uint32_t octantMask(unsigned side) {
 }
 constexpr std::uint32_t kOctantMasks[8] = {octantMask(0), octantMask(1), octantMask(2), octantMask(3),
                                            octantMask(4), octantMask(5), octantMask(6), octantMask(7)};
+constexpr std::uint8_t kOwnCell = 13;  // block offset of dx = dy = dz = 0
+
+// The halves of its cell a point is in (bit 0: upper half in x, bit 1: in y, bit 2: in z).
+unsigned sideOf(const GridIndex& grid, float qx, float qy, float qz) noexcept {
+    return (grid.fractionInCell(qx) < 0.5 ? 0u : 1u) | (grid.fractionInCell(qy) < 0.5 ? 0u : 2u) |
+           (grid.fractionInCell(qz) < 0.5 ? 0u : 4u);
+}
 
 }  // namespace
 
@@ -54,8 +64,58 @@ Status Dbscan::configure(std::size_t maxPoints, Arena& arena) noexcept {
     block_ = *block;
     blockSize_ = *blockSize;
     unlabelled_ = *unlabelled;
+    auto slotOf = arena.allocate<std::uint32_t>(maxPoints, "dbscan.slot_of");
+    if (!slotOf) return std::unexpected(slotOf.error());
+    auto slotLabel = arena.allocate<std::int32_t>(maxPoints + lanes::kLanes - 1, "dbscan.slot_label");
+    if (!slotLabel) return std::unexpected(slotLabel.error());
+    auto slotCell = arena.allocate<std::uint32_t>(maxPoints, "dbscan.slot_cell");
+    if (!slotCell) return std::unexpected(slotCell.error());
+    auto slotCore = arena.allocate<std::uint8_t>(maxPoints, "dbscan.slot_core");
+    if (!slotCore) return std::unexpected(slotCore.error());
+    slotOf_ = *slotOf;
+    slotLabel_ = *slotLabel;
+    slotCell_ = *slotCell;
+    slotCore_ = *slotCore;
     maxPoints_ = maxPoints;
     return {};
+}
+
+void Dbscan::prepareBlocks() noexcept {
+    const std::size_t cells = grid_.cellCount();
+    for (std::uint32_t c = 0; c < cells; ++c) {
+        std::uint32_t* b = &block_[std::size_t{27} * c];
+        std::uint8_t* code = &blockCode_[std::size_t{27} * c];
+        blockSize_[c] = static_cast<std::uint8_t>(grid_.blockCells(c, b, code));
+    }
+}
+
+// The same blocks as prepareBlocks, each pair of neighbouring cells looked up once (from its
+// earlier cell) and entered in both blocks; entries are in no particular order, which the vector
+// kernel's results do not depend on (see vectorPasses).
+void Dbscan::prepareBlocksFromPairs() noexcept {
+    const auto cells = static_cast<std::uint32_t>(grid_.cellCount());
+    std::uint32_t* blocks = block_.data();
+    std::uint8_t* codes = blockCode_.data();
+    std::uint8_t* sizes = blockSize_.data();
+    for (std::uint32_t c = 0; c < cells; ++c) {
+        blocks[std::size_t{27} * c] = c;
+        codes[std::size_t{27} * c] = kOwnCell;
+        sizes[c] = 1;
+    }
+    std::uint32_t found[13];
+    std::uint8_t offsets[13];
+    for (std::uint32_t c = 0; c < cells; ++c) {
+        const std::uint32_t m = grid_.forwardCells(c, found, offsets);
+        for (std::uint32_t k = 0; k < m; ++k) {
+            const std::uint32_t d = found[k];
+            const std::size_t atC = std::size_t{27} * c + sizes[c]++;
+            blocks[atC] = d;
+            codes[atC] = offsets[k];
+            const std::size_t atD = std::size_t{27} * d + sizes[d]++;
+            blocks[atD] = c;
+            codes[atD] = static_cast<std::uint8_t>(26 - offsets[k]);
+        }
+    }
 }
 
 Expected<DbscanResult> Dbscan::process(const PointCloud& cloud, const DbscanParams& params,
@@ -71,7 +131,27 @@ Expected<DbscanResult> Dbscan::process(const PointCloud& cloud, const DbscanPara
     }
     const float cell = std::max(params.eps_mm * kCellPerEps, GridIndex::kMinCellSize_mm);
     PICKLINE_TRY(grid_.build(cloud, cell));
+    if (params.kernel == Kernel::kVector) {
+        prepareBlocksFromPairs();
+    } else {
+        prepareBlocks();
+    }
     const float eps2 = params.eps_mm * params.eps_mm;
+    // A point is core as soon as `threshold` neighbours are seen: the count stops there.
+    const std::uint32_t threshold = params.core.coreThreshold(params.minPts);
+    DbscanResult result;
+    result.clusterCount = params.kernel == Kernel::kVector
+                              ? vectorPasses(n, eps2, threshold, labels, result)
+                              : scalarPasses(cloud, eps2, threshold, labels, result);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (labels[i] == kNoise) ++result.noisePoints;
+    }
+    return result;
+}
+
+std::uint32_t Dbscan::scalarPasses(const PointCloud& cloud, float eps2, std::uint32_t threshold,
+                                   std::span<std::int32_t> labels, DbscanResult& result) noexcept {
+    const std::size_t n = cloud.size();
     const float* x = cloud.x();
     const float* y = cloud.y();
     const float* z = cloud.z();
@@ -80,26 +160,10 @@ Expected<DbscanResult> Dbscan::process(const PointCloud& cloud, const DbscanPara
     const float* sz = grid_.sortedZ();
     const std::uint32_t* sortedIndex = grid_.sortedIndex();
     const std::size_t cells = grid_.cellCount();
-    for (std::uint32_t c = 0; c < cells; ++c) {
-        std::uint32_t* b = &block_[std::size_t{27} * c];
-        std::uint8_t* code = &blockCode_[std::size_t{27} * c];
-        blockSize_[c] = static_cast<std::uint8_t>(grid_.blockCells(c, b));
-        for (std::uint32_t k = 0; k < blockSize_[c]; ++k) {
-            code[k] = static_cast<std::uint8_t>((grid_.cellX(b[k]) - grid_.cellX(c) + 1) +
-                                                3 * (grid_.cellY(b[k]) - grid_.cellY(c) + 1) +
-                                                9 * (grid_.cellZ(b[k]) - grid_.cellZ(c) + 1));
-        }
-    }
     // The block cells that can hold neighbours of a point, by the halves of its cell it is in.
     const auto sideMask = [&](float qx, float qy, float qz) noexcept {
-        const unsigned side = (grid_.fractionInCell(qx) < 0.5 ? 0u : 1u) |
-                              (grid_.fractionInCell(qy) < 0.5 ? 0u : 2u) |
-                              (grid_.fractionInCell(qz) < 0.5 ? 0u : 4u);
-        return kOctantMasks[side];
+        return kOctantMasks[sideOf(grid_, qx, qy, qz)];
     };
-    // A point is core as soon as `threshold` neighbours are seen: the count stops there.
-    const std::uint32_t threshold = params.core.coreThreshold(params.minPts);
-    DbscanResult result;
     for (std::uint32_t c = 0; c < cells; ++c) {
         const std::uint32_t* b = &block_[std::size_t{27} * c];
         const std::uint32_t blockSize = blockSize_[c];
@@ -157,11 +221,104 @@ Expected<DbscanResult> Dbscan::process(const PointCloud& cloud, const DbscanPara
             }
         }
     }
-    result.clusterCount = static_cast<std::uint32_t>(clusters);
-    for (std::size_t i = 0; i < n; ++i) {
-        if (labels[i] == kNoise) ++result.noisePoints;
+    return static_cast<std::uint32_t>(clusters);
+}
+
+std::uint32_t Dbscan::vectorPasses(std::size_t n, float eps2, std::uint32_t threshold,
+                                   std::span<std::int32_t> labels, DbscanResult& result) noexcept {
+    // Plain pointers: the stores below cannot alias the grid's members then.
+    const float* sx = grid_.sortedX();
+    const float* sy = grid_.sortedY();
+    const float* sz = grid_.sortedZ();
+    const std::uint32_t* sortedIndex = grid_.sortedIndex();
+    const std::uint32_t* start = grid_.cellStarts();
+    const std::uint32_t* blocks = block_.data();
+    const std::uint8_t* codes = blockCode_.data();
+    const std::uint8_t* blockSizes = blockSize_.data();
+    std::uint32_t* unlabelled = unlabelled_.data();
+    std::uint32_t* slotOf = slotOf_.data();
+    std::int32_t* slotLabel = slotLabel_.data();
+    std::uint32_t* slotCell = slotCell_.data();
+    std::uint8_t* slotCore = slotCore_.data();
+    std::uint32_t* queue = queue_.data();
+    const auto cells = static_cast<std::uint32_t>(grid_.cellCount());
+    for (std::uint32_t c = 0; c < cells; ++c) {
+        for (std::uint32_t s = start[c]; s < start[c + 1]; ++s) slotCell[s] = c;
+        unlabelled[c] = start[c + 1] - start[c];
     }
-    return result;
+    const std::uint8_t* slotSide = grid_.sortedSide();
+    for (std::uint32_t s = 0; s < n; ++s) {
+        slotOf[sortedIndex[s]] = s;
+        slotLabel[s] = kNoise;
+    }
+    // Core points: the own cell first (it holds most neighbours), then the other cells on the
+    // point's side until the threshold is met; the verdict does not depend on the order.
+    std::uint32_t corePoints = 0;
+    for (std::uint32_t c = 0; c < cells; ++c) {
+        const std::uint32_t* b = blocks + std::size_t{27} * c;
+        const std::uint8_t* code = codes + std::size_t{27} * c;
+        const std::uint32_t blockSize = blockSizes[c];
+        const std::uint32_t begin = start[c];
+        const std::uint32_t end = start[c + 1];
+        for (std::uint32_t s = begin; s < end; ++s) {
+            const lanes::Query q(sx[s], sy[s], sz[s], eps2);
+            std::uint32_t count = lanes::countWithin(q, sx, sy, sz, begin, end);
+            const std::uint32_t mask = kOctantMasks[slotSide[s]];
+            for (std::uint32_t k = 0; k < blockSize && count < threshold; ++k) {
+                if (code[k] == kOwnCell || ((mask >> code[k]) & 1u) == 0) continue;
+                count += lanes::countWithin(q, sx, sy, sz, start[b[k]], start[b[k] + 1]);
+            }
+            slotCore[s] = count >= threshold ? 1 : 0;
+            corePoints += slotCore[s];
+        }
+    }
+    result.corePoints = corePoints;
+    // Expansion: seeds by index as in the scalar form, a run's unlabelled neighbours found four
+    // at a time. The order in which one cluster's points are reached (blocks in any order) does
+    // not change the labels: a cluster takes every core point density-connected to its seed and
+    // every border point next to one of them that no earlier cluster took, whatever the order.
+    const lanes::Int4 noise = lanes::broadcast(kNoise);
+    std::int32_t clusters = 0;
+    for (std::uint32_t i = 0; i < n; ++i) {
+        const std::uint32_t seed = slotOf[i];
+        if (slotLabel[seed] != kNoise || slotCore[seed] == 0) continue;
+        const std::int32_t id = clusters++;
+        slotLabel[seed] = id;
+        --unlabelled[slotCell[seed]];
+        std::uint32_t head = 0;
+        std::uint32_t tail = 0;
+        queue[tail++] = seed;
+        while (head < tail) {
+            const std::uint32_t p = queue[head++];
+            const std::uint32_t home = slotCell[p];
+            const std::uint32_t* b = blocks + std::size_t{27} * home;
+            const std::uint8_t* code = codes + std::size_t{27} * home;
+            const std::uint32_t blockSize = blockSizes[home];
+            const std::uint32_t mask = kOctantMasks[slotSide[p]];
+            const lanes::Query q(sx[p], sy[p], sz[p], eps2);
+            for (std::uint32_t k = 0; k < blockSize; ++k) {
+                const std::uint32_t near = b[k];
+                if (unlabelled[near] == 0 || ((mask >> code[k]) & 1u) == 0) continue;
+                const std::uint32_t end = start[near + 1];
+                for (std::uint32_t t = start[near]; t < end; t += lanes::kLanes) {
+                    unsigned hits = lanes::bits(lanes::within(q, sx, sy, sz, t) &
+                                                lanes::before(t, end) &
+                                                (lanes::load(slotLabel + t) == noise));
+                    if (hits == 0) continue;
+                    do {
+                        const std::uint32_t s = t + static_cast<std::uint32_t>(std::countr_zero(hits));
+                        hits &= hits - 1;
+                        slotLabel[s] = id;
+                        --unlabelled[near];
+                        if (slotCore[s] != 0) queue[tail++] = s;  // queued at most once
+                    } while (hits != 0);
+                    if (unlabelled[near] == 0) break;
+                }
+            }
+        }
+    }
+    for (std::uint32_t i = 0; i < n; ++i) labels[i] = slotLabel[slotOf[i]];
+    return static_cast<std::uint32_t>(clusters);
 }
 
 }  // namespace pickline::clustering

@@ -20,6 +20,7 @@
 #include "algorithms/clustering/grid_index.hpp"
 #include "algorithms/core/arena.hpp"
 #include "algorithms/core/error.hpp"
+#include "algorithms/core/kernel.hpp"
 #include "algorithms/core/point_cloud.hpp"
 
 namespace pickline::clustering {
@@ -50,6 +51,11 @@ struct DbscanParams {
     float eps_mm = 10.0f;
     std::uint32_t minPts = 4;
     CoreDefinition core{};
+    // kVector: the distance tests of a cell's run four points a lane (distance_lanes.hpp), the
+    // point's own cell counted first, labels kept in the grid's sorted order so that a run's
+    // unlabelled points are lanes too. kScalar: the point-by-point form it is checked against.
+    // Identical labels and counts; not in the paper.
+    Kernel kernel = Kernel::kVector;
 };
 
 struct DbscanResult {
@@ -99,6 +105,13 @@ public:
                                    std::span<std::int32_t> labels) noexcept;
 
 private:
+    void prepareBlocks() noexcept;
+    void prepareBlocksFromPairs() noexcept;
+    std::uint32_t scalarPasses(const PointCloud& cloud, float eps2, std::uint32_t threshold,
+                               std::span<std::int32_t> labels, DbscanResult& result) noexcept;
+    std::uint32_t vectorPasses(std::size_t n, float eps2, std::uint32_t threshold,
+                               std::span<std::int32_t> labels, DbscanResult& result) noexcept;
+
     std::size_t maxPoints_ = 0;
     GridIndex grid_;
     std::span<std::uint8_t> core_;
@@ -109,6 +122,12 @@ private:
     std::span<std::uint8_t> blockSize_;
     std::span<std::uint8_t> blockCode_;    // per block entry: its offset from the cell, 0..26
     std::span<std::uint32_t> unlabelled_;  // per cell: points not in a cluster yet
+    // Kernel::kVector, per sorted slot of the grid: the slot of each point, its label (padded
+    // for lane reads), cell and core flag.
+    std::span<std::uint32_t> slotOf_;
+    std::span<std::int32_t> slotLabel_;
+    std::span<std::uint32_t> slotCell_;
+    std::span<std::uint8_t> slotCore_;
 };
 
 }  // namespace pickline::clustering

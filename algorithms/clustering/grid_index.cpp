@@ -1,6 +1,9 @@
 #include "algorithms/clustering/grid_index.hpp"
 
+#include <array>
 #include <cmath>
+
+#include "algorithms/clustering/distance_lanes.hpp"
 
 namespace pickline::clustering {
 
@@ -11,6 +14,9 @@ constexpr double kBinMargin = 1.0 + 1.0 / 1024.0;
 // dwarfs float rounding of a squared distance (a few 2^-24).
 constexpr double kCertifyMargin = 1.0 - 1e-5;
 constexpr std::uint32_t kCoordinateOffset = 1u << 20;
+constexpr std::uint64_t kSlotHash = 0x9E3779B97F4A7C15ull;  // Fibonacci hashing of cell keys
+// The sorted arrays are readable this far past the last point (distance_lanes.hpp).
+constexpr std::size_t kLanePadding = lanes::kLanes - 1;
 
 std::uint64_t packKey(std::int32_t cx, std::int32_t cy, std::int32_t cz) noexcept {
     const auto ux = static_cast<std::uint64_t>(static_cast<std::uint32_t>(cx) + kCoordinateOffset);
@@ -18,6 +24,23 @@ std::uint64_t packKey(std::int32_t cx, std::int32_t cy, std::int32_t cz) noexcep
     const auto uz = static_cast<std::uint64_t>(static_cast<std::uint32_t>(cz) + kCoordinateOffset);
     return (ux << 42) | (uy << 21) | uz;
 }
+
+// packKey(cx + dx, cy + dy, cz + dz) - packKey(cx, cy, cz) for the block offsets in (dz, dy, dx)
+// order, modulo 2^64.
+constexpr std::array<std::uint64_t, 27> makeBlockKeyOffsets() noexcept {
+    std::array<std::uint64_t, 27> offsets{};
+    std::size_t k = 0;
+    for (std::int64_t dz = -1; dz <= 1; ++dz) {
+        for (std::int64_t dy = -1; dy <= 1; ++dy) {
+            for (std::int64_t dx = -1; dx <= 1; ++dx) {
+                offsets[k++] = static_cast<std::uint64_t>(dx * (std::int64_t{1} << 42) +
+                                                          dy * (std::int64_t{1} << 21) + dz);
+            }
+        }
+    }
+    return offsets;
+}
+constexpr std::array<std::uint64_t, 27> kBlockKeyOffsets = makeBlockKeyOffsets();
 
 bool inCoordinateRange(std::int32_t c) noexcept {
     return c >= -GridIndex::kMaxCellCoordinate && c <= GridIndex::kMaxCellCoordinate;
@@ -63,11 +86,11 @@ Status GridIndex::configure(std::size_t maxPoints, Arena& arena) noexcept {
     maxPoints_ = maxPoints;
     std::size_t slots = 1;
     while (slots < 2 * maxPoints) slots *= 2;
-    auto sx = arena.allocate<float>(maxPoints, "grid.sortedX");
+    auto sx = arena.allocate<float>(maxPoints + kLanePadding, "grid.sortedX");
     if (!sx) return std::unexpected(sx.error());
-    auto sy = arena.allocate<float>(maxPoints, "grid.sortedY");
+    auto sy = arena.allocate<float>(maxPoints + kLanePadding, "grid.sortedY");
     if (!sy) return std::unexpected(sy.error());
-    auto sz = arena.allocate<float>(maxPoints, "grid.sortedZ");
+    auto sz = arena.allocate<float>(maxPoints + kLanePadding, "grid.sortedZ");
     if (!sz) return std::unexpected(sz.error());
     auto sortedIndex = arena.allocate<std::uint32_t>(maxPoints, "grid.sortedIndex");
     if (!sortedIndex) return std::unexpected(sortedIndex.error());
@@ -75,6 +98,21 @@ Status GridIndex::configure(std::size_t maxPoints, Arena& arena) noexcept {
     if (!pointCell) return std::unexpected(pointCell.error());
     auto cellStart = arena.allocate<std::uint32_t>(maxPoints + 1, "grid.cellStart");
     if (!cellStart) return std::unexpected(cellStart.error());
+    auto pointX = arena.allocate<std::int32_t>(maxPoints, "grid.pointX");
+    if (!pointX) return std::unexpected(pointX.error());
+    auto pointY = arena.allocate<std::int32_t>(maxPoints, "grid.pointY");
+    if (!pointY) return std::unexpected(pointY.error());
+    auto pointZ = arena.allocate<std::int32_t>(maxPoints, "grid.pointZ");
+    if (!pointZ) return std::unexpected(pointZ.error());
+    auto pointSide = arena.allocate<std::uint8_t>(maxPoints, "grid.pointSide");
+    if (!pointSide) return std::unexpected(pointSide.error());
+    auto sortedSide = arena.allocate<std::uint8_t>(maxPoints, "grid.sortedSide");
+    if (!sortedSide) return std::unexpected(sortedSide.error());
+    pointX_ = *pointX;
+    pointY_ = *pointY;
+    pointZ_ = *pointZ;
+    pointSide_ = *pointSide;
+    sortedSide_ = *sortedSide;
     auto cellFill = arena.allocate<std::uint32_t>(maxPoints, "grid.cellFill");
     if (!cellFill) return std::unexpected(cellFill.error());
     auto cellX = arena.allocate<std::int32_t>(maxPoints, "grid.cellX");
@@ -114,7 +152,7 @@ std::int32_t GridIndex::cellCoordinate(float v) const noexcept {
 }
 
 std::size_t GridIndex::slotOf(std::uint64_t key) const noexcept {
-    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> (64u - tableBits_));
+    return static_cast<std::size_t>((key * kSlotHash) >> (64u - tableBits_));
 }
 
 std::uint32_t GridIndex::findCell(std::int32_t cx, std::int32_t cy, std::int32_t cz) const noexcept {
@@ -128,20 +166,72 @@ std::uint32_t GridIndex::findCell(std::int32_t cx, std::int32_t cy, std::int32_t
     }
 }
 
-std::uint32_t GridIndex::blockCells(std::uint32_t cell, std::uint32_t* out) const noexcept {
+std::uint32_t GridIndex::blockCells(std::uint32_t cell, std::uint32_t* out,
+                                    std::uint8_t* offsets) const noexcept {
+    return blockRange(cell, 0, kBlockKeyOffsets.size(), out, offsets);
+}
+
+std::uint32_t GridIndex::forwardCells(std::uint32_t cell, std::uint32_t* out,
+                                      std::uint8_t* offsets) const noexcept {
+    return blockRange(cell, kBlockKeyOffsets.size() / 2 + 1, kBlockKeyOffsets.size(), out, offsets);
+}
+
+std::uint32_t GridIndex::blockRange(std::uint32_t cell, std::size_t first, std::size_t last,
+                                    std::uint32_t* out, std::uint8_t* offsets) const noexcept {
     const std::int32_t cx = cellX_[cell];
     const std::int32_t cy = cellY_[cell];
     const std::int32_t cz = cellZ_[cell];
     std::uint32_t n = 0;
-    for (std::int32_t dz = -1; dz <= 1; ++dz) {
-        for (std::int32_t dy = -1; dy <= 1; ++dy) {
-            for (std::int32_t dx = -1; dx <= 1; ++dx) {
-                const std::uint32_t c = findCell(cx + dx, cy + dy, cz + dz);
-                if (c != kNone) out[n++] = c;
+    if (inCoordinateRange(cx - 1) && inCoordinateRange(cx + 1) && inCoordinateRange(cy - 1) &&
+        inCoordinateRange(cy + 1) && inCoordinateRange(cz - 1) && inCoordinateRange(cz + 1)) {
+        // Every neighbour is in range: its key is this cell's plus a constant offset (the 21-bit
+        // fields neither carry nor borrow), and findCell's checks can be left out.
+        const std::uint64_t key = packKey(cx, cy, cz);
+        const std::uint32_t* slotCell = slotCell_.data();
+        const std::uint64_t* slotKey = slotKey_.data();
+        const unsigned shift = 64u - tableBits_;
+        const std::size_t mask = (std::size_t{1} << tableBits_) - 1;
+        for (std::size_t b = first; b < last; ++b) {
+            const std::uint64_t k = key + kBlockKeyOffsets[b];
+            for (std::size_t s = static_cast<std::size_t>((k * kSlotHash) >> shift);; s = (s + 1) & mask) {
+                const std::uint32_t c = slotCell[s];
+                if (c == kNone) break;
+                if (slotKey[s] == k) {
+                    if (offsets != nullptr) offsets[n] = static_cast<std::uint8_t>(b);
+                    out[n++] = c;
+                    break;
+                }
             }
         }
+        return n;
+    }
+    for (std::size_t b = first; b < last; ++b) {
+        const auto dx = static_cast<std::int32_t>(b % 3) - 1;
+        const auto dy = static_cast<std::int32_t>(b / 3 % 3) - 1;
+        const auto dz = static_cast<std::int32_t>(b / 9) - 1;
+        const std::uint32_t c = findCell(cx + dx, cy + dy, cz + dz);
+        if (c == kNone) continue;
+        if (offsets != nullptr) offsets[n] = static_cast<std::uint8_t>(b);
+        out[n++] = c;
     }
     return n;
+}
+
+Status GridIndex::firstBadPoint(const float* x, const float* y, const float* z, std::size_t count,
+                                float cellSize_mm) const noexcept {
+    for (std::size_t i = 0; i < count; ++i) {
+        if (!(std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(z[i]))) {
+            return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "grid index: point %zu is not finite", i);
+        }
+        if (!inCoordinateRange(cellCoordinate(x[i])) || !inCoordinateRange(cellCoordinate(y[i])) ||
+            !inCoordinateRange(cellCoordinate(z[i]))) {
+            return PICKLINE_FAIL(ErrorCode::kOutOfRange,
+                                 "grid index: point %zu (%g, %g, %g) mm too far out for %g mm cells",
+                                 i, static_cast<double>(x[i]), static_cast<double>(y[i]),
+                                 static_cast<double>(z[i]), static_cast<double>(cellSize_mm));
+        }
+    }
+    return {};
 }
 
 std::uint32_t GridIndex::findOrInsertCell(std::uint64_t key) noexcept {
@@ -185,28 +275,52 @@ Status GridIndex::build(const float* x, const float* y, const float* z, std::siz
     const std::size_t slots = std::size_t{1} << tableBits_;
     for (std::size_t s = 0; s < slots; ++s) slotCell_[s] = kNone;
     cellStart_[0] = 0;
+    // Cell coordinates and cell halves of every point in a loop the compiler runs two doubles a
+    // lane, with cellCoordinate's and fractionInCell's arithmetic; points that are not finite or
+    // out of range are only flagged here and reported by firstBadPoint.
+    std::int32_t* px = pointX_.data();
+    std::int32_t* py = pointY_.data();
+    std::int32_t* pz = pointZ_.data();
+    std::uint8_t* side = pointSide_.data();
+    constexpr double kLimit = kMaxCellCoordinate;
+    const double inv = invBinSize_;
+    std::uint32_t bad = 0;
     for (std::size_t i = 0; i < count; ++i) {
-        if (!(std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(z[i]))) {
-            return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "grid index: point %zu is not finite", i);
+        const double tx = static_cast<double>(x[i]) * inv;
+        const double ty = static_cast<double>(y[i]) * inv;
+        const double tz = static_cast<double>(z[i]) * inv;
+        const double fx = std::floor(tx);
+        const double fy = std::floor(ty);
+        const double fz = std::floor(tz);
+        const bool okX = (fx >= -kLimit) & (fx <= kLimit);  // false for NaN and infinities
+        const bool okY = (fy >= -kLimit) & (fy <= kLimit);
+        const bool okZ = (fz >= -kLimit) & (fz <= kLimit);
+        bad |= static_cast<std::uint32_t>(!(okX & okY & okZ));
+        px[i] = static_cast<std::int32_t>(okX ? fx : 0.0);
+        py[i] = static_cast<std::int32_t>(okY ? fy : 0.0);
+        pz[i] = static_cast<std::int32_t>(okZ ? fz : 0.0);
+        side[i] = static_cast<std::uint8_t>((tx - fx >= 0.5 ? 1u : 0u) | (ty - fy >= 0.5 ? 2u : 0u) |
+                                            (tz - fz >= 0.5 ? 4u : 0u));
+    }
+    if (bad != 0) return firstBadPoint(x, y, z, count, cellSize_mm);
+    // Consecutive points often share a cell (a scan of a twig or a surface): the previous key
+    // answers those without the table.
+    std::uint64_t lastKey = ~std::uint64_t{0};  // no packed key has the top bit set
+    std::uint32_t lastCell = kNone;
+    for (std::size_t i = 0; i < count; ++i) {
+        const std::uint64_t key = packKey(px[i], py[i], pz[i]);
+        if (key != lastKey) {
+            const std::size_t before = cellCount_;
+            lastCell = findOrInsertCell(key);
+            lastKey = key;
+            if (cellCount_ != before) {
+                cellX_[lastCell] = px[i];
+                cellY_[lastCell] = py[i];
+                cellZ_[lastCell] = pz[i];
+            }
         }
-        const std::int32_t cx = cellCoordinate(x[i]);
-        const std::int32_t cy = cellCoordinate(y[i]);
-        const std::int32_t cz = cellCoordinate(z[i]);
-        if (!inCoordinateRange(cx) || !inCoordinateRange(cy) || !inCoordinateRange(cz)) {
-            return PICKLINE_FAIL(ErrorCode::kOutOfRange,
-                                 "grid index: point %zu (%g, %g, %g) mm too far out for %g mm cells",
-                                 i, static_cast<double>(x[i]), static_cast<double>(y[i]),
-                                 static_cast<double>(z[i]), static_cast<double>(cellSize_mm));
-        }
-        const std::size_t before = cellCount_;
-        const std::uint32_t cell = findOrInsertCell(packKey(cx, cy, cz));
-        if (cellCount_ != before) {
-            cellX_[cell] = cx;
-            cellY_[cell] = cy;
-            cellZ_[cell] = cz;
-        }
-        pointCell_[i] = cell;
-        ++cellStart_[cell + 1];
+        pointCell_[i] = lastCell;
+        ++cellStart_[lastCell + 1];
     }
     for (std::size_t c = 0; c < cellCount_; ++c) {
         cellStart_[c + 1] += cellStart_[c];
@@ -218,6 +332,7 @@ Status GridIndex::build(const float* x, const float* y, const float* z, std::siz
         sy_[s] = y[i];
         sz_[s] = z[i];
         sortedIndex_[s] = static_cast<std::uint32_t>(i);
+        sortedSide_[s] = side[i];
     }
     for (int a = 0; a < 3; ++a) {
         minCell_[a] = 0;

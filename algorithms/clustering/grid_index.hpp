@@ -92,12 +92,24 @@ public:
     std::uint32_t cellOfPoint(std::uint32_t i) const noexcept { return pointCell_[i]; }
     std::uint32_t cellBegin(std::uint32_t cell) const noexcept { return cellStart_[cell]; }
     std::uint32_t cellEnd(std::uint32_t cell) const noexcept { return cellStart_[cell + 1]; }
-    // Writes up to 27 cell ids into `out`; returns how many.
-    std::uint32_t blockCells(std::uint32_t cell, std::uint32_t* out) const noexcept;
+    // Writes up to 27 cell ids into `out`; returns how many. With `offsets`, also each one's
+    // block offset (dx + 1) + 3 (dy + 1) + 9 (dz + 1), 0..26.
+    std::uint32_t blockCells(std::uint32_t cell, std::uint32_t* out,
+                             std::uint8_t* offsets = nullptr) const noexcept;
+    // The occupied cells among the 13 of the block that come after `cell` in (dz, dy, dx) order
+    // (each neighbouring pair of cells is met once from its earlier side), with their block
+    // offsets 14..26 into `offsets`; returns how many.
+    std::uint32_t forwardCells(std::uint32_t cell, std::uint32_t* out,
+                               std::uint8_t* offsets) const noexcept;
+    // cellBegin(c) = cellStarts()[c], cellEnd(c) = cellStarts()[c + 1].
+    const std::uint32_t* cellStarts() const noexcept { return cellStart_.data(); }
     const float* sortedX() const noexcept { return sx_.data(); }
     const float* sortedY() const noexcept { return sy_.data(); }
     const float* sortedZ() const noexcept { return sz_.data(); }
     const std::uint32_t* sortedIndex() const noexcept { return sortedIndex_.data(); }
+    // Per sorted point, the halves of its cell it lies in: bit 0 set when fractionInCell(x) >=
+    // 0.5, bit 1 for y, bit 2 for z (the side whose neighbouring cells are nearer).
+    const std::uint8_t* sortedSide() const noexcept { return sortedSide_.data(); }
 
     // The k nearest points to point i other than i itself: squared distances ascending into
     // d2[0..), their indices into index[0..) (ties in the order met). Returns how many were
@@ -126,6 +138,10 @@ private:
     struct TopK;
     std::uint32_t findCell(std::int32_t cx, std::int32_t cy, std::int32_t cz) const noexcept;
     std::uint32_t findOrInsertCell(std::uint64_t key) noexcept;
+    std::uint32_t blockRange(std::uint32_t cell, std::size_t first, std::size_t last,
+                             std::uint32_t* out, std::uint8_t* offsets) const noexcept;
+    Status firstBadPoint(const float* x, const float* y, const float* z, std::size_t count,
+                         float cellSize_mm) const noexcept;
     std::size_t slotOf(std::uint64_t key) const noexcept;
     void visitCell(std::uint32_t cell, std::uint32_t i, TopK& top) const noexcept;
     void visitShell(std::int32_t cx, std::int32_t cy, std::int32_t cz, std::int32_t s,
@@ -149,6 +165,9 @@ private:
     std::span<float> sx_, sy_, sz_;            // coordinates in cell order
     std::span<std::uint32_t> sortedIndex_;     // original index in cell order
     std::span<std::uint32_t> pointCell_;       // cell of each original point (build scratch)
+    std::span<std::int32_t> pointX_, pointY_, pointZ_;  // cell coordinates per point (scratch)
+    std::span<std::uint8_t> pointSide_;        // cell halves per point (scratch)
+    std::span<std::uint8_t> sortedSide_;       // cell halves in sorted order
     std::span<std::uint32_t> cellStart_;       // cellCount_ + 1 offsets into the sorted arrays
     std::span<std::uint32_t> cellFill_;        // build scratch
     std::span<std::int32_t> cellX_, cellY_, cellZ_;

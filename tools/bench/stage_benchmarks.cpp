@@ -116,7 +116,7 @@ void gridBuild(benchmark::State& state, const char* workload) {
     state.counters["points"] = static_cast<double>(c.size());
 }
 
-void dbscanFixed(benchmark::State& state, const char* workload) {
+void dbscanFixed(benchmark::State& state, const char* workload, Kernel kernel) {
     const Cloud c = makeCloud(spec(workload));
     CloudAndLabels data;
     PointCloud& cloud = data.cloud;
@@ -127,7 +127,8 @@ void dbscanFixed(benchmark::State& state, const char* workload) {
         return dbscan.configure(c.size(), a);
     });
     fillCloud(c, cloud);
-    const auto params = twigDbscanParams();
+    auto params = twigDbscanParams();
+    params.kernel = kernel;
     std::uint32_t clusters = 0;
     for (auto _ : state) {
         auto r = dbscan.process(cloud, params, labels);
@@ -226,13 +227,15 @@ void pcaLines(benchmark::State& state, const char* workload) {
 // ---- masks ---------------------------------------------------------------------------------
 
 template <typename Thinning>
-void thinning(benchmark::State& state, const char* workload) {
+void thinning(benchmark::State& state, const char* workload, Kernel kernel) {
     const WorkloadSpec& s = spec(workload);
     const Mask m = twigMask(s.width, s.height, kWorkloadSeed);
     Thinning thin;
     std::vector<std::uint8_t> out(m.pixels.size());
+    skeleton::ZhangSuenParams params;
+    params.kernel = kernel;
     auto arena = configureTwice("thinning", [&](Arena& a) {
-        return thin.configure(skeleton::ZhangSuenParams{}, s.width, s.height, a);
+        return thin.configure(params, s.width, s.height, a);
     });
     const auto in = ConstLabelView::packed(m.pixels.data(), s.width, s.height);
     const auto sk = LabelView::packed(out.data(), s.width, s.height);
@@ -480,7 +483,9 @@ void registerStageBenchmarks() {
     for (const char* w : {"twig_800", "twig_5000", "twig_50000"}) {
         add((std::string("grid_build/") + w), gridBuild, w)
             ->Unit(benchmark::kMicrosecond);
-        add((std::string("dbscan/") + w), dbscanFixed, w)
+        add((std::string("dbscan/") + w), dbscanFixed, w, Kernel::kVector)
+            ->Unit(benchmark::kMicrosecond);
+        add((std::string("dbscan_scalar/") + w), dbscanFixed, w, Kernel::kScalar)
             ->Unit(benchmark::kMicrosecond);
         add((std::string("pca_lines/") + w), pcaLines, w)
             ->Unit(benchmark::kMicrosecond);
@@ -493,11 +498,15 @@ void registerStageBenchmarks() {
         add((std::string("euclidean/") + w), euclidean, w)->Unit(benchmark::kMicrosecond);
     }
     for (const char* w : {"mask_512x424", "mask_1920x1080"}) {
-        add((std::string("thinning/") + w), thinning<skeleton::ZhangSuenThinning>, w)
+        add((std::string("thinning/") + w), thinning<skeleton::ZhangSuenThinning>, w,
+            Kernel::kVector)
+            ->Unit(benchmark::kMicrosecond);
+        add((std::string("thinning_scalar/") + w), thinning<skeleton::ZhangSuenThinning>, w,
+            Kernel::kScalar)
             ->Unit(benchmark::kMicrosecond);
     }
     add("thinning_reference/mask_512x424", thinning<skeleton::ZhangSuenReference>,
-                                 "mask_512x424")
+        "mask_512x424", Kernel::kScalar)
         ->Unit(benchmark::kMicrosecond);
 }
 

@@ -109,3 +109,91 @@ TEST(Dbscan, ProcessDoesNotAllocate) {
 
 }  // namespace
 }  // namespace pickline::clustering
+
+namespace pickline::clustering {
+namespace {
+
+DbscanParams withKernel(float eps, std::uint32_t minPts, CoreDefinition core, Kernel kernel) {
+    DbscanParams p{eps, minPts, core};
+    p.kernel = kernel;
+    return p;
+}
+
+// Both kernels on one cloud: the same labels (cluster ids included) and counts.
+void expectKernelsAgree(Fixture& f, float eps, std::uint32_t minPts, CoreDefinition core,
+                        const char* what) {
+    auto v = f.dbscan.process(f.cloud, withKernel(eps, minPts, core, Kernel::kVector), f.labels);
+    ASSERT_TRUE(v);
+    const std::vector<std::int32_t> vectorLabels(f.labels.begin(),
+                                                 f.labels.begin() + static_cast<std::ptrdiff_t>(f.cloud.size()));
+    auto s = f.dbscan.process(f.cloud, withKernel(eps, minPts, core, Kernel::kScalar), f.labels);
+    ASSERT_TRUE(s);
+    EXPECT_EQ(v->clusterCount, s->clusterCount) << what;
+    EXPECT_EQ(v->corePoints, s->corePoints) << what;
+    EXPECT_EQ(v->noisePoints, s->noisePoints) << what;
+    for (std::size_t i = 0; i < f.cloud.size(); ++i) {
+        ASSERT_EQ(vectorLabels[i], f.labels[i]) << what << " eps " << eps << " minPts " << minPts
+                                                << " point " << i;
+    }
+}
+
+TEST(DbscanKernels, VectorEqualsScalarOnSkeletonAndBoxClouds) {
+    Fixture f(6000);
+    const CoreDefinition rules[] = {{CoreRule::kGreaterThan, true}, {CoreRule::kAtLeast, true},
+                                    {CoreRule::kGreaterThan, false}};
+    int clustered = 0;
+    for (std::uint64_t seed : {5u, 6u, 7u}) {
+        test::makeSkeletonCloud({.points = 5000, .branches = 12, .seed = seed}, f.cloud);
+        for (float eps : {2.0f, 6.0f, 14.0f}) {
+            for (std::uint32_t minPts : {1u, 4u, 11u}) {
+                for (const CoreDefinition& core : rules) {
+                    expectKernelsAgree(f, eps, minPts, core, "skeleton");
+                    if (HasFatalFailure()) return;
+                }
+            }
+        }
+        // Lattice clouds: points on cell boundaries, exactly eps apart, and coincident ones.
+        for (double lattice : {0.0, 2.0, 6.0}) {
+            test::makeBoxCloud(4000, 120.0, lattice, seed, f.cloud);
+            for (float eps : {2.0f, 6.0f}) {
+                expectKernelsAgree(f, eps, 4, {CoreRule::kAtLeast, true}, "box");
+                if (HasFatalFailure()) return;
+                auto r = f.dbscan.process(f.cloud, withKernel(eps, 4, {CoreRule::kAtLeast, true},
+                                                              Kernel::kVector), f.labels);
+                clustered += (r && r->clusterCount > 1 && r->noisePoints > 0) ? 1 : 0;
+            }
+        }
+    }
+    EXPECT_GT(clustered, 6);  // the box clouds were neither all noise nor one cluster
+}
+
+TEST(DbscanKernels, VectorEqualsBruteForceOnBorderTies) {
+    // Border points within eps of cores of two clusters: the lower seed's cluster takes them,
+    // whatever order the vector kernel reaches them in.
+    Fixture f(400);
+    for (std::uint64_t seed : {21u, 22u, 23u, 24u}) {
+        test::makeBoxCloud(300, 60.0, 1.5, seed, f.cloud);
+        for (std::uint32_t minPts : {3u, 5u, 8u}) {
+            auto r = f.dbscan.process(f.cloud, withKernel(2.5f, minPts, {CoreRule::kAtLeast, true},
+                                                          Kernel::kVector), f.labels);
+            ASSERT_TRUE(r);
+            std::uint32_t clusters = 0;
+            const auto ref = test::bruteDbscan(f.cloud, 2.5f, minPts, {CoreRule::kAtLeast, true}, &clusters);
+            ASSERT_EQ(r->clusterCount, clusters);
+            for (std::size_t i = 0; i < f.cloud.size(); ++i) ASSERT_EQ(f.labels[i], ref[i]) << i;
+        }
+    }
+}
+
+TEST(DbscanKernels, VectorProcessDoesNotAllocate) {
+    Fixture f(6000);
+    test::makeSkeletonCloud({.points = 5000, .seed = 4}, f.cloud);
+    const auto params = withKernel(8.0f, 5, {}, Kernel::kVector);
+    ASSERT_TRUE(f.dbscan.process(f.cloud, params, f.labels));
+    test::AllocationGuard guard;
+    for (int frame = 0; frame < 20; ++frame) ASSERT_TRUE(f.dbscan.process(f.cloud, params, f.labels));
+    EXPECT_EQ(guard.total(), 0u);
+}
+
+}  // namespace
+}  // namespace pickline::clustering

@@ -125,6 +125,73 @@ TEST(GridIndex, SizingPassMatchesRealConfigure) {
     EXPECT_EQ(arena->used(), sizing.used());
 }
 
+// blockCells against cellAt for each of the 27 offsets, forwardCells against blockCells, and
+// the stored cell halves against fractionInCell, on clouds in the middle of the coordinate range
+// (the keyed fast path) and at its edges (the checked path).
+void expectBlocksAndSidesConsistent(const GridIndex& g) {
+    for (std::uint32_t c = 0; c < g.cellCount(); ++c) {
+        std::uint32_t block[27];
+        std::uint8_t offsets[27];
+        const std::uint32_t n = g.blockCells(c, block, offsets);
+        std::vector<std::uint32_t> expected;
+        std::vector<std::uint8_t> expectedOffsets;
+        for (int dz = -1; dz <= 1; ++dz) {
+            for (int dy = -1; dy <= 1; ++dy) {
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const std::uint32_t d = g.cellAt(g.cellX(c) + dx, g.cellY(c) + dy, g.cellZ(c) + dz);
+                    if (d == GridIndex::kNone) continue;
+                    expected.push_back(d);
+                    expectedOffsets.push_back(static_cast<std::uint8_t>((dx + 1) + 3 * (dy + 1) + 9 * (dz + 1)));
+                }
+            }
+        }
+        ASSERT_EQ(std::vector<std::uint32_t>(block, block + n), expected) << "cell " << c;
+        ASSERT_EQ(std::vector<std::uint8_t>(offsets, offsets + n), expectedOffsets) << "cell " << c;
+        std::uint32_t forward[13];
+        std::uint8_t forwardOffsets[13];
+        const std::uint32_t m = g.forwardCells(c, forward, forwardOffsets);
+        std::vector<std::uint32_t> later;
+        for (std::uint32_t k = 0; k < n; ++k) {
+            if (offsets[k] > 13) later.push_back(block[k]);
+        }
+        ASSERT_EQ(std::vector<std::uint32_t>(forward, forward + m), later) << "cell " << c;
+        for (std::uint32_t k = 0; k < m; ++k) ASSERT_GT(forwardOffsets[k], 13);
+    }
+    for (std::uint32_t s = 0; s < g.size(); ++s) {
+        const unsigned expected = (g.fractionInCell(g.sortedX()[s]) >= 0.5 ? 1u : 0u) |
+                                  (g.fractionInCell(g.sortedY()[s]) >= 0.5 ? 2u : 0u) |
+                                  (g.fractionInCell(g.sortedZ()[s]) >= 0.5 ? 4u : 0u);
+        ASSERT_EQ(g.sortedSide()[s], expected) << "slot " << s;
+    }
+}
+
+TEST(GridIndex, BlocksForwardCellsAndSidesAgreeWithTheirDefinitions) {
+    Fixture f(3000);
+    for (const double lattice : {0.0, 2.5}) {
+        test::makeBoxCloud(2000, 100.0, lattice, 31, f.cloud);
+        for (const float cell : {5.0f, 12.0f}) {
+            ASSERT_TRUE(f.grid.build(f.cloud, cell));
+            expectBlocksAndSidesConsistent(f.grid);
+        }
+    }
+    // Cells at both ends of the 21-bit coordinate range, where neighbours fall out of it.
+    f.cloud.clear();
+    const double bin = 1.0 * (1.0 + 1.0 / 1024.0);
+    const double edge = static_cast<double>(GridIndex::kMaxCellCoordinate) * bin;
+    for (int i = 0; i < 40; ++i) {
+        // Within the cell (the float spacing there is 1/8 mm), and the cell or one of the two
+        // before it along the other axis.
+        const double t = 0.1 + 0.7 * static_cast<double>(i) / 40.0;
+        const double u = static_cast<double>(i % 3);
+        f.cloud.push(static_cast<float>(edge + t * bin), static_cast<float>((u + 0.5) * bin), 900.0f, 0);
+        f.cloud.push(static_cast<float>(-edge + t * bin), static_cast<float>(edge - (u - 0.5) * bin), 900.0f, 0);
+        f.cloud.push(static_cast<float>(u * bin), 900.0f, static_cast<float>(-edge + t * bin), 0);
+    }
+    ASSERT_TRUE(f.grid.build(f.cloud, 1.0f));
+    EXPECT_GT(f.grid.cellCount(), 6u);
+    expectBlocksAndSidesConsistent(f.grid);
+}
+
 TEST(GridIndex, BuildAndQueriesDoNotAllocate) {
     Fixture f(6000);
     test::makeSkeletonCloud({.points = 5000, .seed = 9}, f.cloud);
