@@ -1,8 +1,11 @@
 #include "algorithms/clustering/euclidean_clustering.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
+
+#include "algorithms/clustering/distance_lanes.hpp"
 
 namespace pickline::clustering {
 
@@ -23,7 +26,8 @@ Status EuclideanClustering::configure(std::size_t maxPoints, Arena& arena) noexc
     if (!queue) return std::unexpected(queue.error());
     auto slotOf = arena.allocate<std::uint32_t>(maxPoints, "euclidean_clustering.slot_of");
     if (!slotOf) return std::unexpected(slotOf.error());
-    auto slotLabel = arena.allocate<std::int32_t>(maxPoints, "euclidean_clustering.slot_label");
+    auto slotLabel = arena.allocate<std::int32_t>(maxPoints + lanes::kLanes - 1,
+                                                  "euclidean_clustering.slot_label");
     if (!slotLabel) return std::unexpected(slotLabel.error());
     auto slotCell = arena.allocate<std::uint32_t>(maxPoints, "euclidean_clustering.slot_cell");
     if (!slotCell) return std::unexpected(slotCell.error());
@@ -47,6 +51,14 @@ Status EuclideanClustering::configure(std::size_t maxPoints, Arena& arena) noexc
 // Labels every unvisited slot of the 27 cells around slot p within the tolerance, queueing it
 // (the cells from the block of p's cell, in the grid's (dz, dy, dx) order).
 // Cells with nothing left unvisited are skipped without touching their points.
+const std::uint32_t* EuclideanClustering::blockOf(std::uint32_t cell) noexcept {
+    std::uint32_t* block = &block_[std::size_t{27} * cell];
+    if (blockSize_[cell] == kBlockUnknown) {
+        blockSize_[cell] = static_cast<std::uint8_t>(grid_.blockCells(cell, block));
+    }
+    return block;
+}
+
 std::uint32_t EuclideanClustering::grow(std::uint32_t p, std::int32_t id, float within2,
                                         std::uint32_t tail) noexcept {
     const float* sx = grid_.sortedX();
@@ -56,10 +68,7 @@ std::uint32_t EuclideanClustering::grow(std::uint32_t p, std::int32_t id, float 
     const float qy = sy[p];
     const float qz = sz[p];
     const std::uint32_t home = slotCell_[p];
-    std::uint32_t* block = &block_[std::size_t{27} * home];
-    if (blockSize_[home] == kBlockUnknown) {
-        blockSize_[home] = static_cast<std::uint8_t>(grid_.blockCells(home, block));
-    }
+    const std::uint32_t* block = blockOf(home);
     // Cells are kCellPerTolerance tolerances wide, so a neighbour of q lies in q's cell or, along
     // each axis, in the one neighbouring cell on the side of the cell's half that q is in: the
     // cell on the other side starts more than a tolerance away (see kCellPerTolerance).
@@ -81,6 +90,52 @@ std::uint32_t EuclideanClustering::grow(std::uint32_t p, std::int32_t id, float 
             slotLabel_[s] = id;
             --cellLeft_[cell];
             queue_[tail++] = s;
+        }
+    }
+    return tail;
+}
+
+// grow() with a run's points tested four at a time: the same cells in the same order, the same
+// slots labelled and queued in the same order.
+std::uint32_t EuclideanClustering::growLanes(std::uint32_t p, std::int32_t id, float within2,
+                                             std::uint32_t tail) noexcept {
+    const float* sx = grid_.sortedX();
+    const float* sy = grid_.sortedY();
+    const float* sz = grid_.sortedZ();
+    const std::uint32_t* start = grid_.cellStarts();
+    std::int32_t* slotLabel = slotLabel_.data();
+    std::uint32_t* cellLeft = cellLeft_.data();
+    std::uint32_t* queue = queue_.data();
+    const lanes::Query q(sx[p], sy[p], sz[p], within2);
+    const std::uint32_t home = slotCell_[p];
+    const std::uint32_t* block = blockOf(home);
+    const std::uint32_t blockSize = blockSize_[home];
+    const unsigned side = grid_.sortedSide()[p];
+    const int sideX = (side & 1u) != 0 ? 1 : -1;
+    const int sideY = (side & 2u) != 0 ? 1 : -1;
+    const int sideZ = (side & 4u) != 0 ? 1 : -1;
+    const std::int32_t hx = grid_.cellX(home), hy = grid_.cellY(home), hz = grid_.cellZ(home);
+    const lanes::Int4 unvisited = lanes::broadcast(kUnvisited);
+    for (std::uint32_t k = 0; k < blockSize; ++k) {
+        const std::uint32_t cell = block[k];
+        if (cellLeft[cell] == 0) continue;
+        const std::int32_t dx = grid_.cellX(cell) - hx;
+        const std::int32_t dy = grid_.cellY(cell) - hy;
+        const std::int32_t dz = grid_.cellZ(cell) - hz;
+        if ((dx != 0 && dx != sideX) || (dy != 0 && dy != sideY) || (dz != 0 && dz != sideZ)) continue;
+        const std::uint32_t end = start[cell + 1];
+        for (std::uint32_t t = start[cell]; t < end; t += lanes::kLanes) {
+            unsigned hits = lanes::bits(lanes::within(q, sx, sy, sz, t) & lanes::before(t, end) &
+                                        (lanes::load(slotLabel + t) == unvisited));
+            if (hits == 0) continue;
+            do {
+                const std::uint32_t s = t + static_cast<std::uint32_t>(std::countr_zero(hits));
+                hits &= hits - 1;
+                slotLabel[s] = id;
+                --cellLeft[cell];
+                queue[tail++] = s;
+            } while (hits != 0);
+            if (cellLeft[cell] == 0) break;
         }
     }
     return tail;
@@ -132,7 +187,11 @@ Expected<EuclideanClusteringResult> EuclideanClustering::process(
         std::uint32_t head = 0;
         std::uint32_t tail = 0;
         queue_[tail++] = seed;
-        while (head < tail) tail = grow(queue_[head++], id, within2, tail);
+        if (params.kernel == Kernel::kVector) {
+            while (head < tail) tail = growLanes(queue_[head++], id, within2, tail);
+        } else {
+            while (head < tail) tail = grow(queue_[head++], id, within2, tail);
+        }
         ++result.components;
         const bool small = tail < params.minClusterSize;
         const bool large = tail > params.maxClusterSize;

@@ -24,6 +24,7 @@
 #include "algorithms/clustering/grid_index.hpp"
 #include "algorithms/core/arena.hpp"
 #include "algorithms/core/error.hpp"
+#include "algorithms/core/kernel.hpp"
 #include "algorithms/core/point_cloud.hpp"
 
 namespace pickline::clustering {
@@ -32,6 +33,10 @@ struct EuclideanClusteringParams {
     float tolerance_mm = 4.0f;              // guava paper Sec. 2.2.2: "set to 4 mm", after its ref. [4]
     std::uint32_t minClusterSize = 1;       // smaller components are noise
     std::uint32_t maxClusterSize = 0xFFFFFFFFu;  // larger components are dropped too (PCL's rule)
+    // kVector: a cell run's distance tests and unvisited checks four points a lane
+    // (distance_lanes.hpp); kScalar: point by point. Same visiting order, identical labels; not
+    // in the paper.
+    Kernel kernel = Kernel::kVector;
 };
 
 struct EuclideanClusteringResult {
@@ -56,12 +61,15 @@ public:
 
 private:
     std::uint32_t grow(std::uint32_t slot, std::int32_t id, float within2, std::uint32_t tail) noexcept;
+    std::uint32_t growLanes(std::uint32_t slot, std::int32_t id, float within2,
+                            std::uint32_t tail) noexcept;
+    const std::uint32_t* blockOf(std::uint32_t cell) noexcept;
 
     std::size_t maxPoints_ = 0;
     GridIndex grid_;
     std::span<std::uint32_t> queue_;      // slots of the growing cluster
     std::span<std::uint32_t> slotOf_;     // sorted slot of each original point
-    std::span<std::int32_t> slotLabel_;   // label per sorted slot (cache-friendly growth)
+    std::span<std::int32_t> slotLabel_;   // label per sorted slot, padded for lane reads
     std::span<std::uint32_t> cellLeft_;   // unvisited points per grid cell
     // Per cell: its occupied 3x3x3 block (27 slots a cell), looked up the first time a point of
     // the cell grows and shared by the cell's other points; kBlockUnknown until then.

@@ -4,10 +4,11 @@
 # (tools/bench/qemu/insn_count.c), then for each benchmark runs it with exactly 1 and exactly 3
 # iterations and reports (count(3) - count(1)) / 2: the instructions of one iteration, set-up and
 # workload generation cancelling out. Counts do not depend on the machine's load.
-# Usage: tools/bench/aarch64-counts.sh [REGEX]   (default: the per-stage suites)
+# Usage: tools/bench/aarch64-counts.sh [REGEX]   (default: the per-stage suites, the vector
+# kernels beside their *_scalar references)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-filter="${1:-^(grid_build|dbscan|dbscan_adaptive|pca_lines|thinning)/}"
+filter="${1:-^(grid_build|dbscan|dbscan_scalar|dbscan_adaptive|pca_lines|thinning|thinning_scalar)/}"
 tools/setup/install-deps.sh host aarch64 >/dev/null
 [ -f build/aarch64/build.ninja ] || cmake --preset aarch64 >/dev/null
 cmake --build build/aarch64 --target pickline-bench

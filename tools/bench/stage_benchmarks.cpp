@@ -171,7 +171,7 @@ clustering::EuclideanClusteringParams fruitClusteringParams() {
     return p;
 }
 
-void euclidean(benchmark::State& state, const char* workload) {
+void euclidean(benchmark::State& state, const char* workload, Kernel kernel) {
     const Cloud c = makeCloud(spec(workload));
     CloudAndLabels data;
     PointCloud& cloud = data.cloud;
@@ -182,7 +182,8 @@ void euclidean(benchmark::State& state, const char* workload) {
         return clustering.configure(c.size(), a);
     });
     fillCloud(c, cloud);
-    const auto params = fruitClusteringParams();
+    auto params = fruitClusteringParams();
+    params.kernel = kernel;
     std::uint32_t clusters = 0;
     for (auto _ : state) {
         auto r = clustering.process(cloud, params, labels);
@@ -495,7 +496,10 @@ void registerStageBenchmarks() {
             ->Unit(benchmark::kMicrosecond);
     }
     for (const char* w : {"fruit_20000", "fruit_50000", "fruit_100000"}) {
-        add((std::string("euclidean/") + w), euclidean, w)->Unit(benchmark::kMicrosecond);
+        add((std::string("euclidean/") + w), euclidean, w, Kernel::kVector)
+            ->Unit(benchmark::kMicrosecond);
+        add((std::string("euclidean_scalar/") + w), euclidean, w, Kernel::kScalar)
+            ->Unit(benchmark::kMicrosecond);
     }
     for (const char* w : {"mask_512x424", "mask_1920x1080"}) {
         add((std::string("thinning/") + w), thinning<skeleton::ZhangSuenThinning>, w,

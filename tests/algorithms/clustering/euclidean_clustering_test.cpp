@@ -74,6 +74,35 @@ TEST(EuclideanClustering, EqualsBruteForceReference) {
     }
 }
 
+TEST(EuclideanClustering, VectorKernelEqualsScalarKernel) {
+    Fixture f(20000);
+    int split = 0;
+    for (std::uint64_t seed : {4u, 5u, 6u}) {
+        test::makeFruitCloud({.fruits = 10, .seed = seed}, f.cloud);
+        for (float tol : {1.5f, 4.0f, 9.0f}) {
+            for (std::uint32_t minSize : {1u, 30u}) {
+                EuclideanClusteringParams params{tol, minSize, minSize == 1 ? 0xFFFFFFFFu : 3000u};
+                params.kernel = Kernel::kVector;
+                auto v = f.clustering.process(f.cloud, params, f.labels);
+                ASSERT_TRUE(v);
+                const std::vector<std::int32_t> vectorLabels(
+                    f.labels.begin(), f.labels.begin() + static_cast<std::ptrdiff_t>(f.cloud.size()));
+                params.kernel = Kernel::kScalar;
+                auto s = f.clustering.process(f.cloud, params, f.labels);
+                ASSERT_TRUE(s);
+                EXPECT_EQ(v->clusterCount, s->clusterCount);
+                EXPECT_EQ(v->components, s->components);
+                EXPECT_EQ(v->noisePoints, s->noisePoints);
+                for (std::size_t i = 0; i < f.cloud.size(); ++i) {
+                    ASSERT_EQ(vectorLabels[i], f.labels[i]) << "seed " << seed << " tol " << tol << " point " << i;
+                }
+                split += v->clusterCount > 5 ? 1 : 0;
+            }
+        }
+    }
+    EXPECT_GT(split, 6);  // the clouds did fall into several clusters
+}
+
 // Points exactly the tolerance apart are not neighbours (PCL's strict rule); just below, they are.
 TEST(EuclideanClustering, ToleranceIsStrict) {
     Fixture f(8);
