@@ -144,9 +144,10 @@ void clusteringSuite(benchmark::State& state, const char* workload, const char* 
     state.counters["clusters"] = clusters;
 }
 
-void dbscanFixed(benchmark::State& state, const char* workload) {
+void dbscanFixed(benchmark::State& state, const char* workload, Kernel kernel) {
     clustering::Dbscan dbscan;
-    const auto params = twigDbscanParams();
+    auto params = twigDbscanParams();
+    params.kernel = kernel;
     clusteringSuite(
         state, workload, "dbscan", [&](Arena& a, std::size_t n) { return dbscan.configure(n, a); },
         [&](const PointCloud& cloud, std::span<std::int32_t> labels) { return dbscan.process(cloud, params, labels); });
@@ -184,9 +185,10 @@ clustering::EuclideanClusteringParams fruitClusteringParams() {
     return p;
 }
 
-void euclidean(benchmark::State& state, const char* workload) {
+void euclidean(benchmark::State& state, const char* workload, Kernel kernel) {
     clustering::EuclideanClustering clustering;
-    const auto params = fruitClusteringParams();
+    auto params = fruitClusteringParams();
+    params.kernel = kernel;
     clusteringSuite(
         state, workload, "euclidean", [&](Arena& a, std::size_t n) { return clustering.configure(n, a); },
         [&](const PointCloud& cloud, std::span<std::int32_t> labels) { return clustering.process(cloud, params, labels); });
@@ -270,13 +272,15 @@ void ransacSegments(benchmark::State& state, const char* workload) {
 // ---- masks ---------------------------------------------------------------------------------
 
 template <typename Thinning>
-void thinning(benchmark::State& state, const char* workload) {
+void thinning(benchmark::State& state, const char* workload, Kernel kernel) {
     const WorkloadSpec& s = spec(workload);
     const Mask m = twigMask(s.width, s.height, kWorkloadSeed);
     Thinning thin;
     std::vector<std::uint8_t> out(m.pixels.size());
+    skeleton::ZhangSuenParams params;
+    params.kernel = kernel;
     auto arena = configureTwice("thinning", [&](Arena& a) {
-        return thin.configure(skeleton::ZhangSuenParams{}, s.width, s.height, a);
+        return thin.configure(params, s.width, s.height, a);
     });
     const auto in = ConstLabelView::packed(m.pixels.data(), s.width, s.height);
     const auto sk = LabelView::packed(out.data(), s.width, s.height);
@@ -609,7 +613,9 @@ void registerStageBenchmarks() {
     for (const char* w : {"twig_800", "twig_5000", "twig_50000"}) {
         add((std::string("grid_build/") + w), gridBuild, w)
             ->Unit(benchmark::kMicrosecond);
-        add((std::string("dbscan/") + w), dbscanFixed, w)
+        add((std::string("dbscan/") + w), dbscanFixed, w, Kernel::kVector)
+            ->Unit(benchmark::kMicrosecond);
+        add((std::string("dbscan_scalar/") + w), dbscanFixed, w, Kernel::kScalar)
             ->Unit(benchmark::kMicrosecond);
         add((std::string("pca_lines/") + w), pcaLines, w)
             ->Unit(benchmark::kMicrosecond);
@@ -619,18 +625,25 @@ void registerStageBenchmarks() {
             ->Unit(benchmark::kMicrosecond);
     }
     for (const char* w : {"fruit_20000", "fruit_50000", "fruit_100000"}) {
-        add((std::string("euclidean/") + w), euclidean, w)->Unit(benchmark::kMicrosecond);
+        add((std::string("euclidean/") + w), euclidean, w, Kernel::kVector)
+            ->Unit(benchmark::kMicrosecond);
+        add((std::string("euclidean_scalar/") + w), euclidean, w, Kernel::kScalar)
+            ->Unit(benchmark::kMicrosecond);
     }
     add("density_peaks/fruit_20000", densityPeaks, "fruit_20000")->Unit(benchmark::kMicrosecond);
     for (const char* w : {"twig_800", "twig_5000"}) {
         add((std::string("ransac_segments/") + w), ransacSegments, w)->Unit(benchmark::kMicrosecond);
     }
     for (const char* w : {"mask_512x424", "mask_1920x1080"}) {
-        add((std::string("thinning/") + w), thinning<skeleton::ZhangSuenThinning>, w)
+        add((std::string("thinning/") + w), thinning<skeleton::ZhangSuenThinning>, w,
+            Kernel::kVector)
+            ->Unit(benchmark::kMicrosecond);
+        add((std::string("thinning_scalar/") + w), thinning<skeleton::ZhangSuenThinning>, w,
+            Kernel::kScalar)
             ->Unit(benchmark::kMicrosecond);
     }
     add("thinning_reference/mask_512x424", thinning<skeleton::ZhangSuenReference>,
-                                 "mask_512x424")
+        "mask_512x424", Kernel::kScalar)
         ->Unit(benchmark::kMicrosecond);
 }
 
