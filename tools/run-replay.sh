@@ -5,7 +5,8 @@
 # decoded; the evaluator scores the targets against the scene's ground truth; the overlay draws
 # the first frame's predictions (red) and truth (yellow) into a PNG.
 #   tools/run-replay.sh [SCENE_DIR ...]        (default: every folder in scenes/)
-# Results: build/replay/<scene>.{targets.jsonl,profile.json,evaluation.json,monitor.txt,overlay.png}
+# Results: build/replay/<scene>.{targets.jsonl,profile.json,evaluation.json,monitor.txt,overlay.png},
+# and <scene>.dnn.* for litchi and guava scenes run again from the DNN segmenter's labels.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -70,4 +71,15 @@ for scene in "${scenes[@]}"; do
   "$bin/tools/overlay/pickline-overlay" --truth "$scene" --targets "$out/$name.targets.jsonl" \
     --frame 0 --out "$out/$name.overlay.png"
   echo "--- overlay of frame 0: $out/$name.overlay.png"
+  # Litchi and guava need twigs as well as fruit: the same profile again from the DNN segmenter's
+  # labels (colour -> labels -> targets, models/seg/demo-seg.onnx), scored beside the truth labels.
+  if [ "$crop" = litchi ] || [ "$crop" = guava ]; then
+    echo "--- from predicted labels: --segmenter dnn (models/seg/demo-seg.onnx)"
+    "$bin/firmware/app/pickline" --config "$config" --replay "$scene" --profile "$profile" --segmenter dnn \
+      --targets-out "$out/$name.dnn.targets.jsonl" --profile-out "$out/$name.dnn.profile.json" \
+      > "$out/$name.dnn.console.txt"
+    tail -n 2 "$out/$name.dnn.console.txt"
+    "$bin/tools/evaluate/pickline-evaluate" --truth "$scene" --targets "$out/$name.dnn.targets.jsonl" \
+      --profile "$out/$name.dnn.profile.json" --json "$out/$name.dnn.evaluation.json"
+  fi
 done

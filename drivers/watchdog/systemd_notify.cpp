@@ -34,6 +34,12 @@ Status SystemdNotifier::open() noexcept {
     return {};
 }
 
+bool SystemdNotifier::feedIfDue(std::int64_t now_ns) noexcept {
+    if (!active() || watchdog_us_ <= 0 || now_ns < nextFeed_ns_) return false;
+    nextFeed_ns_ = now_ns + watchdogInterval_us() * 1000;
+    return static_cast<bool>(feedWatchdog());
+}
+
 Status SystemdNotifier::status(const char* text) noexcept {
     char message[256];
     std::snprintf(message, sizeof message, "STATUS=%s", text);

@@ -25,6 +25,9 @@ public:
     Status ready() noexcept { return send("READY=1"); }
     Status feedWatchdog() noexcept { return send("WATCHDOG=1"); }
     Status stopping() noexcept { return send("STOPPING=1"); }
+    // WATCHDOG=1 when none was sent for watchdogInterval_us() (now_ns: CLOCK_MONOTONIC), for a
+    // loop that calls it every iteration; true when it sent one. No-op (false) without a watchdog.
+    bool feedIfDue(std::int64_t now_ns) noexcept;
     // "STATUS=<text>"; text is truncated to fit one datagram of 256 bytes.
     Status status(const char* text) noexcept;
     Status send(const char* message) noexcept;
@@ -34,6 +37,7 @@ private:
     char path_[108] = {};
     unsigned pathLength_ = 0;
     std::int64_t watchdog_us_ = 0;
+    std::int64_t nextFeed_ns_ = 0;
 };
 
 }  // namespace pickline

@@ -17,10 +17,12 @@
 #include <Eigen/Geometry>
 
 #include "drivers/gpio/gpio_lines.hpp"
+#include "drivers/watchdog/systemd_notify.hpp"
 #include "firmware/app/camera_factory.hpp"
 #include "firmware/app/command_line.hpp"
 #include "firmware/app/fault_injection.hpp"
 #include "firmware/app/frame_loop.hpp"
+#include "firmware/app/monotonic_clock.hpp"
 #include "firmware/app/startup_hold.hpp"
 #include "firmware/link/controller_link.hpp"
 #include "firmware/protocol/message_text.hpp"
@@ -35,6 +37,10 @@ std::atomic<bool> gStop{false};
 std::atomic<int> gSignal{0};
 static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free,
               "set from a signal handler");
+
+// systemd's service manager (board/systemd/pickline.service: Type=notify, WatchdogSec): a no-op
+// outside systemd.
+SystemdNotifier gNotifier;
 
 void onSignal(int signal) {
     gSignal.store(signal);
@@ -327,8 +333,13 @@ void installSignals() {
 // serves the controller between frames. The run ends when the capture has ended and no frame is
 // left in the ring (in a triggered mode, a replay's frames wait there for their triggers), or on
 // a signal.
+// The capture thread grabs, this thread processes and serves the controller. systemd's watchdog is
+// fed from this thread, and only while the capture thread is still coming back from the camera
+// (a frame, a drop or a timeout: every step ends within the frame timeout): a hang in either
+// thread stops the feeding and systemd restarts the service.
 void runThreads(FrameLoop& loop, int timeout_ms) {
     std::atomic<bool> captureDone{false};
+    std::atomic<std::uint64_t> captureSteps{0};
     // The capture thread never takes the signals: they reach this thread, which stops both.
     sigset_t block;
     sigset_t previous;
@@ -339,6 +350,7 @@ void runThreads(FrameLoop& loop, int timeout_ms) {
     std::thread capture([&] {
         while (!gStop.load(std::memory_order_relaxed)) {
             const CaptureStep step = loop.captureStep(timeout_ms);
+            captureSteps.fetch_add(1, std::memory_order_relaxed);
             if (step == CaptureStep::kEndOfStream) break;
             if (step == CaptureStep::kWaitingForSlot) pollPause();
         }
@@ -347,7 +359,10 @@ void runThreads(FrameLoop& loop, int timeout_ms) {
     });
     pthread_sigmask(SIG_SETMASK, &previous, nullptr);
 
+    std::uint64_t stepsAtLastFeed = 0;
     while (true) {
+        const std::uint64_t steps = captureSteps.load(std::memory_order_relaxed);
+        if (steps != stepsAtLastFeed && gNotifier.feedIfDue(monotonicNs())) stepsAtLastFeed = steps;
         loop.serviceControl();
         if (loop.processStep()) continue;
         if (captureDone.load(std::memory_order_acquire)) {
@@ -505,6 +520,7 @@ int waitForFix(const CommandLine& line) {
     StartupHoldOptions o;
     o.link = devices.link.get();
     o.gpio = devices.gpio.get();
+    o.notifier = &gNotifier;
     o.consoleFd = STDOUT_FILENO;
     o.heartbeat_ms = devices.config.link.heartbeat_ms;
     o.retry_ms = line.retry_ms;
@@ -526,6 +542,9 @@ int runPickline(int argc, const char* const* argv) {
         std::fputs(usageText().c_str(), stdout);
         return kExitOk;
     }
+    if (!line->check) {
+        if (auto n = gNotifier.open(); !n) std::fprintf(stderr, "pickline: systemd notification off: %s\n", n.error().message());
+    }
     if (line->waitForFix && !line->check) {
         if (const int rc = waitForFix(*line); rc != kExitOk) return rc;
         if (gStop.load()) return kExitOk;
@@ -542,7 +561,14 @@ int runPickline(int argc, const char* const* argv) {
         return kExitOk;
     }
     installSignals();
+    (void)gNotifier.ready();
+    {
+        char text[160];
+        std::snprintf(text, sizeof text, "running profile %s", p.config.pipeline.profile.c_str());
+        (void)gNotifier.status(text);
+    }
     runThreads(*p.loop, p.config.camera.frameTimeout_ms);
+    (void)gNotifier.stopping();
     printSummary(*p.loop);
     if (char stats[512]; p.camera().formatStats(stats, sizeof stats) != 0) std::printf("pickline: %s\n", stats);
     if (p.faultyLink) {

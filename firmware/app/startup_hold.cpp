@@ -76,11 +76,18 @@ Status StartupHold::hold(std::uint16_t code, const Error& why, Attempt attempt, 
         (void)options_.gpio->setReady(false);
         (void)options_.gpio->setFault(true);
     }
+    if (options_.notifier != nullptr) {
+        (void)options_.notifier->ready();
+        char text[320];  // STATUS= keeps what fits one datagram
+        std::snprintf(text, sizeof text, "waiting for a fix: %s: %s", faultCodeName(code), why.message());
+        (void)options_.notifier->status(text);
+    }
     const std::int64_t start = monotonicNs();
     std::int64_t nextBeat = start;
     std::int64_t nextTry = start + static_cast<std::int64_t>(options_.retry_ms) * 1000000;
     while (!stop.load(std::memory_order_relaxed)) {
         const std::int64_t now = monotonicNs();
+        if (options_.notifier != nullptr) (void)options_.notifier->feedIfDue(now);
         if (options_.link != nullptr && options_.heartbeat_ms > 0 && now >= nextBeat) {
             nextBeat = now + static_cast<std::int64_t>(options_.heartbeat_ms) * 1000000;
             pl_message m{};

@@ -19,6 +19,7 @@
 
 #include "algorithms/core/error.hpp"
 #include "drivers/gpio/gpio_lines.hpp"
+#include "drivers/watchdog/systemd_notify.hpp"
 #include "firmware/link/controller_link.hpp"
 
 namespace pickline {
@@ -26,6 +27,9 @@ namespace pickline {
 struct StartupHoldOptions {
     ControllerLink* link = nullptr;  // borrowed; null: console and fault line only
     GpioLines* gpio = nullptr;       // borrowed; null: none
+    // systemd (borrowed; null: none): READY=1 and the reason as STATUS= when the hold begins (the
+    // service is up, serving its fault), WATCHDOG=1 while it waits.
+    SystemdNotifier* notifier = nullptr;
     int consoleFd = -1;
     int heartbeat_ms = 1000;
     int retry_ms = 2000;

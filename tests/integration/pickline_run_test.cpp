@@ -2,6 +2,8 @@
 #include <poll.h>
 #include <pty.h>
 #include <signal.h>
+#include <sys/socket.h>
+#include <sys/un.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -313,6 +315,41 @@ TEST_F(PicklineRunTest, PacedReplayTakesTheRecordedTime) {
     const double seconds = static_cast<double>(b.tv_sec - a.tv_sec) + static_cast<double>(b.tv_nsec - a.tv_nsec) * 1e-9;
     EXPECT_GE(seconds, 0.24);  // frame 4 is due 240 ms after frame 0
     EXPECT_NE(r.out.find("5 frames captured, 5 processed"), std::string::npos) << r.out;
+}
+
+// Under systemd (board/systemd/pickline.service: Type=notify, WatchdogSec): READY=1 once started,
+// the profile as STATUS=, WATCHDOG=1 while frames come (every half watchdog period), STOPPING=1
+// at the end. The test is the service manager: a datagram socket named by NOTIFY_SOCKET.
+TEST_F(PicklineRunTest, UnderSystemdItSaysReadyFeedsTheWatchdogAndSaysStopping) {
+    spec_.frames = 5;
+    spec_.period_us = 60000;
+    writeScene();
+    const std::string path = dir_.file("notify.sock");
+    const int s = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
+    ASSERT_GE(s, 0);
+    sockaddr_un addr{};
+    addr.sun_family = AF_UNIX;
+    ASSERT_LT(path.size(), sizeof addr.sun_path);
+    std::strncpy(addr.sun_path, path.c_str(), sizeof addr.sun_path - 1);
+    ASSERT_EQ(::bind(s, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+    ::setenv("NOTIFY_SOCKET", path.c_str(), 1);
+    ::setenv("WATCHDOG_USEC", "40000", 1);  // fed every 20 ms; the paced run takes 240 ms
+    const RunResult r = run({"--config", config_, "--replay", replay_, "--paced"});
+    ::unsetenv("NOTIFY_SOCKET");
+    ::unsetenv("WATCHDOG_USEC");
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    std::vector<std::string> got;
+    char buf[512];
+    for (ssize_t n; (n = ::recv(s, buf, sizeof buf, 0)) > 0;) got.emplace_back(buf, static_cast<std::size_t>(n));
+    ::close(s);
+    ASSERT_GE(got.size(), 4u);
+    EXPECT_EQ(got.front(), "READY=1");
+    EXPECT_EQ(got[1], "STATUS=running profile inspect");
+    EXPECT_EQ(got.back(), "STOPPING=1");
+    std::size_t feeds = 0;
+    for (const std::string& g : got) feeds += g == "WATCHDOG=1" ? 1u : 0u;
+    EXPECT_GE(feeds, 3u) << "the frame loop fed the watchdog " << feeds << " times in 240 ms";
+    EXPECT_EQ(feeds + 3, got.size());
 }
 
 TEST_F(PicklineRunTest, SigtermEndsALoopingRunCleanlyWithTheSummary) {

@@ -4,10 +4,14 @@
 #include "firmware/app/startup_hold.hpp"
 
 #include <fcntl.h>
+#include <sys/socket.h>
+#include <sys/un.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cstring>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -57,6 +61,42 @@ protected:
     StartupHoldOptions options_;
     int consoleFd_ = -1;
 };
+
+// Under systemd the hold is a running service serving its fault: READY=1, the reason as STATUS=,
+// and WATCHDOG=1 while it waits, so that WatchdogSec does not kill a pickline waiting for a fix.
+TEST_F(StartupHoldTest, UnderSystemdTheHoldSaysReadyWithTheReasonAndFeedsTheWatchdog) {
+    const std::string path = dir_.file("notify.sock");
+    const int s = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
+    ASSERT_GE(s, 0);
+    sockaddr_un addr{};
+    addr.sun_family = AF_UNIX;
+    ASSERT_LT(path.size(), sizeof addr.sun_path);
+    std::strncpy(addr.sun_path, path.c_str(), sizeof addr.sun_path - 1);
+    ASSERT_EQ(::bind(s, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+    ::setenv("NOTIFY_SOCKET", path.c_str(), 1);
+    ::setenv("WATCHDOG_USEC", "4000", 1);  // fed every 2 ms; the hold lasts 3 retries of 10 ms
+    SystemdNotifier notifier;
+    const bool opened = static_cast<bool>(notifier.open());
+    ::unsetenv("NOTIFY_SOCKET");
+    ::unsetenv("WATCHDOG_USEC");
+    ASSERT_TRUE(opened);
+    options_.notifier = &notifier;
+    StartupHold hold(options_);
+    Attempts a;
+    a.failuresLeft = 2;
+    std::atomic<bool> stop{false};
+    const Error why = Error::make(ErrorCode::kParse, "citrus.gmm:2: not a GMM model");
+    ASSERT_TRUE(hold.hold(PL_FAULT_MODEL, why, &attempt, &a, stop));
+    std::vector<std::string> got;
+    char buf[512];
+    for (ssize_t n; (n = ::recv(s, buf, sizeof buf, 0)) > 0;) got.emplace_back(buf, static_cast<std::size_t>(n));
+    ::close(s);
+    ASSERT_GE(got.size(), 3u);
+    EXPECT_EQ(got[0], "READY=1");
+    EXPECT_EQ(got[1], "STATUS=waiting for a fix: model: citrus.gmm:2: not a GMM model");
+    for (std::size_t i = 2; i < got.size(); ++i) EXPECT_EQ(got[i], "WATCHDOG=1");
+    EXPECT_GE(got.size() - 2, 5u) << "fed " << got.size() - 2 << " times in about 30 ms";
+}
 
 TEST_F(StartupHoldTest, ConfigFaultIsReportedServedAndClearedWhenStartUpWorks) {
     StartupHold hold(options_);
