@@ -2,8 +2,6 @@
 #include <poll.h>
 #include <pty.h>
 #include <signal.h>
-#include <sys/socket.h>
-#include <sys/un.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -21,6 +19,7 @@
 
 #include "firmware/protocol/pickline_protocol.h"
 #include "tests/drivers/replay/replay_fixture.hpp"
+#include "tests/support/notify_socket.hpp"
 
 namespace pickline {
 namespace {
@@ -324,24 +323,12 @@ TEST_F(PicklineRunTest, UnderSystemdItSaysReadyFeedsTheWatchdogAndSaysStopping) 
     spec_.frames = 5;
     spec_.period_us = 60000;
     writeScene();
-    const std::string path = dir_.file("notify.sock");
-    const int s = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
-    ASSERT_GE(s, 0);
-    sockaddr_un addr{};
-    addr.sun_family = AF_UNIX;
-    ASSERT_LT(path.size(), sizeof addr.sun_path);
-    std::strncpy(addr.sun_path, path.c_str(), sizeof addr.sun_path - 1);
-    ASSERT_EQ(::bind(s, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
-    ::setenv("NOTIFY_SOCKET", path.c_str(), 1);
-    ::setenv("WATCHDOG_USEC", "40000", 1);  // fed every 20 ms; the paced run takes 240 ms
+    test::NotifySocket manager(dir_.file("notify.sock"), "40000");  // fed every 20 ms; the paced run takes 240 ms
+    ASSERT_TRUE(manager.ok());
     const RunResult r = run({"--config", config_, "--replay", replay_, "--paced"});
-    ::unsetenv("NOTIFY_SOCKET");
-    ::unsetenv("WATCHDOG_USEC");
+    test::NotifySocket::unsetEnvironment();
     ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
-    std::vector<std::string> got;
-    char buf[512];
-    for (ssize_t n; (n = ::recv(s, buf, sizeof buf, 0)) > 0;) got.emplace_back(buf, static_cast<std::size_t>(n));
-    ::close(s);
+    const std::vector<std::string> got = manager.received();
     ASSERT_GE(got.size(), 4u);
     EXPECT_EQ(got.front(), "READY=1");
     EXPECT_EQ(got[1], "STATUS=running profile inspect");

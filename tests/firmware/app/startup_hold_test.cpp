@@ -4,12 +4,9 @@
 #include "firmware/app/startup_hold.hpp"
 
 #include <fcntl.h>
-#include <sys/socket.h>
-#include <sys/un.h>
 #include <unistd.h>
 
 #include <atomic>
-#include <cstring>
 #include <string>
 #include <vector>
 
@@ -17,6 +14,7 @@
 
 #include "tests/drivers/replay/replay_fixture.hpp"
 #include "tests/firmware/app/fake_controller_link.hpp"
+#include "tests/support/notify_socket.hpp"
 
 namespace pickline {
 namespace {
@@ -65,20 +63,11 @@ protected:
 // Under systemd the hold is a running service serving its fault: READY=1, the reason as STATUS=,
 // and WATCHDOG=1 while it waits, so that WatchdogSec does not kill a pickline waiting for a fix.
 TEST_F(StartupHoldTest, UnderSystemdTheHoldSaysReadyWithTheReasonAndFeedsTheWatchdog) {
-    const std::string path = dir_.file("notify.sock");
-    const int s = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
-    ASSERT_GE(s, 0);
-    sockaddr_un addr{};
-    addr.sun_family = AF_UNIX;
-    ASSERT_LT(path.size(), sizeof addr.sun_path);
-    std::strncpy(addr.sun_path, path.c_str(), sizeof addr.sun_path - 1);
-    ASSERT_EQ(::bind(s, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
-    ::setenv("NOTIFY_SOCKET", path.c_str(), 1);
-    ::setenv("WATCHDOG_USEC", "4000", 1);  // fed every 2 ms; the hold lasts 3 retries of 10 ms
+    test::NotifySocket manager(dir_.file("notify.sock"), "4000");  // fed every 2 ms; the hold lasts 3 retries of 10 ms
+    ASSERT_TRUE(manager.ok());
     SystemdNotifier notifier;
     const bool opened = static_cast<bool>(notifier.open());
-    ::unsetenv("NOTIFY_SOCKET");
-    ::unsetenv("WATCHDOG_USEC");
+    test::NotifySocket::unsetEnvironment();
     ASSERT_TRUE(opened);
     options_.notifier = &notifier;
     StartupHold hold(options_);
@@ -87,10 +76,7 @@ TEST_F(StartupHoldTest, UnderSystemdTheHoldSaysReadyWithTheReasonAndFeedsTheWatc
     std::atomic<bool> stop{false};
     const Error why = Error::make(ErrorCode::kParse, "citrus.gmm:2: not a GMM model");
     ASSERT_TRUE(hold.hold(PL_FAULT_MODEL, why, &attempt, &a, stop));
-    std::vector<std::string> got;
-    char buf[512];
-    for (ssize_t n; (n = ::recv(s, buf, sizeof buf, 0)) > 0;) got.emplace_back(buf, static_cast<std::size_t>(n));
-    ::close(s);
+    const std::vector<std::string> got = manager.received();
     ASSERT_GE(got.size(), 3u);
     EXPECT_EQ(got[0], "READY=1");
     EXPECT_EQ(got[1], "STATUS=waiting for a fix: model: citrus.gmm:2: not a GMM model");
