@@ -144,6 +144,8 @@ private:
     // A latched fault whose cause went away: FAULT with active = 0 (detail: what the caller
     // counted), console line, fault line low when it was the last one.
     void clearFault(std::uint16_t code, std::uint16_t detail) noexcept;
+    // The FAULT message of `code` (its severity and count) to the controller.
+    void sendFault(std::uint16_t code, bool active, std::uint32_t frameId, std::uint16_t detail) noexcept;
     void clearFaults() noexcept;
     void linkBack(std::int64_t now_ns) noexcept;
     bool mayProcess() const noexcept;

@@ -285,13 +285,17 @@ void FrameLoop::clearFault(std::uint16_t code, std::uint16_t detail) noexcept {
     faultBits_ = static_cast<std::uint16_t>(faultBits_ & ~PL_FAULT_BIT(code));
     updateFaultLine();
     writeText("pickline: fault %s cleared (%u times since start)\n", faultCodeName(code), faultCounts_[code]);
+    sendFault(code, false, lastFrameId_, detail);
+}
+
+void FrameLoop::sendFault(std::uint16_t code, bool active, std::uint32_t frameId, std::uint16_t detail) noexcept {
     pl_message m{};
     m.type = PL_MSG_FAULT;
     m.u.fault.code = code;
-    m.u.fault.active = 0;
+    m.u.fault.active = active ? 1 : 0;
     m.u.fault.severity = severityOf(code);
     m.u.fault.count = faultCounts_[code];
-    m.u.fault.frame_id = lastFrameId_;
+    m.u.fault.frame_id = frameId;
     m.u.fault.detail = detail;
     (void)sendToLink(m);
 }
@@ -301,15 +305,7 @@ void FrameLoop::raiseFault(std::uint16_t code, std::uint32_t frameId, std::uint1
     faultBits_ = static_cast<std::uint16_t>(faultBits_ | PL_FAULT_BIT(code));
     if (faultCounts_[code] < 0xFFFF) ++faultCounts_[code];
     updateFaultLine();
-    pl_message m{};
-    m.type = PL_MSG_FAULT;
-    m.u.fault.code = code;
-    m.u.fault.active = 1;
-    m.u.fault.severity = severityOf(code);
-    m.u.fault.count = faultCounts_[code];
-    m.u.fault.frame_id = frameId;
-    m.u.fault.detail = detail;
-    (void)sendToLink(m);
+    sendFault(code, true, frameId, detail);
 }
 
 void FrameLoop::clearFaults() noexcept {
@@ -405,11 +401,9 @@ void FrameLoop::writeText(const char* format, ...) noexcept {
     char text[Error::kMaxMessage + 160];
     va_list args;
     va_start(args, format);
-    const int n = std::vsnprintf(text, sizeof text, format, args);
+    const std::size_t size = formatTruncated(text, sizeof text, format, args);
     va_end(args);
-    if (n <= 0) return;
-    const std::size_t size = static_cast<std::size_t>(n) < sizeof text ? static_cast<std::size_t>(n) : sizeof text - 1;
-    writeAll(options_.consoleFd, text, size);
+    if (size > 0) writeAll(options_.consoleFd, text, size);
 }
 
 }  // namespace pickline

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "firmware/app/monotonic_clock.hpp"
+#include "firmware/app/text_buffer.hpp"
 #include "firmware/protocol/message_text.hpp"
 
 namespace pickline {
@@ -37,11 +38,9 @@ void StartupHold::say(const char* format, ...) noexcept {
     char text[Error::kMaxMessage + 200];
     va_list args;
     va_start(args, format);
-    const int n = std::vsnprintf(text, sizeof text, format, args);
+    const std::size_t size = formatTruncated(text, sizeof text, format, args);
     va_end(args);
-    if (n <= 0) return;
-    const std::size_t size = static_cast<std::size_t>(n) < sizeof text ? static_cast<std::size_t>(n) : sizeof text - 1;
-    (void)!::write(options_.consoleFd, text, size);
+    if (size > 0) (void)!::write(options_.consoleFd, text, size);
 }
 
 void StartupHold::send(const pl_message& message) noexcept {

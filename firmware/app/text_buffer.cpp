@@ -70,4 +70,11 @@ void TextBuffer::appendJsonNumber(double value, int decimals) noexcept {
     append("%.*f", decimals, value);
 }
 
+std::size_t formatTruncated(char* text, std::size_t size, const char* format, std::va_list args) noexcept {
+    if (size == 0) return 0;
+    const int n = std::vsnprintf(text, size, format, args);
+    if (n <= 0) return 0;
+    return static_cast<std::size_t>(n) < size ? static_cast<std::size_t>(n) : size - 1;
+}
+
 }  // namespace pickline

@@ -2,6 +2,7 @@
 // built here without touching the heap. Running out of room is remembered, never written past.
 #pragma once
 
+#include <cstdarg>
 #include <cstddef>
 
 namespace pickline {
@@ -30,5 +31,9 @@ private:
     std::size_t used_ = 0;
     bool overflow_ = false;
 };
+
+// vprintf-style into `text` (`size` bytes), cut to fit: for console lines, where a long error
+// message is better cut than dropped. Returns the length written, 0 when there is nothing.
+std::size_t formatTruncated(char* text, std::size_t size, const char* format, std::va_list args) noexcept;
 
 }  // namespace pickline
