@@ -143,7 +143,7 @@ TEST(ZhangSuenBitplane, ReadsAnyForegroundValueThroughStridedViews) {
         for (int x = 0; x < kW; ++x) {
             const bool on = shape.at(x, y) != 0;
             memory[static_cast<std::size_t>(y) * kStride + static_cast<std::size_t>(x)] =
-                on ? static_cast<std::uint8_t>(1 + (v++ % 255)) : 0;
+                static_cast<std::uint8_t>(on ? 1 + (v++ % 255) : 0);
             binary.at(x, y) = on ? 1 : 0;
         }
     }
