@@ -16,7 +16,11 @@ if(NOT CMAKE_CROSSCOMPILING)
                    --replay scenes/citrus-d435i --profile inspect --frames 1500 --interval-s 0.2
                    --max-growth-kib 512 --out ${CMAKE_CURRENT_BINARY_DIR}/short
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(Soak.ShortRunKeepsRssFlat PROPERTIES TIMEOUT 300)
+  # Under ASan freed blocks wait in a quarantine, so RSS grows with any allocate/free churn even
+  # where the plain build's stays flat: the check runs with the quarantine off there (the other
+  # options as the sanitize preset sets them; a plain build ignores the variable).
+  set_tests_properties(Soak.ShortRunKeepsRssFlat PROPERTIES TIMEOUT 300
+                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:quarantine_size_mb=0")
   # Every profile on its bundled scene with faults injected at 5 % of the grabs: no crash, and every
   # injected fault reported (the counters add up). Too short for the RSS check.
   add_test(NAME Soak.ShortFaultedRunAddsUp
