@@ -28,6 +28,7 @@
 #include "firmware/app/profiles/inspect_profile.hpp"
 #include "firmware/protocol/message_text.hpp"
 #include "tests/drivers/replay/replay_fixture.hpp"
+#include "tests/firmware/app/configure_loop.hpp"
 #include "tests/firmware/app/fake_controller_link.hpp"
 #include "tests/support/alloc_guard.hpp"
 
@@ -102,13 +103,7 @@ protected:
         consoleFd_ = ::open(dir_.file("console.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
         options_.consoleFd = consoleFd_;
         loop_ = std::make_unique<FrameLoop>();
-        Arena sizing = Arena::sizing();
-        ASSERT_TRUE(loop_->configure(config_, options_, *camera_, inspect_, sizing));
-        auto a = Arena::create(sizing.used());
-        ASSERT_TRUE(a);
-        arena_ = std::make_unique<Arena>(std::move(*a));
-        auto c = loop_->configure(config_, options_, *camera_, inspect_, *arena_);
-        ASSERT_TRUE(c) << c.error().message();
+        ASSERT_TRUE(test::configureLoop(*loop_, config_, options_, *camera_, {&inspect_}, arena_));
         loop_->serviceControl();  // lines set: ready high, fault low
     }
     // One capture and, when a frame was handed over, its processing; then the control half.
