@@ -9,3 +9,7 @@ pickline_test(pickline_scenegen_tests
     sensor_rig_test.cpp
     truth_vs_pixels_test.cpp
   LIBS pickline::scenegen pickline::replay GTest::gmock)
+
+# tools/scenegen/join_replay.py (Python standard library only).
+add_test(NAME JoinReplay.JoinsRenumbersAndRefusesMismatches
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/join_replay_test.py ${PROJECT_SOURCE_DIR})
