@@ -96,7 +96,7 @@ TEST_F(FrameLoopTest, EveryFrameGetsALineAndAConsoleReport) {
     const auto lines = targetLines();
     ASSERT_EQ(lines.size(), 5u);
     for (int f = 0; f < 5; ++f) {
-        char head[96];
+        char head[128];
         std::snprintf(head, sizeof head, "{\"frame\": %d, \"t_us\": %d, \"profile\": \"inspect\", \"status\": \"ok\", "
                       "\"stage_us\": {\"capture\": ", f, f * 33333);
         EXPECT_EQ(lines[static_cast<std::size_t>(f)].rfind(head, 0), 0u) << lines[static_cast<std::size_t>(f)];

@@ -85,7 +85,7 @@ TEST_F(StageProfilerTest, StagesFromATimerAndOverflow) {
     profiler_.add(t);
     EXPECT_EQ(profiler_.stageCount(), 2);
     EXPECT_EQ(profiler_.stats(1).count, 2u);
-    static char names[StageProfiler::kMaxStages][8];
+    static char names[StageProfiler::kMaxStages][16];
     for (int i = 0; i < StageProfiler::kMaxStages; ++i) {
         std::snprintf(names[i], sizeof names[i], "s%d", i);
         profiler_.add(names[i], 1);
