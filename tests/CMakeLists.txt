@@ -1,6 +1,12 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Extra options for the test sources only, after the build type's (the last -O and -g win): the
+# sanitize preset compiles the tests at -O1 (the code under test stays at its build type's -O2),
+# since the gtest sources are most of that build's compile time and little of its run time.
+set(PICKLINE_TEST_COMPILE_OPTIONS "" CACHE STRING "Compile options added for tests/ (a ;-list)")
+add_compile_options(${PICKLINE_TEST_COMPILE_OPTIONS})
+
 # One test executable per folder, discovered by ctest at test time (so the aarch64 build need not
 # run qemu while building). Tests run from the source root, which PICKLINE_SOURCE_DIR also names.
 function(pickline_test name)
