@@ -1,17 +1,18 @@
 // The DNN segmenter: an ONNX model run by OpenCV dnn (backend OpenCV, target CPU), its contract
 // read from the model card beside it (model_card.hpp, docs/models.md).
 //
-// load() does everything that can fail slowly, at start-up: reads and checks the card, checks the
-// model file's sha256 against it, reads the net (cv::dnn::readNetFromONNX) and runs one forward
+// load() does everything that can fail slowly, at start-up: reads and checks the card (kind =
+// "segmentation"), checks the model file's sha256 against it, reads the net (onnx_model.hpp, shared
+// with the detector) and runs one forward
 // pass on a zero input of the card's input size, refusing an output whose shape is not
 // [1, classes, output.height, output.width]. That pass also lets dnn allocate its own blobs, so
 // that later frames reuse them. load() sets OpenCV to one thread (cv::setNumThreads(1), a
 // process-wide setting): the net runs on the frame loop's core like every other stage.
 //
-// configure() carves the per-frame buffers from the arena: the resized colour frame (input size,
-// RGB8) with its resampling tables (colour_resampler.hpp), the NCHW float blob (wrapped once in a
-// cv::Mat header that owns nothing), the label map at output size and the nearest-neighbour
-// tables back to the colour size. The 256-entry normalisation table per channel is a member.
+// configure() carves the per-frame buffers from the arena: the network input (net_input.hpp: the
+// resized colour frame with its resampling tables, the NCHW float blob wrapped once in a cv::Mat
+// header that owns nothing, the 256-entry normalisation table per channel), the label map at
+// output size and the nearest-neighbour tables back to the colour size.
 //
 // segment(): resize into the resized buffer (area / linear / nearest, as the card says), channel
 // order, scale, mean and std through the tables into the blob, setInput + forward (the output
@@ -35,6 +36,7 @@
 
 #include "algorithms/segmentation/dnn/colour_resampler.hpp"
 #include "algorithms/segmentation/dnn/model_card.hpp"
+#include "algorithms/segmentation/dnn/net_input.hpp"
 #include "algorithms/segmentation/segmenter.hpp"
 
 namespace pickline::segmentation {
@@ -59,7 +61,7 @@ public:
     Status forward(ConstColourView colour) noexcept;
     const cv::Mat& logits() const noexcept { return output_; }
     // The NCHW input blob of the last forward(), [1, 3, input.height, input.width].
-    const cv::Mat& inputBlob() const noexcept { return blob_; }
+    const cv::Mat& inputBlob() const noexcept { return input_.blob(); }
 
     // The two halves of the per-frame path apart (for the allocation test and benchmarks):
     // preprocess() fills the blob from a colour frame; runNet() is setInput + forward;
@@ -79,14 +81,11 @@ private:
     ModelCard card_;
     cv::dnn::Net net_;
     std::string description_;
-    std::array<std::array<float, 256>, 3> normalise_{};  // [network channel][pixel value]
     std::array<std::uint8_t, 8> channelLabel_{};          // output channel -> labels.hpp class
     std::array<float, 8> threshold_{};                    // per output channel (threshold decision)
     int colourWidth_ = 0;
     int colourHeight_ = 0;
-    ColourResampler resampler_;
-    std::span<Rgb8> resized_;  // input.width x input.height, RGB (arena)
-    cv::Mat blob_;             // [1, 3, input.height, input.width] CV_32F over arena memory
+    NetInput input_;  // resize and normalisation into the NCHW blob (net_input.hpp)
     cv::Mat output_;           // [1, C, output.height, output.width] CV_32F (the net's)
     std::span<std::uint8_t> outputLabels_;  // output.width x output.height (arena)
     ResampleAxis upX_;  // colour column -> output column (nearest)

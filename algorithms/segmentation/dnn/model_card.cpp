@@ -203,9 +203,9 @@ Status readTop(const CardReader& r, const toml::table& root, ModelCard& card) {
                                     "unknown card format version; this pickline reads card = %d",
                                     ModelCard::kVersion));
     }
-    // "detection" is the detector's, which this reader does not take.
-    auto kind = choiceKey(r, root, "", "kind", {"segmentation"});
+    auto kind = choiceKey(r, root, "", "kind", {"segmentation", "detection"});
     if (!kind) return std::unexpected(kind.error());
+    card.kind = static_cast<ModelKind>(*kind);
     auto model = stringKey(r, root, "", "model");
     if (!model) return std::unexpected(model.error());
     if (model->empty() || model->find('/') != std::string::npos || *model == "." || *model == "..") {
@@ -288,11 +288,25 @@ Status readClasses(const CardReader& r, const toml::table& t, ModelCard::Output&
     return {};
 }
 
+// output.layout, which must be the one of the card's kind.
+Status readOutputLayout(const CardReader& r, const toml::table& t, ModelKind kind) {
+    auto layout = choiceKey(r, t, "output", "layout", {"nchw", "yolov5"});
+    if (!layout) return std::unexpected(layout.error());
+    const bool detection = *layout == 1;
+    if (detection != (kind == ModelKind::kDetection)) {
+        return std::unexpected(r.at(t.get("layout")->source().begin.line, "output.layout",
+                                    "\"%s\" is not a layout of kind = \"%s\" (segmentation: \"nchw\", "
+                                    "detection: \"yolov5\")",
+                                    detection ? "yolov5" : "nchw", modelKindName(kind)));
+    }
+    return {};
+}
+
 Status readOutput(const CardReader& r, const toml::table& t, ModelCard::Output& out) {
     constexpr std::string_view s = "output";
+    // The layout first: a card of the other kind has the other keys, and its layout says why.
+    PICKLINE_TRY(readOutputLayout(r, t, ModelKind::kSegmentation));
     PICKLINE_TRY(onlyKnownKeys(r, t, s, {"layout", "width", "height", "classes", "decision", "thresholds"}));
-    auto layout = choiceKey(r, t, s, "layout", {"nchw"});
-    if (!layout) return std::unexpected(layout.error());
     auto w = integerKey(r, t, s, "width", 1, ModelCard::kMaxSide);
     if (!w) return std::unexpected(w.error());
     auto h = integerKey(r, t, s, "height", 1, ModelCard::kMaxSide);
@@ -321,6 +335,70 @@ Status readOutput(const CardReader& r, const toml::table& t, ModelCard::Output& 
         return std::unexpected(v.error());
     }
     out.thresholds = std::move(*v);
+    return {};
+}
+
+// Detector class names: non-empty strings, each once (free names: a detector's classes are not
+// the label map's).
+Status readDetectionClasses(const CardReader& r, const toml::table& t, ModelCard::Detection& out) {
+    auto node = required(r, t, "output", "classes");
+    if (!node) return std::unexpected(node.error());
+    const std::uint32_t line = (*node)->source().begin.line;
+    const toml::array* a = (*node)->as_array();
+    if (a == nullptr || a->empty() || a->size() > static_cast<std::size_t>(ModelCard::kMaxDetectionClasses)) {
+        return std::unexpected(r.at(line, "output.classes", "must be an array of 1 to %d class names",
+                                    ModelCard::kMaxDetectionClasses));
+    }
+    for (const toml::node& e : *a) {
+        const toml::value<std::string>* name = e.as_string();
+        if (name == nullptr || name->get().empty()) {
+            return std::unexpected(r.at(line, "output.classes", "must hold non-empty strings only"));
+        }
+        for (const std::string& seen : out.classes) {
+            if (seen == name->get()) {
+                return std::unexpected(r.at(line, "output.classes", "class '%s' is named twice", seen.c_str()));
+            }
+        }
+        out.classes.push_back(name->get());
+    }
+    return {};
+}
+
+Expected<double> fractionKey(const CardReader& r, const toml::table& t, std::string_view key, bool zeroOk,
+                             bool oneOk) {
+    auto node = required(r, t, "output", key);
+    if (!node) return std::unexpected(node.error());
+    double v = 0.0;
+    const bool ok = numberOf(**node, v) && (zeroOk ? v >= 0.0 : v > 0.0) && (oneOk ? v <= 1.0 : v < 1.0);
+    if (!ok) {
+        return std::unexpected(r.at((*node)->source().begin.line, dotted("output", key), "must be a number in %s0, 1%s",
+                                    zeroOk ? "[" : "(", oneOk ? "]" : ")"));
+    }
+    return v;
+}
+
+Status readDetectionOutput(const CardReader& r, const toml::table& t, ModelCard::Detection& out) {
+    constexpr std::string_view s = "output";
+    PICKLINE_TRY(readOutputLayout(r, t, ModelKind::kDetection));
+    PICKLINE_TRY(onlyKnownKeys(r, t, s, {"layout", "classes", "rows", "letterbox", "confidence", "iou"}));
+    PICKLINE_TRY(readDetectionClasses(r, t, out));
+    auto rows = integerKey(r, t, s, "rows", 1, ModelCard::kMaxRows);
+    if (!rows) return std::unexpected(rows.error());
+    out.rows = static_cast<int>(*rows);
+    auto letterbox = required(r, t, s, "letterbox");
+    if (!letterbox) return std::unexpected(letterbox.error());
+    const toml::value<bool>* b = (*letterbox)->as_boolean();
+    if (b == nullptr) {
+        return std::unexpected(r.at((*letterbox)->source().begin.line, "output.letterbox",
+                                    "must be true (aspect kept, padded) or false (plain resize)"));
+    }
+    out.letterbox = b->get();
+    auto confidence = fractionKey(r, t, "confidence", true, false);
+    if (!confidence) return std::unexpected(confidence.error());
+    out.confidence = *confidence;
+    auto iou = fractionKey(r, t, "iou", false, true);
+    if (!iou) return std::unexpected(iou.error());
+    out.iou = *iou;
     return {};
 }
 
@@ -384,7 +462,11 @@ Expected<ModelCard> parseModelCard(std::string_view text, const char* sourceName
     PICKLINE_TRY(readInput(r, **input, card.input));
     auto output = tableKey(r, root, "output", false);
     if (!output) return std::unexpected(output.error());
-    PICKLINE_TRY(readOutput(r, **output, card.output));
+    if (card.kind == ModelKind::kSegmentation) {
+        PICKLINE_TRY(readOutput(r, **output, card.output));
+    } else {
+        PICKLINE_TRY(readDetectionOutput(r, **output, card.detection));
+    }
     auto provenance = tableKey(r, root, "provenance", true);
     if (!provenance) return std::unexpected(provenance.error());
     if (*provenance != nullptr) PICKLINE_TRY(readProvenance(r, **provenance, card.provenance));
@@ -435,17 +517,20 @@ const char* decisionName(DecisionKind kind) noexcept {
     return kind == DecisionKind::kArgmax ? "argmax" : "threshold";
 }
 
-std::string describeModelCard(const ModelCard& card, const char* indent) {
+const char* modelKindName(ModelKind kind) noexcept {
+    return kind == ModelKind::kSegmentation ? "segmentation" : "detection";
+}
+
+Status requireKind(const ModelCard& card, ModelKind expected, const char* cardPath) {
+    if (card.kind == expected) return {};
+    return PICKLINE_FAIL(ErrorCode::kFormat, "%s: kind: \"%s\", but this model is used as a %s model (kind = \"%s\")",
+                         cardPath, modelKindName(card.kind), modelKindName(expected), modelKindName(expected));
+}
+
+namespace {
+
+void describeSegmentation(const ModelCard& card, const char* indent, std::string& out) {
     char line[512];
-    std::string out;
-    const ModelCard::Input& in = card.input;
-    std::snprintf(line, sizeof line,
-                  "%smodel card %d (segmentation): %s, sha256 %.16s...\n"
-                  "%s  input %dx%d %s, scale %.9g, mean [%.4g, %.4g, %.4g], std [%.4g, %.4g, %.4g], resize %s, nchw\n",
-                  indent, ModelCard::kVersion, card.model.c_str(), card.sha256.c_str(), indent, in.width, in.height,
-                  channelOrderName(in.channelOrder), in.scale, in.mean[0], in.mean[1], in.mean[2], in.stdDev[0],
-                  in.stdDev[1], in.stdDev[2], resizeName(in.resize));
-    out += line;
     std::string classes;
     for (std::size_t c = 0; c < card.output.labels.size(); ++c) {
         classes += c == 0 ? "" : ", ";
@@ -458,11 +543,49 @@ std::string describeModelCard(const ModelCard& card, const char* indent) {
     std::snprintf(line, sizeof line, "%s  output %dx%d nchw, classes [%s], %s\n", indent, card.output.width,
                   card.output.height, classes.c_str(), decisionName(card.output.decision));
     out += line;
+}
+
+void describeProvenance(const ModelCard& card, const char* indent, std::string& out) {
     const ModelCard::Provenance& p = card.provenance;
     if (!p.trainedOn.empty()) out += std::string(indent) + "  trained on: " + p.trainedOn + "\n";
     if (!p.command.empty()) out += std::string(indent) + "  command: " + p.command + "\n";
     if (p.hasSeed) out += std::string(indent) + "  seed: " + std::to_string(p.seed) + "\n";
+}
+
+
+void describeDetection(const ModelCard& card, const char* indent, std::string& out) {
+    const ModelCard::Detection& d = card.detection;
+    std::string classes;
+    for (std::size_t c = 0; c < d.classes.size(); ++c) classes += (c == 0 ? "" : ", ") + d.classes[c];
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "%s  output yolov5 [1, %d, %d], classes [%.300s], %s, confidence > %.3g, iou > %.3g suppresses\n",
+                  indent, d.rows, 5 + card.classCount(), classes.c_str(), d.letterbox ? "letterbox" : "plain resize",
+                  d.confidence, d.iou);
+    out += line;
+}
+
+}  // namespace
+
+std::string describeModelCard(const ModelCard& card, const char* indent) {
+    char line[512];
+    std::string out;
+    const ModelCard::Input& in = card.input;
+    std::snprintf(line, sizeof line,
+                  "%smodel card %d (%s): %s, sha256 %.16s...\n"
+                  "%s  input %dx%d %s, scale %.9g, mean [%.4g, %.4g, %.4g], std [%.4g, %.4g, %.4g], resize %s, nchw\n",
+                  indent, ModelCard::kVersion, modelKindName(card.kind), card.model.c_str(), card.sha256.c_str(),
+                  indent, in.width, in.height, channelOrderName(in.channelOrder), in.scale, in.mean[0], in.mean[1],
+                  in.mean[2], in.stdDev[0], in.stdDev[1], in.stdDev[2], resizeName(in.resize));
+    out += line;
+    if (card.kind == ModelKind::kDetection) {
+        describeDetection(card, indent, out);
+    } else {
+        describeSegmentation(card, indent, out);
+    }
+    describeProvenance(card, indent, out);
     return out;
 }
+
 
 }  // namespace pickline::segmentation

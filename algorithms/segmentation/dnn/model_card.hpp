@@ -1,8 +1,13 @@
-// The model card: the contract of an ONNX segmentation model, in NAME.card.toml beside
-// NAME.onnx (docs/models.md). It says what the network expects (input size, channel order,
-// scaling, mean/std, resize), what it gives (output size, class names in channel order) and how
-// scores become labels (argmax or per-class thresholds). parseModelCard checks everything the
-// text alone can prove; DnnSegmenter checks the rest against the model (sha256, shape).
+// The model card: the contract of an ONNX model, in NAME.card.toml beside NAME.onnx
+// (docs/models.md). Two kinds share the format and its [input] section:
+//   kind = "segmentation"  [output] layout "nchw": output size, class names in channel order (labels
+//                          of labels.hpp) and how scores become labels (argmax or thresholds);
+//   kind = "detection"     [output] layout "yolov5": rows [1, rows, 5 + classes] of (cx, cy, w, h,
+//                          objectness, class scores), class names, letterbox or plain resize, and
+//                          the confidence and IoU thresholds of the decoder.
+// It says what the network expects (input size, channel order, scaling, mean/std, resize) and what
+// it gives. parseModelCard checks everything the text alone can prove; DnnSegmenter and
+// DnnDetector check the rest against the model (sha256, shape), and each refuses the other's kind.
 // Start-up code: may allocate, never throws.
 #pragma once
 
@@ -19,12 +24,16 @@ namespace pickline::segmentation {
 enum class ChannelOrder : std::uint8_t { kRgb, kBgr };
 enum class ResizeKind : std::uint8_t { kArea, kLinear, kNearest };
 enum class DecisionKind : std::uint8_t { kArgmax, kThreshold };
+enum class ModelKind : std::uint8_t { kSegmentation, kDetection };
 
 struct ModelCard {
     static constexpr int kVersion = 1;
     static constexpr int kMaxSide = 4096;     // px, input or output
     static constexpr std::size_t kMaxBytes = 64 * 1024;
+    static constexpr int kMaxRows = 1 << 20;            // detection rows (YOLOv5 at 1280: 102000)
+    static constexpr int kMaxDetectionClasses = 1024;
 
+    ModelKind kind = ModelKind::kSegmentation;
     std::string model;   // file name of the model, beside the card (no folder)
     std::string sha256;  // 64 lower-case hex digits
 
@@ -38,13 +47,21 @@ struct ModelCard {
         ResizeKind resize = ResizeKind::kArea;
     } input;
 
-    struct Output {
+    struct Output {  // kind = "segmentation"
         int width = 0;
         int height = 0;
         std::vector<std::uint8_t> labels;  // labels.hpp class of each output channel
         DecisionKind decision = DecisionKind::kArgmax;
         std::vector<double> thresholds;    // per channel, on softmax probabilities (threshold only)
     } output;
+
+    struct Detection {  // kind = "detection": its [output] section
+        std::vector<std::string> classes;  // names in class-score column order
+        int rows = 0;                      // candidate rows of the output [1, rows, 5 + classes]
+        bool letterbox = false;            // aspect kept, padded (YOLOv5's letterbox); else plain resize
+        double confidence = 0.25;          // objectness x class score must exceed it, in [0, 1)
+        double iou = 0.45;                 // NMS: a box overlapping a kept one by more is dropped, (0, 1]
+    } detection;
 
     struct Provenance {  // optional, informational
         std::string trainedOn;
@@ -53,7 +70,9 @@ struct ModelCard {
         std::int64_t seed = 0;
     } provenance;
 
-    int classCount() const noexcept { return static_cast<int>(output.labels.size()); }
+    int classCount() const noexcept {
+        return static_cast<int>(kind == ModelKind::kSegmentation ? output.labels.size() : detection.classes.size());
+    }
 };
 
 // Parses and checks a card's text; errors name `sourceName`, the line and the key
@@ -75,5 +94,9 @@ std::string describeModelCard(const ModelCard& card, const char* indent);
 const char* channelOrderName(ChannelOrder order) noexcept;
 const char* resizeName(ResizeKind kind) noexcept;
 const char* decisionName(DecisionKind kind) noexcept;
+const char* modelKindName(ModelKind kind) noexcept;
+
+// A card of another kind than `expected` (a detector card given to the segmenter, say): the error.
+Status requireKind(const ModelCard& card, ModelKind expected, const char* cardPath);
 
 }  // namespace pickline::segmentation

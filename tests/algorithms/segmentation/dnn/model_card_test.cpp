@@ -110,7 +110,8 @@ TEST(ModelCard, EachKindOfBadCardIsRefusedNamingFileLineAndKey) {
         {"card = 1\nkind = \"segmentation\"\n[input\n", "m.card.toml:3: malformed TOML"},
         {edited("card = 1", "card = 2"), "m.card.toml:1: card: unknown card format version; this pickline reads card = 1"},
         {edited("card = 1", "card = \"1\""), "card: unknown card format version"},
-        {edited("kind = \"segmentation\"", "kind = \"detection\""), "m.card.toml:2: kind: unknown value \"detection\""},
+        {edited("kind = \"segmentation\"", "kind = \"tracking\""), "m.card.toml:2: kind: unknown value \"tracking\"; one of segmentation, detection"},
+        {edited("kind = \"segmentation\"", "kind = \"detection\""), "m.card.toml:17: output.layout: \"nchw\" is not a layout of kind = \"detection\""},
         {edited("model = \"demo-seg.onnx\"", "model = \"../x/demo-seg.onnx\""), "m.card.toml:3: model: must be the model's file name"},
         {edited("model = \"demo-seg.onnx\"\n", ""), "model: missing (required)"},
         {edited("sha256 = \"9F2C", "sha256 = \"9G2C"), "m.card.toml:4: sha256: must be 64 hex digits"},
@@ -149,6 +150,87 @@ TEST(ModelCard, EachKindOfBadCardIsRefusedNamingFileLineAndKey) {
         const std::string message = errorOf(c.text);
         EXPECT_THAT(message, HasSubstr(c.expect)) << c.text;
         EXPECT_THAT(message, HasSubstr("m.card.toml")) << c.text;
+    }
+}
+
+// The detector's card (docs/models.md): [input] as a segmentation card, [output] of layout yolov5.
+const std::string kDetectionCard = R"(card = 1
+kind = "detection"
+model = "demo-det.onnx"
+sha256 = "9f2c000000000000000000000000000000000000000000000000000000000abc"
+
+[input]
+width = 640
+height = 640
+channel_order = "rgb"
+scale = 0.00392156862745098
+mean = [0.0, 0.0, 0.0]
+std = [1.0, 1.0, 1.0]
+resize = "linear"
+layout = "nchw"
+
+[output]
+layout = "yolov5"
+classes = ["litchi"]
+rows = 25200
+letterbox = true
+confidence = 0.25
+iou = 0.45
+)";
+
+std::string editedDetection(const std::string& from, const std::string& to) {
+    std::string s = kDetectionCard;
+    const std::size_t at = s.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) s.replace(at, from.size(), to);
+    return s;
+}
+
+TEST(ModelCard, DetectionCardGivesItsOutputSection) {
+    auto card = parseModelCard(kDetectionCard, "d.card.toml");
+    ASSERT_TRUE(card.has_value()) << card.error().message();
+    EXPECT_EQ(card->kind, ModelKind::kDetection);
+    EXPECT_EQ(card->input.width, 640);
+    ASSERT_EQ(card->classCount(), 1);
+    EXPECT_EQ(card->detection.classes[0], "litchi");
+    EXPECT_EQ(card->detection.rows, 25200);
+    EXPECT_TRUE(card->detection.letterbox);
+    EXPECT_DOUBLE_EQ(card->detection.confidence, 0.25);
+    EXPECT_DOUBLE_EQ(card->detection.iou, 0.45);
+    EXPECT_THAT(describeModelCard(*card, ""), HasSubstr("model card 1 (detection): demo-det.onnx"));
+    EXPECT_THAT(describeModelCard(*card, ""),
+                HasSubstr("output yolov5 [1, 25200, 6], classes [litchi], letterbox, confidence > 0.25, iou > 0.45"));
+    EXPECT_TRUE(requireKind(*card, ModelKind::kDetection, "d.card.toml").has_value());
+    const Status wrong = requireKind(*card, ModelKind::kSegmentation, "d.card.toml");
+    ASSERT_FALSE(wrong.has_value());
+    EXPECT_THAT(wrong.error().message(), HasSubstr("d.card.toml: kind: \"detection\", but this model is used as a "
+                                                   "segmentation model"));
+    auto plain = parseModelCard(editedDetection("letterbox = true", "letterbox = false"), "d.card.toml");
+    ASSERT_TRUE(plain.has_value());
+    EXPECT_FALSE(plain->detection.letterbox);
+}
+
+TEST(ModelCard, EachKindOfBadDetectionCardIsRefusedNamingLineAndKey) {
+    const BadCard cases[] = {
+        {editedDetection("layout = \"yolov5\"", "layout = \"nchw\""),
+         "d.card.toml:17: output.layout: \"nchw\" is not a layout of kind = \"detection\""},
+        {editedDetection("layout = \"yolov5\"", "layout = \"yolov8\""), "output.layout: unknown value \"yolov8\""},
+        {editedDetection("[\"litchi\"]", "[]"), "output.classes: must be an array of 1 to 1024 class names"},
+        {editedDetection("[\"litchi\"]", "[\"litchi\", \"litchi\"]"), "class 'litchi' is named twice"},
+        {editedDetection("[\"litchi\"]", "[\"\"]"), "output.classes: must hold non-empty strings only"},
+        {editedDetection("rows = 25200", "rows = 0"), "d.card.toml:19: output.rows: 0 is outside 1..1048576"},
+        {editedDetection("rows = 25200\n", ""), "output.rows: missing (required)"},
+        {editedDetection("letterbox = true", "letterbox = 1"), "output.letterbox: must be true"},
+        {editedDetection("confidence = 0.25", "confidence = 1.0"), "output.confidence: must be a number in [0, 1)"},
+        {editedDetection("iou = 0.45", "iou = 0"), "output.iou: must be a number in (0, 1]"},
+        {editedDetection("iou = 0.45\n", ""), "output.iou: missing (required)"},
+        {editedDetection("iou = 0.45", "iou = 0.45\nwidth = 80"), "output.width: unknown key; [output] has: layout, "
+                                                                    "classes, rows, letterbox, confidence, iou"},
+    };
+    for (const BadCard& c : cases) {
+        auto card = parseModelCard(c.text, "d.card.toml");
+        ASSERT_FALSE(card.has_value()) << c.text;
+        EXPECT_THAT(card.error().message(), HasSubstr(c.expect)) << c.text;
     }
 }
 
