@@ -198,6 +198,25 @@ Expected<ColourGridStats> ColourGridRegistration::process(ConstLabelView colourL
     return stats;
 }
 
+Expected<ColourGridStats> ColourGridRegistration::processDepth(const XyzPlanes& xyz,
+                                                               std::span<const std::uint32_t> colourPixels,
+                                                               std::span<const float> colourZ) noexcept {
+    PICKLINE_TRY(checkSize(xyz.z_mm, depthWidth_, depthHeight_, "colour grid: XYZ planes"));
+    const auto depthPixels = static_cast<std::size_t>(depthWidth_) * static_cast<std::size_t>(depthHeight_);
+    if (colourPixels.size() < depthPixels || colourZ.size() < depthPixels) {
+        return PICKLINE_FAIL(ErrorCode::kInvalidArgument,
+                             "colour grid: %zu projections for %zu depth pixels", colourPixels.size(),
+                             depthPixels);
+    }
+    for (int y = 0; y < gridHeight_; ++y) {
+        std::memset(labels_.row(y), kLabelBackground, static_cast<std::size_t>(gridWidth_));
+    }
+    std::fill(cellSample_.begin(), cellSample_.end(), kNoSample);
+    ColourGridStats stats;
+    splatProjected(xyz, colourPixels, colourZ, stats);
+    return stats;
+}
+
 void ColourGridRegistration::splatProjected(const XyzPlanes& xyz,
                                             std::span<const std::uint32_t> colourPixels,
                                             std::span<const float> colourZ,

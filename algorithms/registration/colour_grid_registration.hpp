@@ -74,6 +74,11 @@ public:
                                       std::span<const std::uint32_t> colourPixels,
                                       std::span<const float> colourZ) noexcept;
 
+    // Only the splat, for a caller without a label map (the far survey reads depth at detector
+    // boxes): labels() is all background, the cells and lookups as after process().
+    Expected<ColourGridStats> processDepth(const XyzPlanes& xyz, std::span<const std::uint32_t> colourPixels,
+                                           std::span<const float> colourZ) noexcept;
+
     // Depth pixel index (row-major in the depth image) of the nearest sample within `radius` cells
     // of grid cell (x, y), or kNoSample. requireLabel < 0: any sample; else only samples whose cell
     // has that grid label. radius is clamped to maxLookupRadius.
@@ -82,6 +87,8 @@ public:
     std::uint32_t lookupCell(int x, int y, int radius, int requireLabel) const noexcept;
     // Depth pixel index of the sample in a cell (kNoSample when empty).
     std::uint32_t sampleInCell(std::uint32_t cell) const noexcept { return cellSample_[cell]; }
+    // Colour-frame z (mm) of that sample; meaningful only where sampleInCell(cell) != kNoSample.
+    float sampleZInCell(std::uint32_t cell) const noexcept { return cellZ_[cell]; }
 
     // Grid labels of the last process() (this object's memory), width() x height().
     ConstLabelView labels() const noexcept { return labels_; }

@@ -150,7 +150,7 @@ Expected<RegistrationStats> DepthRegistration::process(ConstDepthView depth,
                              "registration: process() before a successful configure()");
     }
     PICKLINE_TRY(checkSize(depth, width_, height_, "registration: depth frame"));
-    PICKLINE_TRY(checkSize(colourLabels, colourWidth_, colourHeight_, "registration: label map"));
+    if (gatherLabels_) PICKLINE_TRY(checkSize(colourLabels, colourWidth_, colourHeight_, "registration: label map"));
     RegistrationStats stats;
     for (int v = 0; v < height_; ++v) {
         registerRow(depth.row(v), v, colourLabels, stats);

@@ -60,7 +60,8 @@ public:
                      Arena& arena) noexcept;
 
     // Registers one frame. `depth` must be the depth camera's size, `colourLabels` the colour
-    // camera's. Writes the outputs below; never allocates.
+    // camera's (not read, and may be empty, with gatherLabels off). Writes the outputs below;
+    // never allocates.
     Expected<RegistrationStats> process(ConstDepthView depth, ConstLabelView colourLabels) noexcept;
 
     // Outputs of the last process(); owned by this object (arena memory).
