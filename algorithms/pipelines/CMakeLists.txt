@@ -19,3 +19,12 @@ add_library(pickline_citrus_fruit STATIC
 add_library(pickline::citrus_fruit ALIAS pickline_citrus_fruit)
 pickline_target_defaults(pickline_citrus_fruit)
 target_link_libraries(pickline_citrus_fruit PUBLIC pickline::registration pickline::clustering pickline::core)
+
+add_library(pickline_bunch_survey STATIC
+  bunch_survey/bunch_boxes.cpp
+  bunch_survey/bunch_survey_pipeline.cpp
+  bunch_survey/close_viewpoint.cpp)
+add_library(pickline::bunch_survey ALIAS pickline_bunch_survey)
+pickline_target_defaults(pickline_bunch_survey)
+target_link_libraries(pickline_bunch_survey PUBLIC pickline::detection pickline::registration pickline::clustering
+                      pickline::fitting pickline::core)

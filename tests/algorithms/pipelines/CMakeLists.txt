@@ -25,3 +25,5 @@ add_executable(pickline-guava-pose-timing guava_pose_timing.cpp)
 pickline_target_defaults(pickline-guava-pose-timing)
 target_link_libraries(pickline-guava-pose-timing PRIVATE pickline::guava_pose pickline::replay
                       pickline::image_io)
+pickline_test(pickline_bunch_survey_tests SOURCES bunch_boxes_test.cpp bunch_survey_pipeline_test.cpp
+              LIBS pickline::bunch_survey)

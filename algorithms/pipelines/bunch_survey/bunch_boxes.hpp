@@ -1,0 +1,81 @@
+// Fruit bunches from the 3D fruit centres of the far survey (litchi long/close paper Sec. 2.4 and
+// 3.2.2): DBSCAN over the centres (clustering/dbscan.hpp on the grid index), then per bunch
+//   - the axis-aligned enclosing box of its fruit centres, padded by boxPadding_mm (camera frame);
+//   - the PCA-oriented box: the centres' mean and covariance (double, index order), the axes from
+//     fitting/jacobi_eigen.hpp (descending variance; each axis signed so that its largest
+//     component is positive, the third the cross product of the first two), the extents of the
+//     centres along them, padded likewise;
+//   - the picking order: most fruits first (Sec. 3.3.2: "picked in order from most to least"),
+//     ties by the nearest box centre to the camera, then by cluster id.
+// Bunches go out in picking order. DBSCAN noise (a fruit without MinPts neighbours) is no bunch
+// and is counted.
+//
+// Eps and MinPts: the paper sets them "according to the average size of the real litchi fruit"
+// and gives no figures. Eps 40 mm is the centre distance of two touching fruits 40 mm across
+// (litchi are 30-40 mm), below that of 35 mm fruits of two bunches 10 mm apart (45 mm); MinPts 2
+// with the paper's "greater than" makes a fruit with two others within Eps a core.
+//
+// configure() carves everything; process() never allocates.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include <Eigen/Core>
+
+#include "algorithms/clustering/dbscan.hpp"
+#include "algorithms/core/arena.hpp"
+#include "algorithms/core/error.hpp"
+#include "algorithms/core/point_cloud.hpp"
+
+namespace pickline::pipelines {
+
+struct BunchBoxParams {
+    clustering::DbscanParams dbscan{.eps_mm = 40.0f, .minPts = 2};
+    float boxPadding_mm = 0.0f;  // the paper boxes the cluster's points
+    std::size_t maxFruits = 256;
+    std::size_t maxBunches = 64;
+};
+
+struct BunchBox {
+    std::int32_t id = -1;            // DBSCAN cluster id of this frame
+    std::uint32_t fruitCount = 0;
+    std::int32_t order = -1;         // 0 = pick first
+    Eigen::Vector3f min_mm = Eigen::Vector3f::Zero();  // axis-aligned box, camera frame
+    Eigen::Vector3f max_mm = Eigen::Vector3f::Zero();
+    Eigen::Vector3f obbCentre_mm = Eigen::Vector3f::Zero();   // PCA-oriented box
+    Eigen::Matrix3f obbAxes = Eigen::Matrix3f::Identity();    // columns: unit axes, descending variance
+    Eigen::Vector3f obbHalfExtent_mm = Eigen::Vector3f::Zero();  // along each axis
+    float distance_mm = 0.0f;        // camera origin to the axis-aligned box's centre
+
+    Eigen::Vector3f centre_mm() const noexcept { return 0.5f * (min_mm + max_mm); }
+};
+
+struct BunchBoxStats {
+    std::uint32_t bunches = 0;     // written to the output, in picking order
+    std::uint32_t noise = 0;       // fruits in no bunch
+    std::uint32_t overflow = 0;    // bunches beyond the output's room (the fewest fruits go)
+};
+
+class BunchBoxes {
+public:
+    Status configure(const BunchBoxParams& params, Arena& arena) noexcept;
+
+    // centres: fruit centres (mm). Bunches go to out[0 .. stats.bunches), first to pick first.
+    // labels(): each centre's cluster id (or clustering::kNoise) afterwards.
+    Expected<BunchBoxStats> process(const PointCloud& centres, std::span<BunchBox> out) noexcept;
+
+    std::span<const std::int32_t> labels() const noexcept { return labels_; }
+
+private:
+    void boxOf(const PointCloud& centres, std::int32_t id, BunchBox& box) const noexcept;
+
+    BunchBoxParams params_{};
+    clustering::Dbscan dbscan_;
+    std::span<std::int32_t> labels_;
+    std::span<BunchBox> all_;          // one per cluster, before ordering
+    std::span<std::uint32_t> byOrder_;
+};
+
+}  // namespace pickline::pipelines
