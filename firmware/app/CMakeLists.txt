@@ -11,6 +11,7 @@ add_library(pickline_app STATIC
   frame_loop.cpp
   fault_injection.cpp
   frame_ring.cpp
+  hand_eye.cpp
   loop_control.cpp
   pickline_app.cpp
   profile_registry.cpp
@@ -25,7 +26,8 @@ add_library(pickline_app STATIC
 add_library(pickline::app ALIAS pickline_app)
 pickline_target_defaults(pickline_app)
 target_link_libraries(pickline_app PUBLIC pickline::replay pickline::camera pickline::config pickline::core
-                      pickline::litchi_branch pickline::guava_pose pickline::citrus_fruit pickline::segmentation
+                      pickline::litchi_branch pickline::guava_pose pickline::citrus_fruit pickline::bunch_survey
+                      pickline::detection_dnn pickline::segmentation
                       pickline::gmm_segmenter pickline::segmentation_dnn pickline::controller_link pickline::target_encoding pickline::gpio pickline::watchdog
                       Threads::Threads)
 

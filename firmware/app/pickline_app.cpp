@@ -21,6 +21,7 @@
 #include "firmware/app/camera_factory.hpp"
 #include "firmware/app/command_line.hpp"
 #include "firmware/app/fault_injection.hpp"
+#include "firmware/app/hand_eye.hpp"
 #include "firmware/app/frame_loop.hpp"
 #include "firmware/app/monotonic_clock.hpp"
 #include "firmware/app/startup_hold.hpp"
@@ -171,12 +172,10 @@ Status makeSegmenterIfNeeded(Program& p) {
 
 // [hand_eye]: the quaternion and translation as the transform targets are sent through.
 Status makeHandEye(Program& p) {
-    const HandEyeConfig& h = p.config.handEye;
-    if (h.to == HandEyeKind::kNone) return {};
-    const Eigen::Quaterniond q(h.qw, h.qx, h.qy, h.qz);
-    p.handEye.rotation = q.normalized().toRotationMatrix();
-    p.handEye.translation_mm = Eigen::Vector3d(h.x_mm, h.y_mm, h.z_mm);
-    PICKLINE_TRY(p.handEye.validate("hand_eye"));
+    if (p.config.handEye.to == HandEyeKind::kNone) return {};
+    auto t = handEyeTransform(p.config.handEye);
+    if (!t) return std::unexpected(t.error());
+    p.handEye = *t;
     p.options.baseFromCamera = &p.handEye;
     return {};
 }

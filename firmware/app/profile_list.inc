@@ -8,3 +8,5 @@ PICKLINE_PROFILE("guava_pose", makeGuavaPoseProfile,
                  "guava fruits: centre, radius and approach pose to the mother branch (guava paper)")
 PICKLINE_PROFILE("citrus_fruit", makeCitrusFruitProfile,
                  "citrus fruits: centre and diameter per fruit (citrus paper)")
+PICKLINE_PROFILE("bunch_survey", makeBunchSurveyProfile,
+                 "litchi far survey: fruit detector, bunches, picking order, close-range viewpoints (long/close paper)")

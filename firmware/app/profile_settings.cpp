@@ -6,11 +6,12 @@ std::vector<SectionBinding> bindProfileSections(ProfileSettings& settings) {
     return {bindSection(litchiBranchSection(), settings.litchiBranch),
             bindSection(guavaPoseSection(), settings.guavaPose),
             bindSection(citrusFruitSection(), settings.citrusFruit),
+            bindSection(bunchSurveySection(), settings.bunchSurvey),
             bindSection(gmmSection(), settings.gmm)};
 }
 
 std::vector<const SectionSpec*> profileSections() {
-    return {&litchiBranchSection(), &guavaPoseSection(), &citrusFruitSection(), &gmmSection()};
+    return {&litchiBranchSection(), &guavaPoseSection(), &citrusFruitSection(), &bunchSurveySection(), &gmmSection()};
 }
 
 }  // namespace pickline

@@ -5,6 +5,7 @@
 
 #include <vector>
 
+#include "firmware/app/profiles/bunch_survey_settings.hpp"
 #include "firmware/app/profiles/guava_pose_settings.hpp"
 #include "firmware/app/profiles/citrus_fruit_settings.hpp"
 #include "firmware/app/profiles/litchi_branch_settings.hpp"
@@ -17,6 +18,7 @@ struct ProfileSettings {
     LitchiBranchSettings litchiBranch;
     GuavaPoseSettings guavaPose;
     CitrusFruitSettings citrusFruit;
+    BunchSurveySettings bunchSurvey;
     GmmSettings gmm;  // [gmm]: the segmenter's section, bound like a profile's
 };
 

@@ -116,7 +116,9 @@ TEST(YoloDecoder, EqualsABruteForceNmsOnRandomTensors) {
             const std::vector<Detection> ref = bruteForce(out, rows, classes, p);
             ASSERT_EQ(d->out.size(), ref.size()) << "classes " << classes << " seed " << seed;
             EXPECT_EQ(stats->kept, ref.size());
-            if (seed != 3) EXPECT_GT(stats->suppressed, 0u);  // seed 3 stops at 7 before overlaps
+            if (seed != 3) {  // seed 3 stops at 7 before any overlap
+                EXPECT_GT(stats->suppressed, 0u);
+            }
             for (std::size_t i = 0; i < ref.size(); ++i) {
                 const Detection& a = d->out[i];
                 const Detection& b = ref[i];

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -172,6 +173,38 @@ TEST(BunchSurveyPipeline, RecoversBunchesTheirOrderAndViewpoints) {
     }
     EXPECT_NE(labels[0], labels[8]);
     EXPECT_NE(labels[8], labels[14]);
+}
+
+// Two 3x3 bunches brought together as in the paper's Sec. 3.2.2 experiment, side by side and along
+// the 45 degree diagonal: `gap_mm` between the nearest fruit surfaces.
+std::size_t bunchesAtGap(double gap_mm, bool diagonal) {
+    const Eigen::Vector3d a(-120.0, -60.0, 1000.0);
+    const Eigen::Vector3d corner = a + Eigen::Vector3d(72.0, diagonal ? 72.0 : 0.0, 0.0);
+    const double centres = 2.0 * kRadius_mm + gap_mm;
+    const Eigen::Vector3d b = corner + (diagonal ? Eigen::Vector3d(1.0, 1.0, 0.0).normalized() * centres
+                                                 : Eigen::Vector3d(centres, 0.0, 0.0));
+    const Scene scene = render({grid(a, 3, 3), grid(b, 3, 3)});
+    auto s = configured(surveyParams());
+    auto report = s->pipeline.process(ConstDepthView::packed(scene.depth.data(), kDw, kDh), scene.detections);
+    EXPECT_TRUE(report.has_value());
+    return s->pipeline.bunches().size();
+}
+
+TEST(BunchSurveyPipeline, BunchesTenMillimetresApartAreSeparated) {
+    for (bool diagonal : {false, true}) {
+        for (double gap : {10.0, 12.0, 15.0, 20.0, 40.0}) {
+            EXPECT_EQ(bunchesAtGap(gap, diagonal), 2u) << (diagonal ? "diagonal" : "side by side") << ", gap " << gap;
+        }
+        EXPECT_EQ(bunchesAtGap(0.0, diagonal), 1u) << "touching bunches are one for DBSCAN";
+        // The smallest gap from which the two stay apart, for the record (Eps 40 mm, 35 mm fruits).
+        double from = -1.0;
+        for (double gap = 10.0; gap >= 0.0; gap -= 1.0) {
+            if (bunchesAtGap(gap, diagonal) != 2u) break;
+            from = gap;
+        }
+        std::printf("bunch survey: two 3x3 bunches %s stay apart from a gap of %.0f mm (1 mm steps)\n",
+                    diagonal ? "along the diagonal" : "side by side", from);
+    }
 }
 
 TEST(BunchSurveyPipeline, DetectionsWithoutDepthAreCountedAndTheFrameGoesOn) {
