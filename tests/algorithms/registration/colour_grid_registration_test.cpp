@@ -57,6 +57,36 @@ TEST(ColourGridRegistration, ReducesLabelsWithTwigFirstThenFruit) {
     EXPECT_EQ(f.grid.labels().at(11, 5), kLabelBackground);
 }
 
+// Without a label map (the far survey): the same cells and samples as process(), labels all
+// background, and each cell's sample z readable; the depth registration takes no label map then.
+TEST(ColourGridRegistration, DepthOnlyGivesTheSameCellsWithoutLabels) {
+    Fixture f;
+    ASSERT_TRUE(f.configure(1));
+    f.depth[f.index(10, 12)] = 650;
+    f.depth[f.index(11, 12)] = 0;
+    f.labels[static_cast<std::size_t>(25 * kCw + 21)] = kLabelFruit;
+    ASSERT_TRUE(f.run());
+    std::vector<std::uint32_t> withLabels(static_cast<std::size_t>(kCw * kCh));
+    for (std::uint32_t c = 0; c < withLabels.size(); ++c) withLabels[c] = f.grid.sampleInCell(c);
+    EXPECT_EQ(f.grid.labels().at(21, 25), kLabelFruit);
+
+    Arena arena = std::move(*Arena::create(8u << 20));
+    DepthRegistration depthOnly;
+    RegistrationParams rp;
+    rp.gatherLabels = false;
+    ASSERT_TRUE(depthOnly.configure(rp, depthCamera(), colourCamera(), RigidTransform::identity(), arena));
+    ASSERT_TRUE(depthOnly.process(ConstDepthView::packed(f.depth.data(), kDw, kDh), ConstLabelView{}));
+    auto stats = f.grid.processDepth(depthOnly.xyz(), depthOnly.colourPixels(), depthOnly.colourZ());
+    ASSERT_TRUE(stats.has_value());
+    EXPECT_EQ(stats->samples, static_cast<std::uint32_t>(kDw * kDh - 1));
+    for (std::uint32_t c = 0; c < withLabels.size(); ++c) ASSERT_EQ(f.grid.sampleInCell(c), withLabels[c]) << c;
+    EXPECT_EQ(f.grid.labels().at(21, 25), kLabelBackground);
+    const std::uint32_t cell = static_cast<std::uint32_t>(25 * kCw + 21);  // depth pixel (10, 12)
+    EXPECT_EQ(f.grid.sampleInCell(cell), f.index(10, 12));
+    EXPECT_FLOAT_EQ(f.grid.sampleZInCell(cell), 650.0f);
+    EXPECT_EQ(f.grid.sampleInCell(static_cast<std::uint32_t>(25 * kCw + 23)), ColourGridRegistration::kNoSample);
+}
+
 TEST(ColourGridRegistration, EachDepthSampleLandsInItsCell) {
     Fixture f;
     ASSERT_TRUE(f.configure(2));
