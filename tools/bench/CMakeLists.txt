@@ -14,7 +14,8 @@ add_executable(pickline-bench bench_main.cpp stage_benchmarks.cpp)
 pickline_target_defaults(pickline-bench)
 target_link_libraries(pickline-bench PRIVATE pickline_bench_support pickline::app pickline::scenegen
                       pickline::clustering pickline::fitting pickline::morphology pickline::skeleton
-                      pickline::registration pickline::segmentation_dnn benchmark::benchmark)
+                      pickline::registration pickline::segmentation_dnn pickline::detection pickline::bunch_survey
+                      benchmark::benchmark)
 
 # PCL's Euclidean clustering as a peer (host only, when libpcl-dev is found).
 if(NOT CMAKE_CROSSCOMPILING)

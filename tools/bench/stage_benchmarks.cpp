@@ -18,10 +18,12 @@
 #include "algorithms/core/labels.hpp"
 #include "algorithms/core/point_cloud.hpp"
 #include "algorithms/core/random.hpp"
+#include "algorithms/detection/yolo_decoder.hpp"
 #include "algorithms/fitting/pca_line.hpp"
 #include "algorithms/fitting/ransac_segments.hpp"
 #include "algorithms/morphology/fruitless_twig_filter.hpp"
 #include "algorithms/morphology/hole_fill.hpp"
+#include "algorithms/pipelines/bunch_survey/bunch_boxes.hpp"
 #include "algorithms/registration/depth_registration.hpp"
 #include "algorithms/segmentation/dnn/dnn_segmenter.hpp"
 #include "algorithms/skeleton/branch_pruning.hpp"
@@ -176,6 +178,75 @@ void dbscanAdaptive(benchmark::State& state, const char* workload) {
     state.counters["points"] = static_cast<double>(c.size());
     state.counters["K"] = k;
     state.counters["clusters"] = clusters;
+}
+
+// A YOLOv5s-sized output (640x640 input, strides 8/16/32: 25200 rows, one class) shaped like a
+// trained detector's on a far view: 120 fruits, each with the 8 overlapping rows of its anchors
+// and cells over the threshold, every other row below it.
+void yoloDecode(benchmark::State& state) {
+    constexpr std::size_t kRows = 25200;
+    constexpr int kFruits = 120;
+    Random rng(kWorkloadSeed);
+    std::vector<float> out(kRows * 6);
+    for (std::size_t r = 0; r < kRows; ++r) {
+        float* row = out.data() + r * 6;
+        const auto fruit = static_cast<int>(r % kFruits);
+        row[0] = static_cast<float>(40 + (fruit % 12) * 50) + static_cast<float>(rng.uniform(-3.0, 3.0));
+        row[1] = static_cast<float>(60 + (fruit / 12) * 55) + static_cast<float>(rng.uniform(-3.0, 3.0));
+        row[2] = 30.0f + static_cast<float>(rng.uniform(-4.0, 4.0));
+        row[3] = 30.0f + static_cast<float>(rng.uniform(-4.0, 4.0));
+        const bool over = r < static_cast<std::size_t>(8 * kFruits);
+        row[4] = static_cast<float>(over ? rng.uniform(0.5, 1.0) : rng.uniform(0.0, 0.24));
+        row[5] = static_cast<float>(rng.uniform(0.9, 1.0));
+    }
+    detection::YoloDecoder decoder;
+    std::vector<detection::Detection> storage(300);
+    FixedVector<detection::Detection> dets{std::span<detection::Detection>(storage)};
+    auto arena = configureTwice("yolo_decode", [&](Arena& a) { return decoder.configure(kRows, 1, {}, a); });
+    const detection::BoxMapping mapping = detection::BoxMapping::fromPlacement(1280, 720, 640, 360, 0, 140);
+    detection::YoloDecodeStats stats;
+    for (auto _ : state) {
+        auto r = decoder.decode(out, mapping, dets);
+        if (!r) return failed(state, r.error());
+        stats = *r;
+    }
+    state.counters["candidates"] = stats.candidates;
+    state.counters["kept"] = stats.kept;
+}
+
+// Fruit centres of a far view: 30 bunches of 4-12 touching fruits (35 mm) at 0.8-1.4 m.
+void bunchBoxes(benchmark::State& state) {
+    Random rng(kWorkloadSeed);
+    std::vector<float> x, y, z;
+    for (int b = 0; b < 30; ++b) {
+        const double cx = -600.0 + 200.0 * (b % 6), cy = -300.0 + 150.0 * (b / 6), cz = rng.uniform(800.0, 1400.0);
+        const int n = 4 + static_cast<int>(rng.below(9));
+        for (int i = 0; i < n; ++i) {
+            x.push_back(static_cast<float>(cx + 35.0 * (i % 3)));
+            y.push_back(static_cast<float>(cy + 35.0 * (i / 3)));
+            z.push_back(static_cast<float>(cz + rng.uniform(-5.0, 5.0)));
+        }
+    }
+    pipelines::BunchBoxes boxes;
+    pipelines::BunchBoxParams params;
+    params.maxFruits = x.size();
+    PointCloud cloud;
+    std::vector<pipelines::BunchBox> out(64);
+    auto arena = configureTwice("bunch_boxes", [&](Arena& a) -> Status {
+        auto pc = PointCloud::create(a, x.size(), "bench.centres");
+        if (!pc) return std::unexpected(pc.error());
+        cloud = *pc;
+        return boxes.configure(params, a);
+    });
+    for (std::size_t i = 0; i < x.size(); ++i) cloud.push(x[i], y[i], z[i], static_cast<std::uint32_t>(i));
+    std::uint32_t bunches = 0;
+    for (auto _ : state) {
+        auto r = boxes.process(cloud, out);
+        if (!r) return failed(state, r.error());
+        bunches = r->bunches;
+    }
+    state.counters["fruits"] = static_cast<double>(x.size());
+    state.counters["bunches"] = bunches;
 }
 
 clustering::EuclideanClusteringParams fruitClusteringParams() {
@@ -631,6 +702,8 @@ void registerStageBenchmarks() {
             ->Unit(benchmark::kMicrosecond);
     }
     add("density_peaks/fruit_20000", densityPeaks, "fruit_20000")->Unit(benchmark::kMicrosecond);
+    add("yolo_decode/25200x6", yoloDecode)->Unit(benchmark::kMicrosecond);
+    add("bunch_boxes/far_view_30", bunchBoxes)->Unit(benchmark::kMicrosecond);
     for (const char* w : {"twig_800", "twig_5000"}) {
         add((std::string("ransac_segments/") + w), ransacSegments, w)->Unit(benchmark::kMicrosecond);
     }
