@@ -67,10 +67,9 @@ Status BunchSurveyProfile::process(const RgbdFrame& frame, ConstLabelView, Frame
         targets.bunches.push(t);
     }
     std::snprintf(targets.summary, sizeof targets.summary,
-                  "%u detections (%u suppressed), %u fruit points (%u without depth), %u bunches, %u fruits in "
-                  "none%s%s",
+                  "%u detections (%u suppressed), %u fruit points (%u without depth), %u of them in no bunch%s%s",
                   detectStats_.kept, detectStats_.suppressed, report_.centres.located, report_.centres.noDepth,
-                  report_.bunches.bunches, report_.bunches.noise,
+                  report_.bunches.noise,
                   report_.clampedViewpoints > 0 ? ", viewpoints clamped to the working range" : "",
                   report_.partial || detectStats_.capped > 0 ? ", partial: a capacity was reached" : "");
     return {};
