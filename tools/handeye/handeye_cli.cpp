@@ -158,18 +158,20 @@ struct CalibrateOptions {
 };
 
 void printTable1(std::FILE* out, const std::vector<BandError>& rows) {
-    std::fprintf(out, "  z (mm)  views  corners  mean    max     std    | paper mean  max   std  | at or below\n");
+    std::fprintf(out,
+                 "  z (mm)  views  corners  reproj px  mean    max     std    | paper mean  max   std  | at or below: "
+                 "mean max std\n");
     for (const BandError& b : rows) {
         const PaperBand* paper = paperBand(b.band_mm);
-        std::fprintf(out, "  %6.0f  %5d  %7d  %6.3f  %6.3f  %6.3f ", b.band_mm, b.views, b.corners, b.mean_mm,
-                     b.max_mm, b.std_mm);
+        std::fprintf(out, "  %6.0f  %5d  %7d  %9.4f  %6.3f  %6.3f  %6.3f ", b.band_mm, b.views, b.corners,
+                     b.reprojectionRms_px, b.mean_mm, b.max_mm, b.std_mm);
         if (paper == nullptr) {
             std::fprintf(out, "|  (not in the paper)   |\n");
             continue;
         }
-        const bool below = b.mean_mm <= paper->mean_mm && b.max_mm <= paper->max_mm && b.std_mm <= paper->std_mm;
-        std::fprintf(out, "| %9.2f %5.2f %5.2f | %s\n", paper->mean_mm, paper->max_mm, paper->std_mm,
-                     below ? "yes" : "no");
+        auto yes = [](bool atOrBelow) { return atOrBelow ? "yes" : "no"; };
+        std::fprintf(out, "| %9.2f %5.2f %5.2f | %-3s  %-3s  %s\n", paper->mean_mm, paper->max_mm, paper->std_mm,
+                     yes(b.mean_mm <= paper->mean_mm), yes(b.max_mm <= paper->max_mm), yes(b.std_mm <= paper->std_mm));
     }
 }
 
