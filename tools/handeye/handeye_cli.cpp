@@ -4,8 +4,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <optional>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
@@ -125,13 +127,17 @@ int runSimulate(int argc, const char* const* argv, std::FILE* out, std::FILE* er
 
 Expected<cv::Mat> readImage(const std::string& folder, const std::string& name, int type, const CameraModel& camera) {
     const std::string path = folder + "/" + name;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) {
+        return PICKLINE_FAIL(ErrorCode::kNotFound, "%s: missing (named in %s)", path.c_str(), kViewsFile);
+    }
     cv::Mat image;
     try {
         image = cv::imread(path, cv::IMREAD_UNCHANGED);
     } catch (const cv::Exception& e) {
         return PICKLINE_FAIL(ErrorCode::kParse, "%s: %s", path.c_str(), e.what());
     }
-    if (image.empty()) return PICKLINE_FAIL(ErrorCode::kNotFound, "%s: missing or not an image", path.c_str());
+    if (image.empty()) return PICKLINE_FAIL(ErrorCode::kFormat, "%s: not an image OpenCV can read", path.c_str());
     if (image.type() != type) {
         return PICKLINE_FAIL(ErrorCode::kFormat, "%s: %s expected", path.c_str(),
                              type == CV_8UC1 ? "8-bit grey" : "16-bit grey depth");

@@ -57,7 +57,7 @@ TEST(HandEyeSolvers, EveryMethodRecoversTheTransformWithoutNoise) {
 TEST(HandEyeSolvers, StayWithinBoundsUnderTheDefaultNoise) {
     // 0.1 px corner noise (the rendered views' reprojection RMS is about that), and the simulator's
     // default flange error (0.1 mm, 0.02 deg). Bounds for every method at 15 poses: 0.5 deg and
-    // 5 mm (README: measured 0.03-0.25 deg, 0.4-3.6 mm).
+    // 5 mm (Daniilidis, the worst, reaches 3.6 mm on one of these seeds).
     const SimulationParams defaults;
     for (std::uint64_t seed : {1u, 2u, 3u}) {
         const Views v = makeViews(seed, 15, 0.1, defaults.flangeNoise_mm, defaults.flangeNoise_deg);

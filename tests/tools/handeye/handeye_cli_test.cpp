@@ -171,7 +171,7 @@ TEST_F(HandEyeCliBadInput, MissingImageIsAClearError) {
     std::filesystem::remove(set + "/ir/003.png");
     const CliResult r = run({"calibrate", "--views", set});
     EXPECT_EQ(r.status, 1);
-    EXPECT_NE(r.err.find("ir/003.png: missing or not an image"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("ir/003.png: missing"), std::string::npos) << r.err;
 }
 
 TEST_F(HandEyeCliBadInput, BoardNotFoundIsAClearError) {
