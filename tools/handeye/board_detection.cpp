@@ -31,7 +31,8 @@ double meanAround(const cv::Mat& image, cv::Point2d p, int half) {
 
 // True when corners[0] sits at the board's corner 0: the outside square diagonal to it is black,
 // while the square beside it along the first row is white.
-bool startsAtCornerZero(const cv::Mat& image, const std::vector<cv::Point2d>& c, int cols, int half) {
+bool startsAtCornerZero(const cv::Mat& image, const std::vector<cv::Point2d>& c, int cols,
+                        int half) {
     const cv::Point2d along = c[1] - c[0];
     const cv::Point2d down = c[static_cast<std::size_t>(cols)] - c[0];
     const double outside = meanAround(image, c[0] - 0.5 * along - 0.5 * down, half);
@@ -41,7 +42,8 @@ bool startsAtCornerZero(const cv::Mat& image, const std::vector<cv::Point2d>& c,
 
 }  // namespace
 
-Expected<std::vector<cv::Point2d>> detectBoardCorners(const cv::Mat& image, const CheckerBoard& board,
+Expected<std::vector<cv::Point2d>> detectBoardCorners(const cv::Mat& image,
+                                                      const CheckerBoard& board,
                                                       const std::string& what) {
     if (image.empty() || image.type() != CV_8UC1) {
         return PICKLINE_FAIL(ErrorCode::kFormat, "%s: an 8-bit grey image is needed", what.c_str());
@@ -50,16 +52,19 @@ Expected<std::vector<cv::Point2d>> detectBoardCorners(const cv::Mat& image, cons
     std::vector<cv::Point2f> found;
     bool ok = false;
     try {
-        ok = cv::findChessboardCorners(image, pattern, found, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
+        ok = cv::findChessboardCorners(image, pattern, found,
+                                       cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
     } catch (const cv::Exception& e) {
-        return PICKLINE_FAIL(ErrorCode::kInternal, "%s: findChessboardCorners: %s", what.c_str(), e.what());
+        return PICKLINE_FAIL(ErrorCode::kInternal, "%s: findChessboardCorners: %s", what.c_str(),
+                             e.what());
     }
     if (!ok || found.size() != static_cast<std::size_t>(board.cornerCount())) {
         return PICKLINE_FAIL(ErrorCode::kNotFound,
-                             "%s: board of %d x %d inner corners not found in the %dx%d image", what.c_str(),
-                             board.cols, board.rows, image.cols, image.rows);
+                             "%s: board of %d x %d inner corners not found in the %dx%d image",
+                             what.c_str(), board.cols, board.rows, image.cols, image.rows);
     }
-    // Refinement window: under half the smallest corner spacing, so it never reaches the next corner.
+    // Refinement window: under half the smallest corner spacing, so it never reaches the next
+    // corner.
     double spacing = 1e9;
     for (int r = 0; r < board.rows; ++r) {
         for (int c = 0; c + 1 < board.cols; ++c) {
@@ -69,8 +74,9 @@ Expected<std::vector<cv::Point2d>> detectBoardCorners(const cv::Mat& image, cons
     }
     const int half = std::clamp(static_cast<int>(spacing * 0.4), 2, 11);
     try {
-        cv::cornerSubPix(image, found, cv::Size(half, half), cv::Size(-1, -1),
-                         cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 100, 1e-4));
+        cv::cornerSubPix(
+            image, found, cv::Size(half, half), cv::Size(-1, -1),
+            cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 100, 1e-4));
     } catch (const cv::Exception& e) {
         return PICKLINE_FAIL(ErrorCode::kInternal, "%s: cornerSubPix: %s", what.c_str(), e.what());
     }
@@ -88,20 +94,22 @@ Expected<std::vector<cv::Point2d>> detectBoardCorners(const cv::Mat& image, cons
     if (!startsAtCornerZero(image, corners, board.cols, std::max(1, half / 2))) {
         std::reverse(corners.begin(), corners.end());
         if (!startsAtCornerZero(image, corners, board.cols, std::max(1, half / 2))) {
-            return PICKLINE_FAIL(ErrorCode::kFormat,
-                                 "%s: the board's first corner cannot be told from its last (no dark "
-                                 "square outside either): is it the %d x %d board of views.toml?",
-                                 what.c_str(), board.cols, board.rows);
+            return PICKLINE_FAIL(
+                ErrorCode::kFormat,
+                "%s: the board's first corner cannot be told from its last (no dark "
+                "square outside either): is it the %d x %d board of views.toml?",
+                what.c_str(), board.cols, board.rows);
         }
     }
     return corners;
 }
 
-Expected<BoardPose> solveBoardPose(const std::vector<cv::Point2d>& corners, const CheckerBoard& board,
-                                   const CameraModel& camera, const std::string& what) {
+Expected<BoardPose> solveBoardPose(const std::vector<cv::Point2d>& corners,
+                                   const CheckerBoard& board, const CameraModel& camera,
+                                   const std::string& what) {
     if (corners.size() != static_cast<std::size_t>(board.cornerCount())) {
-        return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "%s: %zu corners for a board of %d", what.c_str(),
-                             corners.size(), board.cornerCount());
+        return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "%s: %zu corners for a board of %d",
+                             what.c_str(), corners.size(), board.cornerCount());
     }
     std::vector<cv::Point3d> object;
     for (int i = 0; i < board.cornerCount(); ++i) {

@@ -19,7 +19,8 @@ namespace pickline::handeye {
 // well) or from the far end: rows are put back so that x turns to y clockwise in the image, as the
 // printed side shows them, and the colour of the outside square next to the first corner tells
 // which end is corner 0. Fails, naming `what`, when the board is not found.
-Expected<std::vector<cv::Point2d>> detectBoardCorners(const cv::Mat& image, const CheckerBoard& board,
+Expected<std::vector<cv::Point2d>> detectBoardCorners(const cv::Mat& image,
+                                                      const CheckerBoard& board,
                                                       const std::string& what);
 
 struct BoardPose {
@@ -28,8 +29,9 @@ struct BoardPose {
 };
 
 // The board's pose from its corners (solvePnP, iterative, from the planar homography).
-Expected<BoardPose> solveBoardPose(const std::vector<cv::Point2d>& corners, const CheckerBoard& board,
-                                   const CameraModel& camera, const std::string& what);
+Expected<BoardPose> solveBoardPose(const std::vector<cv::Point2d>& corners,
+                                   const CheckerBoard& board, const CameraModel& camera,
+                                   const std::string& what);
 
 // The corners' exact projection: for tests and for checking a pose.
 std::vector<cv::Point2d> projectBoardCorners(const CheckerBoard& board, const CameraModel& camera,

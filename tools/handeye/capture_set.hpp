@@ -1,7 +1,8 @@
 // The capture folder: what the hand-eye calibration reads, written by `pickline-handeye simulate`
 // and by a crew's own capture script alike (tools/handeye/README.md has the format).
 //
-//   DIR/views.toml   board, cameras, the colour-to-IR offset (eq. 4), optionally the board's pose in
+//   DIR/views.toml   board, cameras, the colour-to-IR offset (eq. 4), optionally the board's pose
+//   in
 //                    the robot base (eq. 3), and one [[view]] per robot pose: its images and the
 //                    flange pose the robot reported
 //   DIR/ir/*.png     calibration views: 8-bit grey images of the left IR camera
@@ -32,10 +33,10 @@ struct CaptureView {
 
 struct CaptureSet {
     CheckerBoard board;
-    CameraModel irCamera;                      // the camera of the calibration views
-    std::optional<CameraModel> colourCamera;   // needed by check views
-    std::optional<RigidTransform> irFromColour;  // eq. 4; needed by check views
-    std::optional<RigidTransform> baseFromBoard; // measured board pose; needed by eq. 3 only
+    CameraModel irCamera;                         // the camera of the calibration views
+    std::optional<CameraModel> colourCamera;      // needed by check views
+    std::optional<RigidTransform> irFromColour;   // eq. 4; needed by check views
+    std::optional<RigidTransform> baseFromBoard;  // measured board pose; needed by eq. 3 only
     std::vector<CaptureView> views;
 
     bool isCalibrationView(const CaptureView& v) const noexcept { return !v.ir.empty(); }

@@ -64,8 +64,10 @@ struct PlaneHit {
 class BoardCaster {
 public:
     BoardCaster(const CameraModel& camera, const RigidTransform& cameraFromBoard)
-        : camera_(camera), boardFromCamera_(cameraFromBoard.inverse()),
-          normal_(cameraFromBoard.rotation.col(2)), origin_(cameraFromBoard.translation_mm) {}
+        : camera_(camera),
+          boardFromCamera_(cameraFromBoard.inverse()),
+          normal_(cameraFromBoard.rotation.col(2)),
+          origin_(cameraFromBoard.translation_mm) {}
 
     PlaneHit cast(double u, double v) const noexcept {
         PlaneHit h;
@@ -109,20 +111,24 @@ std::vector<std::uint8_t> renderBoard(const CheckerBoard& board, const CameraMod
             for (int sy = 0; sy < n; ++sy) {
                 for (int sx = 0; sx < n; ++sx) {
                     // Pixel centres at integers: samples spread over [x - 0.5, x + 0.5).
-                    const double u = static_cast<double>(x) - 0.5 + (static_cast<double>(sx) + 0.5) * step;
-                    const double v = static_cast<double>(y) - 0.5 + (static_cast<double>(sy) + 0.5) * step;
+                    const double u =
+                        static_cast<double>(x) - 0.5 + (static_cast<double>(sx) + 0.5) * step;
+                    const double v =
+                        static_cast<double>(y) - 0.5 + (static_cast<double>(sy) + 0.5) * step;
                     const PlaneHit hit = caster.cast(u, v);
                     std::uint8_t level = params.background;
                     if (hit.hit && board.contains(hit.onBoard_mm.x(), hit.onBoard_mm.y())) {
-                        level = board.isBlack(hit.onBoard_mm.x(), hit.onBoard_mm.y()) ? params.black
-                                                                                     : params.white;
+                        level = board.isBlack(hit.onBoard_mm.x(), hit.onBoard_mm.y())
+                                    ? params.black
+                                    : params.white;
                     }
                     sum += static_cast<double>(level);
                 }
             }
-            const double noise = params.imageNoise > 0.0 ? params.imageNoise * random.normalish() : 0.0;
-            image[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] =
-                toGrey(sum * perSample + noise);
+            const double noise =
+                params.imageNoise > 0.0 ? params.imageNoise * random.normalish() : 0.0;
+            image[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
+                  static_cast<std::size_t>(x)] = toGrey(sum * perSample + noise);
         }
     }
     return image;
@@ -144,7 +150,8 @@ std::vector<std::uint16_t> renderBoardDepth(const CheckerBoard& board, const Cam
                 z += scenegen::depthNoiseSigma_mm(*noise, scenegen::Light::kOvercast, hit.z_mm) *
                      random.normalish();
             }
-            depth[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] =
+            depth[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
+                  static_cast<std::size_t>(x)] =
                 static_cast<std::uint16_t>(std::clamp(std::nearbyint(z), 1.0, 65535.0));
         }
     }

@@ -1,11 +1,12 @@
 // The calibration checkerboard and its rendering through a pinhole camera.
 //
 // Board frame (OpenCV's): seen from the printed side, origin at the first inner corner, x along a
-// row of inner corners, y down the columns, z into the board, away from the viewer. Inner corner (c, r) is at (c * square_mm, r * square_mm, 0); the
-// squares run one further on every side, the one outside corner 0 (square (0, 0)) is black and a
-// square (a, b) is black when a + b is even, so with an odd+even corner count the far outside
-// square is white and a detector can tell the board's two 180-degree orientations apart. A white
-// margin of `margin_squares` surrounds the squares, as findChessboardCorners needs.
+// row of inner corners, y down the columns, z into the board, away from the viewer. Inner corner
+// (c, r) is at (c * square_mm, r * square_mm, 0); the squares run one further on every side, the
+// one outside corner 0 (square (0, 0)) is black and a square (a, b) is black when a + b is even, so
+// with an odd+even corner count the far outside square is white and a detector can tell the board's
+// two 180-degree orientations apart. A white margin of `margin_squares` surrounds the squares, as
+// findChessboardCorners needs.
 #pragma once
 
 #include <cstdint>
@@ -20,10 +21,10 @@
 namespace pickline::handeye {
 
 struct CheckerBoard {
-    int cols = 11;           // inner corners per row; 11 x 8 = the paper's 88 corners (Sec. 3.1)
-    int rows = 8;            // inner corners per column
-    double square_mm = 20.0; // the paper does not give it; 20 mm: 8.5 IR pixels at 1 m, and the
-                             // whole board in the colour image at 400 mm
+    int cols = 11;            // inner corners per row; 11 x 8 = the paper's 88 corners (Sec. 3.1)
+    int rows = 8;             // inner corners per column
+    double square_mm = 20.0;  // the paper does not give it; 20 mm: 8.5 IR pixels at 1 m, and the
+                              // whole board in the colour image at 400 mm
     double margin_squares = 1.0;
 
     int cornerCount() const noexcept { return cols * rows; }
@@ -47,9 +48,9 @@ struct CheckerBoard {
 };
 
 struct RenderParams {
-    int supersample = 4;          // samples per pixel side (box filter over the pixel)
-    double imageNoise = 2.0;      // sigma of per-pixel noise, grey levels
-    std::uint8_t black = 30;      // grey levels of the print and of what lies behind the board
+    int supersample = 4;      // samples per pixel side (box filter over the pixel)
+    double imageNoise = 2.0;  // sigma of per-pixel noise, grey levels
+    std::uint8_t black = 30;  // grey levels of the print and of what lies behind the board
     std::uint8_t white = 220;
     std::uint8_t background = 100;
 };

@@ -35,7 +35,8 @@ std::array<KeyValue, 8> values(const QuaternionPose& q) {
 
 std::string_view trimmed(std::string_view s) {
     while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-    while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r' || s.back() == '\n')) {
+    while (!s.empty() &&
+           (s.back() == ' ' || s.back() == '\t' || s.back() == '\r' || s.back() == '\n')) {
         s.remove_suffix(1);
     }
     return s;
@@ -57,7 +58,9 @@ std::string_view keyOf(std::string_view line) {
     const std::string_view t = trimmed(line);
     if (t.empty() || t.front() == '#') return {};
     std::size_t n = 0;
-    while (n < t.size() && (std::isalnum(static_cast<unsigned char>(t[n])) != 0 || t[n] == '_' || t[n] == '-')) ++n;
+    while (n < t.size() &&
+           (std::isalnum(static_cast<unsigned char>(t[n])) != 0 || t[n] == '_' || t[n] == '-'))
+        ++n;
     std::size_t eq = n;
     while (eq < t.size() && (t[eq] == ' ' || t[eq] == '\t')) ++eq;
     if (n == 0 || eq >= t.size() || t[eq] != '=') return {};
@@ -125,7 +128,8 @@ std::string handEyeBlock(const QuaternionPose& flangeFromCamera) {
     return out;
 }
 
-Expected<std::string> rewriteHandEye(std::string_view text, const QuaternionPose& flangeFromCamera) {
+Expected<std::string> rewriteHandEye(std::string_view text,
+                                     const QuaternionPose& flangeFromCamera) {
     const std::array<KeyValue, 8> kv = values(flangeFromCamera);
     const std::vector<Line> lines = splitLines(text);
     std::string_view eolStyle = "\n";
@@ -144,7 +148,8 @@ Expected<std::string> rewriteHandEye(std::string_view text, const QuaternionPose
         if (header < lines.size() && sectionEnd == lines.size()) sectionEnd = i;
         if (name == "hand_eye") {
             if (header < lines.size()) {
-                return PICKLINE_FAIL(ErrorCode::kParse, "line %zu: [hand_eye] a second time (first on line %zu)",
+                return PICKLINE_FAIL(ErrorCode::kParse,
+                                     "line %zu: [hand_eye] a second time (first on line %zu)",
                                      i + 1, header + 1);
             }
             header = i;
@@ -160,8 +165,10 @@ Expected<std::string> rewriteHandEye(std::string_view text, const QuaternionPose
         if (eolStyle != "\n") {
             std::string converted;
             for (char c : block) {
-                if (c == '\n') converted += eolStyle;
-                else converted += c;
+                if (c == '\n')
+                    converted += eolStyle;
+                else
+                    converted += c;
             }
             block = converted;
         }
@@ -178,7 +185,8 @@ Expected<std::string> rewriteHandEye(std::string_view text, const QuaternionPose
             for (std::size_t k = 0; k < kv.size(); ++k) {
                 if (key != kv[k].key) continue;
                 if (done[k]) {
-                    return PICKLINE_FAIL(ErrorCode::kParse, "line %zu: hand_eye.%s a second time", i + 1, kv[k].key);
+                    return PICKLINE_FAIL(ErrorCode::kParse, "line %zu: hand_eye.%s a second time",
+                                         i + 1, kv[k].key);
                 }
                 done[k] = true;
                 body = replaceValue(lines[i].body, kv[k].value);
@@ -204,20 +212,25 @@ Expected<std::string> rewriteHandEye(std::string_view text, const QuaternionPose
 
 Status rewriteHandEyeFile(const std::string& path, const QuaternionPose& flangeFromCamera) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) return PICKLINE_FAIL(ErrorCode::kNotFound, "%s: cannot open the configuration", path.c_str());
+    if (!in)
+        return PICKLINE_FAIL(ErrorCode::kNotFound, "%s: cannot open the configuration",
+                             path.c_str());
     std::ostringstream text;
     text << in.rdbuf();
     auto rewritten = rewriteHandEye(text.str(), flangeFromCamera);
     if (!rewritten) return std::unexpected(rewritten.error().prefix("%s: ", path.c_str()));
     const std::string temp = path + ".handeye-new";
     std::FILE* f = std::fopen(temp.c_str(), "wb");
-    if (f == nullptr) return std::unexpected(Error::fromErrno(ErrorCode::kIo, errno, "%s: cannot write", temp.c_str()));
+    if (f == nullptr)
+        return std::unexpected(
+            Error::fromErrno(ErrorCode::kIo, errno, "%s: cannot write", temp.c_str()));
     const bool ok = std::fwrite(rewritten->data(), 1, rewritten->size(), f) == rewritten->size();
     const bool closed = std::fclose(f) == 0;
     if (!ok || !closed || std::rename(temp.c_str(), path.c_str()) != 0) {
         const int saved = errno;
         std::remove(temp.c_str());
-        return std::unexpected(Error::fromErrno(ErrorCode::kIo, saved, "%s: cannot replace the file", path.c_str()));
+        return std::unexpected(
+            Error::fromErrno(ErrorCode::kIo, saved, "%s: cannot replace the file", path.c_str()));
     }
     return {};
 }

@@ -31,10 +31,12 @@ double medianDepth(const cv::Mat& depth, cv::Point2d p, int window) {
 
 }  // namespace
 
-Expected<CheckObservation> measureCheckView(const cv::Mat& grey, const cv::Mat& depth, const CheckerBoard& board,
-                                            const CameraModel& colour, int depthWindow, const std::string& what) {
+Expected<CheckObservation> measureCheckView(const cv::Mat& grey, const cv::Mat& depth,
+                                            const CheckerBoard& board, const CameraModel& colour,
+                                            int depthWindow, const std::string& what) {
     if (depth.empty() || depth.type() != CV_16UC1 || depth.size() != grey.size()) {
-        return PICKLINE_FAIL(ErrorCode::kFormat, "%s: 16-bit depth of the colour image's size (%dx%d) needed",
+        return PICKLINE_FAIL(ErrorCode::kFormat,
+                             "%s: 16-bit depth of the colour image's size (%dx%d) needed",
                              what.c_str(), grey.cols, grey.rows);
     }
     auto corners = detectBoardCorners(grey, board, what);
@@ -46,16 +48,19 @@ Expected<CheckObservation> measureCheckView(const cv::Mat& grey, const cv::Mat& 
     for (const cv::Point2d& c : *corners) {
         const double z = medianDepth(depth, c, depthWindow) * colour.depthUnit_mm;
         obs.hasDepth.push_back(z > 0.0);
-        obs.cornersColour_mm.push_back(z > 0.0 ? colour.backproject(c.x, c.y, z) : Eigen::Vector3d::Zero());
+        obs.cornersColour_mm.push_back(z > 0.0 ? colour.backproject(c.x, c.y, z)
+                                               : Eigen::Vector3d::Zero());
     }
     return obs;
 }
 
 std::vector<BandError> cornerErrorByBand(std::span<const CheckObservation> views, int cornerCount,
-                                         const RigidTransform& flangeFromIr, const RigidTransform& irFromColour) {
+                                         const RigidTransform& flangeFromIr,
+                                         const RigidTransform& irFromColour) {
     std::vector<double> bands;
     for (const CheckObservation& v : views) {
-        if (std::find(bands.begin(), bands.end(), v.band_mm) == bands.end()) bands.push_back(v.band_mm);
+        if (std::find(bands.begin(), bands.end(), v.band_mm) == bands.end())
+            bands.push_back(v.band_mm);
     }
     const RigidTransform flangeFromColour = flangeFromIr.compose(irFromColour);  // eq. 5
     const std::size_t corners = static_cast<std::size_t>(cornerCount);
@@ -70,7 +75,8 @@ std::vector<BandError> cornerErrorByBand(std::span<const CheckObservation> views
             e.reprojectionRms_px += v.reprojectionRms_px;
             const RigidTransform baseFromColour = v.baseFromFlange.compose(flangeFromColour);
             for (std::size_t j = 0; j < corners && j < v.cornersColour_mm.size(); ++j) {
-                if (v.hasDepth[j]) samples[j].push_back(baseFromColour.apply(v.cornersColour_mm[j]));  // eq. 6
+                if (v.hasDepth[j])
+                    samples[j].push_back(baseFromColour.apply(v.cornersColour_mm[j]));  // eq. 6
             }
         }
         e.reprojectionRms_px /= std::max(1, e.views);

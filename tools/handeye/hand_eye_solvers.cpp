@@ -24,17 +24,24 @@ cv::Mat translationMat(const Eigen::Vector3d& t) {
 
 cv::HandEyeCalibrationMethod openCvMethod(HandEyeMethod m) {
     switch (m) {
-        case HandEyeMethod::kTsai: return cv::CALIB_HAND_EYE_TSAI;
-        case HandEyeMethod::kPark: return cv::CALIB_HAND_EYE_PARK;
-        case HandEyeMethod::kHoraud: return cv::CALIB_HAND_EYE_HORAUD;
-        case HandEyeMethod::kAndreff: return cv::CALIB_HAND_EYE_ANDREFF;
-        case HandEyeMethod::kDaniilidis: return cv::CALIB_HAND_EYE_DANIILIDIS;
-        case HandEyeMethod::kAverage: break;
+        case HandEyeMethod::kTsai:
+            return cv::CALIB_HAND_EYE_TSAI;
+        case HandEyeMethod::kPark:
+            return cv::CALIB_HAND_EYE_PARK;
+        case HandEyeMethod::kHoraud:
+            return cv::CALIB_HAND_EYE_HORAUD;
+        case HandEyeMethod::kAndreff:
+            return cv::CALIB_HAND_EYE_ANDREFF;
+        case HandEyeMethod::kDaniilidis:
+            return cv::CALIB_HAND_EYE_DANIILIDIS;
+        case HandEyeMethod::kAverage:
+            break;
     }
     return cv::CALIB_HAND_EYE_TSAI;
 }
 
-Expected<RigidTransform> openCvHandEye(HandEyeMethod method, std::span<const RigidTransform> baseFromFlange,
+Expected<RigidTransform> openCvHandEye(HandEyeMethod method,
+                                       std::span<const RigidTransform> baseFromFlange,
                                        std::span<const RigidTransform> cameraFromBoard) {
     std::vector<cv::Mat> rGripper, tGripper, rTarget, tTarget;
     for (std::size_t i = 0; i < baseFromFlange.size(); ++i) {
@@ -48,10 +55,12 @@ Expected<RigidTransform> openCvHandEye(HandEyeMethod method, std::span<const Rig
     try {
         cv::calibrateHandEye(rGripper, tGripper, rTarget, tTarget, r, t, openCvMethod(method));
     } catch (const cv::Exception& e) {
-        return PICKLINE_FAIL(ErrorCode::kInternal, "calibrateHandEye (%s): %s", methodName(method), e.what());
+        return PICKLINE_FAIL(ErrorCode::kInternal, "calibrateHandEye (%s): %s", methodName(method),
+                             e.what());
     }
     if (r.rows != 3 || r.cols != 3 || t.total() != 3) {
-        return PICKLINE_FAIL(ErrorCode::kInternal, "calibrateHandEye (%s) gave no result", methodName(method));
+        return PICKLINE_FAIL(ErrorCode::kInternal, "calibrateHandEye (%s) gave no result",
+                             methodName(method));
     }
     RigidTransform out;
     for (int i = 0; i < 3; ++i) {
@@ -66,12 +75,18 @@ Expected<RigidTransform> openCvHandEye(HandEyeMethod method, std::span<const Rig
 
 const char* methodName(HandEyeMethod method) noexcept {
     switch (method) {
-        case HandEyeMethod::kTsai: return "tsai";
-        case HandEyeMethod::kPark: return "park";
-        case HandEyeMethod::kHoraud: return "horaud";
-        case HandEyeMethod::kAndreff: return "andreff";
-        case HandEyeMethod::kDaniilidis: return "daniilidis";
-        case HandEyeMethod::kAverage: return "average";
+        case HandEyeMethod::kTsai:
+            return "tsai";
+        case HandEyeMethod::kPark:
+            return "park";
+        case HandEyeMethod::kHoraud:
+            return "horaud";
+        case HandEyeMethod::kAndreff:
+            return "andreff";
+        case HandEyeMethod::kDaniilidis:
+            return "daniilidis";
+        case HandEyeMethod::kAverage:
+            return "average";
     }
     return "?";
 }
@@ -80,12 +95,14 @@ Expected<HandEyeMethod> parseMethod(const std::string& name) {
     for (HandEyeMethod m : kAllMethods) {
         if (name == methodName(m)) return m;
     }
-    return PICKLINE_FAIL(ErrorCode::kInvalidArgument,
-                         "method '%s' unknown: tsai, park, horaud, andreff, daniilidis or average (eq. 3)",
-                         name.c_str());
+    return PICKLINE_FAIL(
+        ErrorCode::kInvalidArgument,
+        "method '%s' unknown: tsai, park, horaud, andreff, daniilidis or average (eq. 3)",
+        name.c_str());
 }
 
-Expected<RigidTransform> calibrateHandEye(HandEyeMethod method, std::span<const RigidTransform> baseFromFlange,
+Expected<RigidTransform> calibrateHandEye(HandEyeMethod method,
+                                          std::span<const RigidTransform> baseFromFlange,
                                           std::span<const RigidTransform> cameraFromBoard,
                                           const std::optional<RigidTransform>& baseFromBoard) {
     if (baseFromFlange.size() != cameraFromBoard.size()) {
@@ -93,20 +110,26 @@ Expected<RigidTransform> calibrateHandEye(HandEyeMethod method, std::span<const 
                              baseFromFlange.size(), cameraFromBoard.size());
     }
     if (baseFromFlange.size() < kMinPoses) {
-        return PICKLINE_FAIL(ErrorCode::kInvalidArgument,
-                             "%zu calibration views: hand-eye calibration needs at least %zu robot poses "
-                             "(the paper used 15)",
-                             baseFromFlange.size(), kMinPoses);
+        return PICKLINE_FAIL(
+            ErrorCode::kInvalidArgument,
+            "%zu calibration views: hand-eye calibration needs at least %zu robot poses "
+            "(the paper used 15)",
+            baseFromFlange.size(), kMinPoses);
     }
-    if (method != HandEyeMethod::kAverage) return openCvHandEye(method, baseFromFlange, cameraFromBoard);
+    if (method != HandEyeMethod::kAverage)
+        return openCvHandEye(method, baseFromFlange, cameraFromBoard);
     if (!baseFromBoard) {
-        return PICKLINE_FAIL(ErrorCode::kInvalidArgument,
-                             "the averaging method (eq. 3) needs the board's pose in the robot base: "
-                             "base_from_board in [board] of views.toml");
+        return PICKLINE_FAIL(
+            ErrorCode::kInvalidArgument,
+            "the averaging method (eq. 3) needs the board's pose in the robot base: "
+            "base_from_board in [board] of views.toml");
     }
     std::vector<RigidTransform> each;
     for (std::size_t i = 0; i < baseFromFlange.size(); ++i) {
-        each.push_back(baseFromFlange[i].inverse().compose(*baseFromBoard).compose(cameraFromBoard[i].inverse()));
+        each.push_back(baseFromFlange[i]
+                           .inverse()
+                           .compose(*baseFromBoard)
+                           .compose(cameraFromBoard[i].inverse()));
     }
     return meanTransform(each);
 }

@@ -20,18 +20,20 @@ namespace pickline::handeye {
 
 enum class HandEyeMethod { kTsai, kPark, kHoraud, kAndreff, kDaniilidis, kAverage };
 
-inline constexpr HandEyeMethod kAllMethods[] = {HandEyeMethod::kTsai,    HandEyeMethod::kPark,
-                                                HandEyeMethod::kHoraud,  HandEyeMethod::kAndreff,
-                                                HandEyeMethod::kDaniilidis, HandEyeMethod::kAverage};
+inline constexpr HandEyeMethod kAllMethods[] = {
+    HandEyeMethod::kTsai,    HandEyeMethod::kPark,       HandEyeMethod::kHoraud,
+    HandEyeMethod::kAndreff, HandEyeMethod::kDaniilidis, HandEyeMethod::kAverage};
 
 const char* methodName(HandEyeMethod method) noexcept;  // "tsai", ..., "average"
 Expected<HandEyeMethod> parseMethod(const std::string& name);
 
-inline constexpr std::size_t kMinPoses = 3;  // two motions with distinct axes, the least that solves
+inline constexpr std::size_t kMinPoses =
+    3;  // two motions with distinct axes, the least that solves
 
-// flange_from_camera by one method. Fails with fewer than kMinPoses views, on mismatched inputs, for
-// kAverage without `baseFromBoard`, and when OpenCV's result is not a finite rotation.
-Expected<RigidTransform> calibrateHandEye(HandEyeMethod method, std::span<const RigidTransform> baseFromFlange,
+// flange_from_camera by one method. Fails with fewer than kMinPoses views, on mismatched inputs,
+// for kAverage without `baseFromBoard`, and when OpenCV's result is not a finite rotation.
+Expected<RigidTransform> calibrateHandEye(HandEyeMethod method,
+                                          std::span<const RigidTransform> baseFromFlange,
                                           std::span<const RigidTransform> cameraFromBoard,
                                           const std::optional<RigidTransform>& baseFromBoard);
 

@@ -25,13 +25,18 @@ namespace pickline::handeye {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: pickline-handeye simulate --out DIR [--seed N] [--views N] [--views-per-band N] [--no-check]\n"
-    "                                 [--flange-noise-mm X] [--flange-noise-deg X] [--image-noise X]\n"
-    "                                 [--depth-noise-scale X] [--board-touch-mm X] [--board-touch-deg X]\n"
+    "usage: pickline-handeye simulate --out DIR [--seed N] [--views N] [--views-per-band N] "
+    "[--no-check]\n"
+    "                                 [--flange-noise-mm X] [--flange-noise-deg X] [--image-noise "
+    "X]\n"
+    "                                 [--depth-noise-scale X] [--board-touch-mm X] "
+    "[--board-touch-deg X]\n"
     "                                 [--supersample N]\n"
-    "       pickline-handeye calibrate --views DIR [--truth FILE] [--method NAME] [--depth-window N]\n"
+    "       pickline-handeye calibrate --views DIR [--truth FILE] [--method NAME] [--depth-window "
+    "N]\n"
     "                                 [--write-config FILE]\n"
-    "methods: tsai, park, horaud, andreff, daniilidis (OpenCV calibrateHandEye), average (paper eq. 3)\n";
+    "methods: tsai, park, horaud, andreff, daniilidis (OpenCV calibrateHandEye), average (paper "
+    "eq. 3)\n";
 
 constexpr int kExitFailed = 1;
 constexpr int kExitUsage = 2;
@@ -77,7 +82,9 @@ int runSimulate(int argc, const char* const* argv, std::FILE* out, std::FILE* er
         double x = 0.0;
         const bool isInt = parseInt(value, 0, 1000000000000LL, n);
         const bool isNum = parseDouble(value, x);
-        auto badValue = [&]() { return usage(err, (flag + " " + value + ": not a valid value").c_str()); };
+        auto badValue = [&]() {
+            return usage(err, (flag + " " + value + ": not a valid value").c_str());
+        };
         if (flag == "--out") {
             folder = value;
         } else if (flag == "--seed") {
@@ -115,21 +122,24 @@ int runSimulate(int argc, const char* const* argv, std::FILE* out, std::FILE* er
     if (!truth) return failed(err, truth.error());
     const QuaternionPose q = toQuaternionPose(truth->flangeFromIr);
     std::fprintf(out,
-                 "wrote %s: %d calibration views, %d check views; true flange_from_ir q (%.6f %.6f %.6f %.6f) "
+                 "wrote %s: %d calibration views, %d check views; true flange_from_ir q (%.6f %.6f "
+                 "%.6f %.6f) "
                  "t (%.3f %.3f %.3f) mm\n",
                  folder.c_str(), p.calibrationViews,
-                 p.checkViews ? p.checkViewsPerBand * static_cast<int>(p.bands_mm.size()) : 0, q.qw, q.qx, q.qy,
-                 q.qz, q.x_mm, q.y_mm, q.z_mm);
+                 p.checkViews ? p.checkViewsPerBand * static_cast<int>(p.bands_mm.size()) : 0, q.qw,
+                 q.qx, q.qy, q.qz, q.x_mm, q.y_mm, q.z_mm);
     return 0;
 }
 
 // --- calibrate ----------------------------------------------------------------------------
 
-Expected<cv::Mat> readImage(const std::string& folder, const std::string& name, int type, const CameraModel& camera) {
+Expected<cv::Mat> readImage(const std::string& folder, const std::string& name, int type,
+                            const CameraModel& camera) {
     const std::string path = folder + "/" + name;
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) {
-        return PICKLINE_FAIL(ErrorCode::kNotFound, "%s: missing (named in %s)", path.c_str(), kViewsFile);
+        return PICKLINE_FAIL(ErrorCode::kNotFound, "%s: missing (named in %s)", path.c_str(),
+                             kViewsFile);
     }
     cv::Mat image;
     try {
@@ -137,14 +147,16 @@ Expected<cv::Mat> readImage(const std::string& folder, const std::string& name, 
     } catch (const cv::Exception& e) {
         return PICKLINE_FAIL(ErrorCode::kParse, "%s: %s", path.c_str(), e.what());
     }
-    if (image.empty()) return PICKLINE_FAIL(ErrorCode::kFormat, "%s: not an image OpenCV can read", path.c_str());
+    if (image.empty())
+        return PICKLINE_FAIL(ErrorCode::kFormat, "%s: not an image OpenCV can read", path.c_str());
     if (image.type() != type) {
         return PICKLINE_FAIL(ErrorCode::kFormat, "%s: %s expected", path.c_str(),
                              type == CV_8UC1 ? "8-bit grey" : "16-bit grey depth");
     }
     if (image.cols != camera.intrinsics.width || image.rows != camera.intrinsics.height) {
-        return PICKLINE_FAIL(ErrorCode::kFormat, "%s: %dx%d expected (views.toml), got %dx%d", path.c_str(),
-                             camera.intrinsics.width, camera.intrinsics.height, image.cols, image.rows);
+        return PICKLINE_FAIL(ErrorCode::kFormat, "%s: %dx%d expected (views.toml), got %dx%d",
+                             path.c_str(), camera.intrinsics.width, camera.intrinsics.height,
+                             image.cols, image.rows);
     }
     return image;
 }
@@ -165,19 +177,21 @@ struct CalibrateOptions {
 
 void printTable1(std::FILE* out, const std::vector<BandError>& rows) {
     std::fprintf(out,
-                 "  z (mm)  views  corners  reproj px  mean    max     std    | paper mean  max   std  | at or below: "
+                 "  z (mm)  views  corners  reproj px  mean    max     std    | paper mean  max   "
+                 "std  | at or below: "
                  "mean max std\n");
     for (const BandError& b : rows) {
         const PaperBand* paper = paperBand(b.band_mm);
-        std::fprintf(out, "  %6.0f  %5d  %7d  %9.4f  %6.3f  %6.3f  %6.3f ", b.band_mm, b.views, b.corners,
-                     b.reprojectionRms_px, b.mean_mm, b.max_mm, b.std_mm);
+        std::fprintf(out, "  %6.0f  %5d  %7d  %9.4f  %6.3f  %6.3f  %6.3f ", b.band_mm, b.views,
+                     b.corners, b.reprojectionRms_px, b.mean_mm, b.max_mm, b.std_mm);
         if (paper == nullptr) {
             std::fprintf(out, "|  (not in the paper)   |\n");
             continue;
         }
         auto yes = [](bool atOrBelow) { return atOrBelow ? "yes" : "no"; };
-        std::fprintf(out, "| %9.2f %5.2f %5.2f | %-3s  %-3s  %s\n", paper->mean_mm, paper->max_mm, paper->std_mm,
-                     yes(b.mean_mm <= paper->mean_mm), yes(b.max_mm <= paper->max_mm), yes(b.std_mm <= paper->std_mm));
+        std::fprintf(out, "| %9.2f %5.2f %5.2f | %-3s  %-3s  %s\n", paper->mean_mm, paper->max_mm,
+                     paper->std_mm, yes(b.mean_mm <= paper->mean_mm),
+                     yes(b.max_mm <= paper->max_mm), yes(b.std_mm <= paper->std_mm));
     }
 }
 
@@ -199,7 +213,8 @@ int runCalibrate(int argc, const char* const* argv, std::FILE* out, std::FILE* e
             o.method = *m;
         } else if (flag == "--depth-window") {
             long long n = 0;
-            if (!parseInt(value, 1, 31, n) || n % 2 == 0) return usage(err, "--depth-window: an odd number 1 to 31");
+            if (!parseInt(value, 1, 31, n) || n % 2 == 0)
+                return usage(err, "--depth-window: an odd number 1 to 31");
             o.depthWindow = static_cast<int>(n);
         } else {
             return usage(err, ("unknown flag " + flag).c_str());
@@ -236,12 +251,16 @@ int runCalibrate(int argc, const char* const* argv, std::FILE* out, std::FILE* e
         rmsMax = std::max(rmsMax, pose->reprojectionRms_px);
     }
     if (baseFromFlange.size() < kMinPoses) {
-        return failed(err, Error::make(ErrorCode::kInvalidArgument,
-                                       "%s: %zu calibration views (with an ir image): at least %zu robot poses needed",
-                                       o.folder.c_str(), baseFromFlange.size(), kMinPoses));
+        return failed(
+            err,
+            Error::make(
+                ErrorCode::kInvalidArgument,
+                "%s: %zu calibration views (with an ir image): at least %zu robot poses needed",
+                o.folder.c_str(), baseFromFlange.size(), kMinPoses));
     }
     std::fprintf(out, "calibration views: %zu, board reprojection RMS mean %.4f px, max %.4f px\n",
-                 baseFromFlange.size(), rmsSum / static_cast<double>(baseFromFlange.size()), rmsMax);
+                 baseFromFlange.size(), rmsSum / static_cast<double>(baseFromFlange.size()),
+                 rmsMax);
 
     std::vector<MethodOutcome> outcomes;
     for (HandEyeMethod m : kAllMethods) {
@@ -254,19 +273,21 @@ int runCalibrate(int argc, const char* const* argv, std::FILE* out, std::FILE* e
         }
         outcomes.push_back(r);
     }
-    std::fprintf(out, "\ncamera (IR) to flange, per method%s:\n", truth ? ", error against the truth" : "");
+    std::fprintf(out, "\ncamera (IR) to flange, per method%s:\n",
+                 truth ? ", error against the truth" : "");
     for (const MethodOutcome& r : outcomes) {
         if (!r.flangeFromIr) {
             std::fprintf(out, "  %-10s  no result: %s\n", methodName(r.method), r.why.c_str());
             continue;
         }
         const QuaternionPose q = toQuaternionPose(*r.flangeFromIr);
-        std::fprintf(out, "  %-10s  t (%9.3f %9.3f %9.3f) mm  q (%.6f %.6f %.6f %.6f)", methodName(r.method), q.x_mm,
-                     q.y_mm, q.z_mm, q.qw, q.qx, q.qy, q.qz);
+        std::fprintf(out, "  %-10s  t (%9.3f %9.3f %9.3f) mm  q (%.6f %.6f %.6f %.6f)",
+                     methodName(r.method), q.x_mm, q.y_mm, q.z_mm, q.qw, q.qx, q.qy, q.qz);
         if (truth) {
-            std::fprintf(out, "  rotation %.4f deg  translation %.3f mm",
-                         rotationDifference_deg(truth->flangeFromIr.rotation, r.flangeFromIr->rotation),
-                         (truth->flangeFromIr.translation_mm - r.flangeFromIr->translation_mm).norm());
+            std::fprintf(
+                out, "  rotation %.4f deg  translation %.3f mm",
+                rotationDifference_deg(truth->flangeFromIr.rotation, r.flangeFromIr->rotation),
+                (truth->flangeFromIr.translation_mm - r.flangeFromIr->translation_mm).norm());
         }
         std::fprintf(out, "\n");
     }
@@ -289,32 +310,40 @@ int runCalibrate(int argc, const char* const* argv, std::FILE* out, std::FILE* e
     if (!checks.empty()) {
         for (const MethodOutcome& r : outcomes) {
             if (!r.flangeFromIr) continue;
-            std::fprintf(out, "\nTable 1, %s: corner error in the robot base (eq. 6-7), mm; depth window %dx%d\n",
-                         methodName(r.method), o.depthWindow, o.depthWindow);
-            printTable1(out, cornerErrorByBand(checks, set->board.cornerCount(), *r.flangeFromIr, *set->irFromColour));
+            std::fprintf(
+                out,
+                "\nTable 1, %s: corner error in the robot base (eq. 6-7), mm; depth window %dx%d\n",
+                methodName(r.method), o.depthWindow, o.depthWindow);
+            printTable1(out, cornerErrorByBand(checks, set->board.cornerCount(), *r.flangeFromIr,
+                                               *set->irFromColour));
         }
     }
 
     const MethodOutcome& chosen = outcomes[static_cast<std::size_t>(o.method)];
     if (!chosen.flangeFromIr) {
-        return failed(err, Error::make(ErrorCode::kInvalidArgument, "method %s gave no transform: %s",
-                                       methodName(o.method), chosen.why.c_str()));
+        return failed(err,
+                      Error::make(ErrorCode::kInvalidArgument, "method %s gave no transform: %s",
+                                  methodName(o.method), chosen.why.c_str()));
     }
     const QuaternionPose q = toQuaternionPose(*chosen.flangeFromIr);
     if (set->irFromColour) {
-        const QuaternionPose rgb = toQuaternionPose(chosen.flangeFromIr->compose(*set->irFromColour));
-        std::fprintf(out,
-                     "\ncolour camera to flange (eq. 5, for colour-frame points), %s: t (%.3f %.3f %.3f) mm "
-                     "q (%.6f %.6f %.6f %.6f)\n",
-                     methodName(o.method), rgb.x_mm, rgb.y_mm, rgb.z_mm, rgb.qw, rgb.qx, rgb.qy, rgb.qz);
+        const QuaternionPose rgb =
+            toQuaternionPose(chosen.flangeFromIr->compose(*set->irFromColour));
+        std::fprintf(
+            out,
+            "\ncolour camera to flange (eq. 5, for colour-frame points), %s: t (%.3f %.3f %.3f) mm "
+            "q (%.6f %.6f %.6f %.6f)\n",
+            methodName(o.method), rgb.x_mm, rgb.y_mm, rgb.z_mm, rgb.qw, rgb.qx, rgb.qy, rgb.qz);
     }
     if (o.configPath.empty()) {
-        std::fprintf(out, "\n# %s, camera (depth frame) to flange; paste into the configuration:\n%s",
+        std::fprintf(out,
+                     "\n# %s, camera (depth frame) to flange; paste into the configuration:\n%s",
                      methodName(o.method), handEyeBlock(q).c_str());
         return 0;
     }
     if (auto s = rewriteHandEyeFile(o.configPath, q); !s) return failed(err, s.error());
-    std::fprintf(out, "\nwrote [hand_eye] (%s) into %s\n", methodName(o.method), o.configPath.c_str());
+    std::fprintf(out, "\nwrote [hand_eye] (%s) into %s\n", methodName(o.method),
+                 o.configPath.c_str());
     return 0;
 }
 

@@ -14,7 +14,13 @@ QuaternionPose toQuaternionPose(const RigidTransform& t) noexcept {
     Eigen::Quaterniond q(t.rotation);
     q.normalize();
     if (q.w() < 0.0) q.coeffs() = -q.coeffs();
-    return {q.w(), q.x(), q.y(), q.z(), t.translation_mm.x(), t.translation_mm.y(), t.translation_mm.z()};
+    return {q.w(),
+            q.x(),
+            q.y(),
+            q.z(),
+            t.translation_mm.x(),
+            t.translation_mm.y(),
+            t.translation_mm.z()};
 }
 
 RigidTransform fromQuaternionPose(const QuaternionPose& p) noexcept {
@@ -45,7 +51,8 @@ Eigen::Matrix3d axisAngleRotation(const Eigen::Vector3d& axis, double angle_rad)
 
 Eigen::Vector3d randomUnitVector(Random& random) noexcept {
     for (;;) {
-        const Eigen::Vector3d v(random.uniform(-1.0, 1.0), random.uniform(-1.0, 1.0), random.uniform(-1.0, 1.0));
+        const Eigen::Vector3d v(random.uniform(-1.0, 1.0), random.uniform(-1.0, 1.0),
+                                random.uniform(-1.0, 1.0));
         const double n2 = v.squaredNorm();
         if (n2 > 0.01 && n2 <= 1.0) return v / std::sqrt(n2);
     }

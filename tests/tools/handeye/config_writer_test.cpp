@@ -47,10 +47,12 @@ TEST(ConfigWriter, ChangesOnlyTheHandEyeKeysOfTheBoardConfiguration) {
     bool inHandEye = false;
     int changed = 0;
     for (std::size_t i = 0; i < before.size(); ++i) {
-        if (!before[i].empty() && before[i].front() == '[') inHandEye = before[i].rfind("[hand_eye]", 0) == 0;
+        if (!before[i].empty() && before[i].front() == '[')
+            inHandEye = before[i].rfind("[hand_eye]", 0) == 0;
         if (before[i] == after[i]) continue;
         ++changed;
-        EXPECT_TRUE(inHandEye && isHandEyeKeyLine(before[i])) << "line " << i + 1 << " changed: " << before[i];
+        EXPECT_TRUE(inHandEye && isHandEyeKeyLine(before[i]))
+            << "line " << i + 1 << " changed: " << before[i];
         // A comment on the line stays.
         const std::size_t hash = before[i].find('#');
         if (hash != std::string::npos) {
@@ -88,13 +90,15 @@ TEST(ConfigWriter, AppendsTheSectionWhenTheFileHasNone) {
 
 TEST(ConfigWriter, AddsMissingKeysInsideTheSectionAndKeepsWhatFollows) {
     const std::string original =
-        "[camera]\nsource = \"replay\"\n\n[hand_eye]\nto = \"base\"   # where\nx_mm = 3.0\n\n[trigger]\nmode = \"free_run\"\r\n";
+        "[camera]\nsource = \"replay\"\n\n[hand_eye]\nto = \"base\"   # where\nx_mm = "
+        "3.0\n\n[trigger]\nmode = \"free_run\"\r\n";
     auto rewritten = rewriteHandEye(original, kPose);
     ASSERT_TRUE(rewritten.has_value());
-    EXPECT_EQ(*rewritten,
-              "[camera]\nsource = \"replay\"\n\n[hand_eye]\nto = \"flange\" # where\nx_mm = 12.500000\n"
-              "qw = 0.500000000000\nqx = 0.500000000000\nqy = -0.500000000000\nqz = 0.500000000000\n"
-              "y_mm = -40.250000\nz_mm = 97.000000\n\n[trigger]\nmode = \"free_run\"\r\n");
+    EXPECT_EQ(
+        *rewritten,
+        "[camera]\nsource = \"replay\"\n\n[hand_eye]\nto = \"flange\" # where\nx_mm = 12.500000\n"
+        "qw = 0.500000000000\nqx = 0.500000000000\nqy = -0.500000000000\nqz = 0.500000000000\n"
+        "y_mm = -40.250000\nz_mm = 97.000000\n\n[trigger]\nmode = \"free_run\"\r\n");
 }
 
 TEST(ConfigWriter, RefusesAFileTheParserWouldRefuse) {

@@ -19,14 +19,17 @@ struct Views {
 
 // Calibration views without images: the board corners projected exactly, then moved by
 // `pixelNoise` (sigma, px); the flange poses with the given error; the board pose through solvePnP.
-Views makeViews(std::uint64_t seed, int count, double pixelNoise, double flangeNoise_mm, double flangeNoise_deg) {
+Views makeViews(std::uint64_t seed, int count, double pixelNoise, double flangeNoise_mm,
+                double flangeNoise_deg) {
     Views v;
     v.rig = makeSimulatedRig(seed);
     SimulationParams params;
     Random random(seed + 100);
     for (int i = 0; i < count; ++i) {
-        const double height = 400.0 + 600.0 * static_cast<double>(i) / static_cast<double>(count - 1);
-        auto baseFromIr = randomBaseFromCamera(params, v.rig.baseFromBoard, v.rig.ir, height, random);
+        const double height =
+            400.0 + 600.0 * static_cast<double>(i) / static_cast<double>(count - 1);
+        auto baseFromIr =
+            randomBaseFromCamera(params, v.rig.baseFromBoard, v.rig.ir, height, random);
         EXPECT_TRUE(baseFromIr.has_value());
         const RigidTransform irFromBoard = baseFromIr->inverse().compose(v.rig.baseFromBoard);
         std::vector<cv::Point2d> corners = projectBoardCorners(params.board, v.rig.ir, irFromBoard);
@@ -37,8 +40,9 @@ Views makeViews(std::uint64_t seed, int count, double pixelNoise, double flangeN
         auto pose = solveBoardPose(corners, params.board, v.rig.ir, "view");
         EXPECT_TRUE(pose.has_value());
         v.irFromBoard.push_back(pose->cameraFromBoard);
-        v.baseFromFlange.push_back(baseFromIr->compose(v.rig.flangeFromIr.inverse())
-                                       .compose(randomPerturbation(random, flangeNoise_deg, flangeNoise_mm)));
+        v.baseFromFlange.push_back(
+            baseFromIr->compose(v.rig.flangeFromIr.inverse())
+                .compose(randomPerturbation(random, flangeNoise_deg, flangeNoise_mm)));
     }
     return v;
 }
@@ -49,8 +53,10 @@ TEST(HandEyeSolvers, EveryMethodRecoversTheTransformWithoutNoise) {
         auto t = calibrateHandEye(m, v.baseFromFlange, v.irFromBoard, v.rig.baseFromBoard);
         ASSERT_TRUE(t.has_value()) << methodName(m) << ": " << t.error().message();
         // Exact corners and flange poses: what is left is solvePnP's and the solvers' rounding.
-        EXPECT_LT(rotationDifference_deg(v.rig.flangeFromIr.rotation, t->rotation), 1e-6) << methodName(m);
-        EXPECT_LT((v.rig.flangeFromIr.translation_mm - t->translation_mm).norm(), 1e-5) << methodName(m);
+        EXPECT_LT(rotationDifference_deg(v.rig.flangeFromIr.rotation, t->rotation), 1e-6)
+            << methodName(m);
+        EXPECT_LT((v.rig.flangeFromIr.translation_mm - t->translation_mm).norm(), 1e-5)
+            << methodName(m);
     }
 }
 
@@ -64,8 +70,10 @@ TEST(HandEyeSolvers, StayWithinBoundsUnderTheDefaultNoise) {
         for (HandEyeMethod m : kAllMethods) {
             auto t = calibrateHandEye(m, v.baseFromFlange, v.irFromBoard, v.rig.baseFromBoard);
             ASSERT_TRUE(t.has_value()) << methodName(m);
-            EXPECT_LT(rotationDifference_deg(v.rig.flangeFromIr.rotation, t->rotation), 0.5) << methodName(m);
-            EXPECT_LT((v.rig.flangeFromIr.translation_mm - t->translation_mm).norm(), 5.0) << methodName(m);
+            EXPECT_LT(rotationDifference_deg(v.rig.flangeFromIr.rotation, t->rotation), 0.5)
+                << methodName(m);
+            EXPECT_LT((v.rig.flangeFromIr.translation_mm - t->translation_mm).norm(), 5.0)
+                << methodName(m);
         }
     }
 }
@@ -76,11 +84,14 @@ TEST(HandEyeSolvers, RefuseTooFewPosesAndTheAverageWithoutTheBoardPose) {
     const std::span<const RigidTransform> twoBoards(v.irFromBoard.data(), 2);
     auto few = calibrateHandEye(HandEyeMethod::kTsai, two, twoBoards, std::nullopt);
     ASSERT_FALSE(few.has_value());
-    EXPECT_NE(std::string(few.error().message()).find("at least 3"), std::string::npos) << few.error().message();
-    auto noBoard = calibrateHandEye(HandEyeMethod::kAverage, v.baseFromFlange, v.irFromBoard, std::nullopt);
+    EXPECT_NE(std::string(few.error().message()).find("at least 3"), std::string::npos)
+        << few.error().message();
+    auto noBoard =
+        calibrateHandEye(HandEyeMethod::kAverage, v.baseFromFlange, v.irFromBoard, std::nullopt);
     ASSERT_FALSE(noBoard.has_value());
     EXPECT_NE(std::string(noBoard.error().message()).find("base_from_board"), std::string::npos);
-    auto mismatched = calibrateHandEye(HandEyeMethod::kPark, v.baseFromFlange, twoBoards, std::nullopt);
+    auto mismatched =
+        calibrateHandEye(HandEyeMethod::kPark, v.baseFromFlange, twoBoards, std::nullopt);
     EXPECT_FALSE(mismatched.has_value());
     EXPECT_FALSE(parseMethod("chen").has_value());
     EXPECT_EQ(*parseMethod("daniilidis"), HandEyeMethod::kDaniilidis);

@@ -112,18 +112,22 @@ TEST_F(HandEyeCli, CalibratesWithinBoundsAndWritesTheConfiguration) {
     TempDir work;
     const std::string config = work.path("pickline.toml");
     std::filesystem::copy_file("board/generic-aarch64/pickline.toml", config);
-    const CliResult r = run({"calibrate", "--views", dir_->path("set"), "--truth", dir_->path("set/truth.toml"),
-                             "--method", "park", "--write-config", config});
+    const CliResult r =
+        run({"calibrate", "--views", dir_->path("set"), "--truth", dir_->path("set/truth.toml"),
+             "--method", "park", "--write-config", config});
     ASSERT_EQ(r.status, 0) << r.err;
     for (const char* method : {"tsai", "park", "horaud", "andreff", "daniilidis", "average"}) {
-        EXPECT_NE(r.out.find(std::string("Table 1, ") + method), std::string::npos) << method << "\n" << r.out;
+        EXPECT_NE(r.out.find(std::string("Table 1, ") + method), std::string::npos)
+            << method << "\n"
+            << r.out;
     }
     auto loaded = loadConfig(config.c_str());
     ASSERT_TRUE(loaded.has_value()) << loaded.error().message();
     ASSERT_TRUE(validateConfig(*loaded).has_value());
     const HandEyeConfig& h = loaded->handEye;
     EXPECT_EQ(h.to, HandEyeKind::kFlange);
-    const RigidTransform written = fromQuaternionPose({h.qw, h.qx, h.qy, h.qz, h.x_mm, h.y_mm, h.z_mm});
+    const RigidTransform written =
+        fromQuaternionPose({h.qw, h.qx, h.qy, h.qz, h.x_mm, h.y_mm, h.z_mm});
     // 15 rendered views with 0.1 mm / 0.02 deg flange error and 2 grey levels of image noise: the
     // bounds of hand_eye_solvers_test.
     EXPECT_LT(rotationDifference_deg(truth_.flangeFromIr.rotation, written.rotation), 0.5);
@@ -144,7 +148,8 @@ TEST_F(HandEyeCli, CornerErrorOfTheTrueTransformIsBelowThePapersTable1) {
         obs->baseFromFlange = v.baseFromFlange;
         checks.push_back(*obs);
     }
-    const auto rows = cornerErrorByBand(checks, set->board.cornerCount(), truth_.flangeFromIr, *set->irFromColour);
+    const auto rows = cornerErrorByBand(checks, set->board.cornerCount(), truth_.flangeFromIr,
+                                        *set->irFromColour);
     ASSERT_EQ(rows.size(), 2u);
     for (const BandError& b : rows) {
         const PaperBand* paper = paperBand(b.band_mm);
@@ -181,7 +186,8 @@ TEST_F(HandEyeCliBadInput, BoardNotFoundIsAClearError) {
     ASSERT_TRUE(cv::imwrite(set + "/ir/002.png", blank));
     const CliResult r = run({"calibrate", "--views", set});
     EXPECT_EQ(r.status, 1);
-    EXPECT_NE(r.err.find("ir/002.png: board of 11 x 8 inner corners not found"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("ir/002.png: board of 11 x 8 inner corners not found"), std::string::npos)
+        << r.err;
 }
 
 TEST_F(HandEyeCliBadInput, FewerThanThreePosesIsAClearError) {
@@ -217,8 +223,8 @@ TEST(HandEyeCliSimulate, WritesAReadableSetFromTheSameSeedTwiceAlike) {
     TempDir a;
     TempDir b;
     for (const TempDir* d : {&a, &b}) {
-        const CliResult r = run({"simulate", "--out", d->dir(), "--seed", "9", "--views", "3", "--no-check",
-                                 "--supersample", "1"});
+        const CliResult r = run({"simulate", "--out", d->dir(), "--seed", "9", "--views", "3",
+                                 "--no-check", "--supersample", "1"});
         ASSERT_EQ(r.status, 0) << r.err;
     }
     EXPECT_EQ(readFile(a.path("views.toml")), readFile(b.path("views.toml")));

@@ -12,9 +12,10 @@ class TempDir {
 public:
     TempDir() {
         static int counter = 0;
-        path_ = (std::filesystem::temp_directory_path() /
-                 ("pickline-handeye-" + std::to_string(::getpid()) + "-" + std::to_string(++counter)))
-                    .string();
+        path_ =
+            (std::filesystem::temp_directory_path() /
+             ("pickline-handeye-" + std::to_string(::getpid()) + "-" + std::to_string(++counter)))
+                .string();
         std::filesystem::remove_all(path_);
         std::filesystem::create_directories(path_);
     }
