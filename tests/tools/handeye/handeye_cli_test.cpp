@@ -59,7 +59,7 @@ std::string readFile(const std::string& path) {
 }
 
 // A rendered capture set for the suite: the paper's 15 calibration views, 3 check views at 400 and
-// at 1000 mm, the simulator's default noise. Bad-input tests take a cheaper one (`Small`).
+// at 1000 mm, the simulator's default noise. Tests that need no accuracy take a cheaper one.
 SimulationParams fullSet() {
     SimulationParams p;
     p.seed = 42;
@@ -106,7 +106,7 @@ template <SimulationParams (*kParams)()>
 CaptureTruth RenderedSet<kParams>::truth_;
 
 using HandEyeCli = RenderedSet<&fullSet>;
-using HandEyeCliBadInput = RenderedSet<&smallSet>;
+using HandEyeCliSmall = RenderedSet<&smallSet>;
 
 TEST_F(HandEyeCli, CalibratesWithinBoundsAndWritesTheConfiguration) {
     TempDir work;
@@ -164,13 +164,13 @@ TEST_F(HandEyeCli, CornerErrorOfTheTrueTransformIsBelowThePapersTable1) {
     EXPECT_LT(rows[0].mean_mm, rows[1].mean_mm);
 }
 
-TEST_F(HandEyeCli, PrintsTheBlockWithoutAConfigurationFile) {
+TEST_F(HandEyeCliSmall, PrintsTheBlockWithoutAConfigurationFile) {
     const CliResult r = run({"calibrate", "--views", dir_->path("set"), "--method", "tsai"});
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.out.find("[hand_eye]\nto = \"flange\"\nqw = "), std::string::npos) << r.out;
 }
 
-TEST_F(HandEyeCliBadInput, MissingImageIsAClearError) {
+TEST_F(HandEyeCliSmall, MissingImageIsAClearError) {
     TempDir work;
     const std::string set = copyOfSet(work);
     std::filesystem::remove(set + "/ir/003.png");
@@ -179,7 +179,7 @@ TEST_F(HandEyeCliBadInput, MissingImageIsAClearError) {
     EXPECT_NE(r.err.find("ir/003.png: missing"), std::string::npos) << r.err;
 }
 
-TEST_F(HandEyeCliBadInput, BoardNotFoundIsAClearError) {
+TEST_F(HandEyeCliSmall, BoardNotFoundIsAClearError) {
     TempDir work;
     const std::string set = copyOfSet(work);
     const cv::Mat blank(480, 848, CV_8UC1, cv::Scalar(100));
@@ -190,7 +190,7 @@ TEST_F(HandEyeCliBadInput, BoardNotFoundIsAClearError) {
         << r.err;
 }
 
-TEST_F(HandEyeCliBadInput, FewerThanThreePosesIsAClearError) {
+TEST_F(HandEyeCliSmall, FewerThanThreePosesIsAClearError) {
     TempDir work;
     const std::string set = copyOfSet(work);
     auto views = readCaptureSet(set);
