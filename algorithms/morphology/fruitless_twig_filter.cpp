@@ -1,8 +1,21 @@
 #include "algorithms/morphology/fruitless_twig_filter.hpp"
 
 #include <algorithm>
+#include <cstring>
 
 namespace pickline::morphology {
+
+namespace {
+
+// Some byte of p[0..8) equals the byte repeated in `pattern` (the zero-byte test of the XOR).
+inline bool hasByte(const std::uint8_t* p, std::uint64_t pattern) noexcept {
+    std::uint64_t v;
+    std::memcpy(&v, p, sizeof v);
+    v ^= pattern;
+    return ((v - 0x0101010101010101ull) & ~v & 0x8080808080808080ull) != 0;
+}
+
+}  // namespace
 
 Status FruitlessTwigFilter::configure(const FruitlessTwigParams& params, int maxWidth,
                                       int maxHeight, Arena& arena) noexcept {
@@ -27,6 +40,9 @@ Status FruitlessTwigFilter::configure(const FruitlessTwigParams& params, int max
                                       static_cast<std::size_t>((maxHeight + 1) / 2) + 1;
     auto rowHasFruit = arena.allocate<std::uint8_t>(pixels, "fruitless-twig.row-has-fruit");
     if (!rowHasFruit) return std::unexpected(rowHasFruit.error());
+    auto rowFlags = arena.allocate<std::uint8_t>(static_cast<std::size_t>(maxWidth + params.windowSize),
+                                                 "fruitless-twig.row-flags");
+    if (!rowFlags) return std::unexpected(rowFlags.error());
     auto columnCount = arena.allocate<std::uint16_t>(static_cast<std::size_t>(maxWidth),
                                                      "fruitless-twig.column-count");
     if (!columnCount) return std::unexpected(columnCount.error());
@@ -39,6 +55,7 @@ Status FruitlessTwigFilter::configure(const FruitlessTwigParams& params, int max
     params_ = params;
     radius_ = params.windowSize / 2;
     rowHasFruit_ = *rowHasFruit;
+    rowFlags_ = *rowFlags;
     columnCount_ = *columnCount;
     labels_ = *labels;
     parent_ = *parent;
@@ -49,17 +66,31 @@ Status FruitlessTwigFilter::configure(const FruitlessTwigParams& params, int max
 }
 
 void FruitlessTwigFilter::countFruitAlongRows(ConstLabelView labels) noexcept {
+    // Per row: fruit flags 0/1 framed by radius_ zeros (the window clipped to the row), then the
+    // OR of the window's 2 * radius_ + 1 shifts: byte operations the compiler vectorises.
     const std::uint8_t fruit = params_.fruitLabel;
+    const auto r = static_cast<std::size_t>(radius_);
+    const auto w = static_cast<std::size_t>(width_);
+    std::uint8_t* flags = rowFlags_.data();
+    std::fill_n(flags, r, std::uint8_t{0});
+    std::fill_n(flags + r + w, r, std::uint8_t{0});
     for (int y = 0; y < height_; ++y) {
         const std::uint8_t* in = labels.row(y);
-        std::uint8_t* out = rowHasFruit_.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(width_);
-        // count = fruit pixels in [x - r, x + r] clipped to the row.
-        int count = 0;
-        for (int x = 0; x < std::min(radius_, width_); ++x) count += in[x] == fruit;
-        for (int x = 0; x < width_; ++x) {
-            if (x + radius_ < width_) count += in[x + radius_] == fruit;
-            if (x - radius_ - 1 >= 0) count -= in[x - radius_ - 1] == fruit;
-            out[x] = count > 0 ? 1 : 0;
+        std::uint8_t* out = rowHasFruit_.data() + static_cast<std::size_t>(y) * w;
+        std::uint8_t any = 0;
+        for (std::size_t x = 0; x < w; ++x) {
+            const auto f = static_cast<std::uint8_t>(in[x] == fruit ? 1 : 0);
+            flags[r + x] = f;
+            any = static_cast<std::uint8_t>(any | f);
+        }
+        if (any == 0) {
+            std::memset(out, 0, w);
+            continue;
+        }
+        std::memcpy(out, flags, w);
+        for (std::size_t k = 1; k <= 2 * r; ++k) {
+            const std::uint8_t* shifted = flags + k;
+            for (std::size_t x = 0; x < w; ++x) out[x] = static_cast<std::uint8_t>(out[x] | shifted[x]);
         }
     }
 }
@@ -108,7 +139,13 @@ void FruitlessTwigFilter::labelRow(ConstLabelView labels, int y) noexcept {
     const std::uint8_t* in = labels.row(y);
     std::uint32_t* row = labels_.data() + static_cast<std::size_t>(y) * w;
     const std::uint32_t* above = y > 0 ? row - w : nullptr;
+    const std::uint64_t twigBytes = 0x0101010101010101ull * twig;
     for (int x = 0; x < width_; ++x) {
+        if (x + 8 <= width_ && !hasByte(in + x, twigBytes)) {  // no twig in the next eight
+            std::fill_n(row + x, 8, 0u);
+            x += 7;
+            continue;
+        }
         if (in[x] != twig) {
             row[x] = 0;
             continue;
@@ -175,10 +212,17 @@ Status FruitlessTwigFilter::process(ConstLabelView labels, LabelView twigMask) n
     }
     resolve();
     const auto w = static_cast<std::size_t>(width_);
+    const std::uint64_t twigBytes = 0x0101010101010101ull * params_.twigLabel;
     for (int y = 0; y < height_; ++y) {
         const std::uint32_t* row = labels_.data() + static_cast<std::size_t>(y) * w;
         std::uint8_t* out = twigMask.row(y);
+        const std::uint8_t* in = labels.row(y);
         for (int x = 0; x < width_; ++x) {
+            if (x + 8 <= width_ && !hasByte(in + x, twigBytes)) {
+                std::memset(out + x, 0, 8);
+                x += 7;
+                continue;
+            }
             out[x] = (row[x] != 0 && fruitful_[parent_[row[x]]] != 0) ? 1 : 0;
         }
     }

@@ -3,8 +3,9 @@
 // (The paper's blank border only keeps windows inside the image; a window here is clipped to the
 // image, which is the same.)
 //
-// O(pixels), fixed memory: "has fruit within the window" is a separable box count (a running count
-// along each row, then one down each column, kept per column while the rows stream by), and the
+// O(pixels), fixed memory: "has fruit within the window" is separable: along each row the OR of
+// the window's shifts of the fruit flags (byte lanes), then a count down each column, kept per
+// column while the rows stream by; the
 // twig regions are labelled in the same pass by two-pass union-find connected-component labelling.
 // The output is the twig mask of the kept regions, 0/1.
 #pragma once
@@ -51,6 +52,7 @@ private:
     FruitlessTwigParams params_;
     int radius_ = 3;
     std::span<std::uint8_t> rowHasFruit_;   // fruit within the window along the row, 0/1
+    std::span<std::uint8_t> rowFlags_;      // one row's fruit flags, framed by the window radius
     std::span<std::uint16_t> columnCount_;  // rows of the window with rowHasFruit_ set, per column
     std::span<std::uint32_t> labels_;       // provisional region label per pixel, 0 = not twig
     std::span<std::uint32_t> parent_;       // union-find over provisional labels

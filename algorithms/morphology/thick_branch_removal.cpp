@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace pickline::morphology {
 
@@ -9,11 +10,43 @@ namespace {
 
 constexpr std::uint16_t kStraight = 3;  // chamfer 3-4: thirds of a pixel
 constexpr std::uint16_t kDiagonal = 4;
-constexpr std::uint16_t kFar = 0xFFFF;
+// "Not reached yet": above every finite distance (at most 3 * 8192 on the largest map) and low
+// enough that kFar + kDiagonal fits 16 bits, so the split passes add and compare in uint16 lanes.
+constexpr std::uint16_t kFar = 0xFFFF - kDiagonal;
 
 inline std::uint16_t minPlus(std::uint16_t a, std::uint16_t b, std::uint16_t w) noexcept {
     const std::uint32_t bw = static_cast<std::uint32_t>(b) + w;
     return static_cast<std::uint16_t>(std::min<std::uint32_t>(a, bw));
+}
+
+// Four consecutive values all zero (one 64-bit load): the scans skip background this way.
+inline bool zeroQuad(const std::uint16_t* p) noexcept {
+    std::uint64_t v;
+    std::memcpy(&v, p, sizeof v);
+    return v == 0;
+}
+
+// d[x] = min(d[x], o[x] + 3, o[x -/+ 1] + 4) where d[x] != 0: uint16 throughout (values <= kFar,
+// so nothing wraps), eight or more lanes a vector.
+inline void verticalMin(std::uint16_t* d, const std::uint16_t* o, int w) noexcept {
+    for (int x = 0; x < w; ++x) {
+        const auto side = static_cast<std::uint16_t>(std::min(o[x - 1], o[x + 1]) + kDiagonal);
+        const auto a = std::min(static_cast<std::uint16_t>(o[x] + kStraight), side);
+        const std::uint16_t v = std::min(d[x], a);
+        d[x] = d[x] == 0 ? std::uint16_t{0} : v;
+    }
+}
+
+// v - w, or 0 when v <= w: the saturating subtraction of the vector units.
+inline std::uint16_t minusOrZero(std::uint16_t v, std::uint16_t w) noexcept {
+    return v > w ? static_cast<std::uint16_t>(v - w) : std::uint16_t{0};
+}
+
+// Four consecutive values all at most kStraight: nothing to carry along a row from them.
+inline bool lowQuad(const std::uint16_t* p) noexcept {
+    std::uint64_t v;
+    std::memcpy(&v, p, sizeof v);
+    return (v & 0xFFFCFFFCFFFCFFFCull) == 0;
 }
 
 inline std::uint16_t maxMinus(std::uint16_t a, std::uint16_t b, std::uint16_t w) noexcept {
@@ -54,18 +87,30 @@ Status ThickBranchRemoval::configure(const ThickBranchParams& params, float foca
     auto reach = arena.allocate<std::uint16_t>(padded, "thick_branches.reach");
     if (!reach) return std::unexpected(reach.error());
     reach_ = *reach;
+    auto rowLo = arena.allocate<std::int32_t>(static_cast<std::size_t>(maxHeight), "thick_branches.row_lo");
+    if (!rowLo) return std::unexpected(rowLo.error());
+    rowLo_ = *rowLo;
+    auto rowHi = arena.allocate<std::int32_t>(static_cast<std::size_t>(maxHeight), "thick_branches.row_hi");
+    if (!rowHi) return std::unexpected(rowHi.error());
+    rowHi_ = *rowHi;
+    if (!arena.isSizing()) std::fill(reach_.begin(), reach_.end(), std::uint16_t{0});
     return {};
 }
 
 void ThickBranchRemoval::load(ConstLabelView labels) noexcept {
-    std::fill(dist_.begin(), dist_.begin() + static_cast<std::ptrdiff_t>(stride_ * (height_ + 2)),
-              std::uint16_t{0});
-    std::fill(reach_.begin(), reach_.begin() + static_cast<std::ptrdiff_t>(stride_ * (height_ + 2)),
-              std::uint16_t{0});
+    // Every pixel of the distance plane is written here and its frame zeroed; the reach plane is
+    // all zero between frames (process() clears what it set), so neither is filled whole.
+    const auto s = static_cast<std::size_t>(stride_);
+    std::fill_n(dist_.begin(), s, std::uint16_t{0});
+    std::fill_n(dist_.begin() + static_cast<std::ptrdiff_t>(s * static_cast<std::size_t>(height_ + 1)), s,
+                std::uint16_t{0});
+    const std::uint8_t twig = params_.twigLabel;
     for (int y = 0; y < height_; ++y) {
         const std::uint8_t* in = labels.row(y);
         std::uint16_t* d = dist_.data() + index(0, y);
-        for (int x = 0; x < width_; ++x) d[x] = in[x] == params_.twigLabel ? kFar : 0;
+        d[-1] = 0;
+        d[width_] = 0;
+        for (int x = 0; x < width_; ++x) d[x] = in[x] == twig ? kFar : std::uint16_t{0};
     }
 }
 
@@ -105,13 +150,12 @@ void ThickBranchRemoval::distanceTransformSplit() noexcept {
     for (int y = 0; y < height_; ++y) {
         std::uint16_t* d = dist_.data() + index(0, y);
         const std::uint16_t* up = d - s;
+        verticalMin(d, up, w);
         for (int x = 0; x < w; ++x) {
-            const std::uint32_t a = std::min<std::uint32_t>(up[x] + kStraight,
-                                                            std::min<std::uint32_t>(up[x - 1], up[x + 1]) + kDiagonal);
-            const std::uint16_t v = static_cast<std::uint16_t>(std::min<std::uint32_t>(d[x], a));
-            d[x] = d[x] == 0 ? std::uint16_t{0} : v;
-        }
-        for (int x = 0; x < w; ++x) {
+            if (x + 4 <= w && zeroQuad(d + x)) {
+                x += 3;
+                continue;
+            }
             if (d[x] == 0) continue;
             d[x] = minPlus(d[x], d[x - 1], kStraight);
         }
@@ -119,46 +163,89 @@ void ThickBranchRemoval::distanceTransformSplit() noexcept {
     for (int y = height_ - 1; y >= 0; --y) {
         std::uint16_t* d = dist_.data() + index(0, y);
         const std::uint16_t* down = d + s;
-        for (int x = 0; x < w; ++x) {
-            const std::uint32_t a = std::min<std::uint32_t>(down[x] + kStraight,
-                                                            std::min<std::uint32_t>(down[x - 1], down[x + 1]) + kDiagonal);
-            const std::uint16_t v = static_cast<std::uint16_t>(std::min<std::uint32_t>(d[x], a));
-            d[x] = d[x] == 0 ? std::uint16_t{0} : v;
-        }
+        verticalMin(d, down, w);
         for (int x = w - 1; x >= 0; --x) {
+            if (x >= 3 && zeroQuad(d + x - 3)) {
+                x -= 3;
+                continue;
+            }
             if (d[x] == 0) continue;
             d[x] = minPlus(d[x], d[x + 1], kStraight);
         }
     }
 }
 
+// Row by row as the plain passes, over the columns where the reach can be non-zero only: row y
+// gains values from row y -/+ 1 within that row's range widened by one, keeps its own, and the
+// scan along the row carries them on until they run out. Outside the ranges every value is 0 in
+// both forms, so the result is the same.
 void ThickBranchRemoval::reconstructSplit() noexcept {
     const auto s = static_cast<std::ptrdiff_t>(stride_);
     const int w = width_;
-    // Returns the row's largest value: a row whose values are all <= kStraight cannot change
-    // along itself (every r[x-1] - 3 <= 0), so its scan is skipped. Most rows hold no thick branch.
-    auto fromRow = [w](std::uint16_t* r, const std::uint16_t* o) {
-        int top = 0;
-        for (int x = 0; x < w; ++x) {
-            // max(r, o[x] - 3, o[x-1] - 4, o[x+1] - 4), each term only when positive.
-            const int a = std::max(static_cast<int>(o[x]) - static_cast<int>(kStraight),
-                                   std::max(static_cast<int>(o[x - 1]), static_cast<int>(o[x + 1])) -
-                                       static_cast<int>(kDiagonal));
-            const int v = std::max(static_cast<int>(r[x]), a);
-            r[x] = static_cast<std::uint16_t>(v);
-            top = std::max(top, v);
+    // max(r, o[x] - 3, o[x-1] - 4, o[x+1] - 4) over x in [lo, hi], each term only when positive.
+    auto fromRow = [](std::uint16_t* r, const std::uint16_t* o, int lo, int hi) {
+        for (int x = lo; x <= hi; ++x) {
+            const std::uint16_t a = std::max(minusOrZero(o[x], kStraight),
+                                             minusOrZero(std::max(o[x - 1], o[x + 1]), kDiagonal));
+            r[x] = std::max(r[x], a);
         }
-        return top;
     };
+    int prevLo = w, prevHi = -1;  // the previous row's range (empty)
     for (int y = 0; y < height_; ++y) {
         std::uint16_t* r = reach_.data() + index(0, y);
-        if (fromRow(r, r - s) <= static_cast<int>(kStraight)) continue;
-        for (int x = 0; x < w; ++x) r[x] = maxMinus(r[x], r[x - 1], kStraight);
+        const auto row = static_cast<std::size_t>(y);
+        int lo = rowLo_[row], hi = rowHi_[row];  // the cores of the row
+        if (prevLo <= prevHi) {
+            const int a = std::max(0, prevLo - 1), b = std::min(w - 1, prevHi + 1);
+            fromRow(r, r - s, a, b);
+            lo = std::min(lo, a);
+            hi = std::max(hi, b);
+        }
+        if (lo <= hi) {
+            int x = lo + 1;
+            while (x < w && (x <= hi || r[x - 1] > kStraight)) {
+                if (r[x - 1] <= kStraight && x + 4 <= w && lowQuad(r + x)) {  // nothing to carry
+                    x += 4;
+                    continue;
+                }
+                r[x] = maxMinus(r[x], r[x - 1], kStraight);
+                ++x;
+            }
+            hi = x - 1;
+        }
+        rowLo_[row] = lo;
+        rowHi_[row] = hi;
+        prevLo = lo;
+        prevHi = hi;
     }
+    prevLo = w;
+    prevHi = -1;
     for (int y = height_ - 1; y >= 0; --y) {
         std::uint16_t* r = reach_.data() + index(0, y);
-        if (fromRow(r, r + s) <= static_cast<int>(kStraight)) continue;
-        for (int x = w - 1; x >= 0; --x) r[x] = maxMinus(r[x], r[x + 1], kStraight);
+        const auto row = static_cast<std::size_t>(y);
+        int lo = rowLo_[row], hi = rowHi_[row];
+        if (prevLo <= prevHi) {
+            const int a = std::max(0, prevLo - 1), b = std::min(w - 1, prevHi + 1);
+            fromRow(r, r + s, a, b);
+            lo = std::min(lo, a);
+            hi = std::max(hi, b);
+        }
+        if (lo <= hi) {
+            int x = hi - 1;
+            while (x >= 0 && (x >= lo || r[x + 1] > kStraight)) {
+                if (r[x + 1] <= kStraight && x >= 3 && lowQuad(r + x - 3)) {
+                    x -= 4;
+                    continue;
+                }
+                r[x] = maxMinus(r[x], r[x + 1], kStraight);
+                --x;
+            }
+            lo = x + 1;
+        }
+        rowLo_[row] = lo;
+        rowHi_[row] = hi;
+        prevLo = lo;
+        prevHi = hi;
     }
 }
 
@@ -166,23 +253,36 @@ void ThickBranchRemoval::findCores(const DepthLookup& depth) noexcept {
     // d / 3 pixels * z / focal >= half-width  <=>  d * z >= 3 * half-width * focal.
     const float need = static_cast<float>(kStraight) * params_.coreHalfWidth_mm * focal_px_;
     const float farNeed = need / params_.farDepth_mm;  // smallest d that can be a core
+    // A pixel wide enough at the nearest depth a lookup can give is a core whatever its depth.
+    const float nearDepth = std::min(params_.nearDepth_mm, params_.fallbackDepth_mm);
     const auto margin = static_cast<std::uint32_t>(params_.marginPx) * kStraight;
     for (int y = 0; y < height_; ++y) {
         const std::uint16_t* d = dist_.data() + index(0, y);
         std::uint16_t* r = reach_.data() + index(0, y);
+        int lo = width_, hi = -1;
         for (int x = 0; x < width_; ++x) {
+            if (x + 4 <= width_ && zeroQuad(d + x)) {
+                x += 3;
+                continue;
+            }
             const float dx = static_cast<float>(d[x]);
             if (d[x] == 0 || dx < farNeed) continue;
-            float z = 0.0f;
-            if (depth.depthAt != nullptr) {
-                z = depth.depthAt(depth.context, x, y);
-                ++stats_.lookups;
+            if (!(nearDepth > 0.0f && dx * nearDepth >= need)) {
+                float z = 0.0f;
+                if (depth.depthAt != nullptr) {
+                    z = depth.depthAt(depth.context, x, y);
+                    ++stats_.lookups;
+                }
+                if (!(z > 0.0f)) z = params_.fallbackDepth_mm;
+                if (dx * z < need) continue;
             }
-            if (!(z > 0.0f)) z = params_.fallbackDepth_mm;
-            if (dx * z < need) continue;
             ++stats_.corePixels;
             r[x] = static_cast<std::uint16_t>(std::min<std::uint32_t>(d[x] + margin, 0xFFFEu));
+            lo = std::min(lo, x);
+            hi = x;
         }
+        rowLo_[static_cast<std::size_t>(y)] = lo;
+        rowHi_[static_cast<std::size_t>(y)] = hi;
     }
 }
 
@@ -235,15 +335,22 @@ Status ThickBranchRemoval::process(ConstLabelView labels, LabelView out,
         reconstructSplit();
     } else {
         reconstruct();
+        std::fill_n(rowLo_.begin(), height_, 0);
+        std::fill_n(rowHi_.begin(), height_, width_ - 1);
     }
+    // The labels copied, then twig pixels with reach removed inside each row's range, where the
+    // reach plane is cleared for the next frame as it is read.
     for (int y = 0; y < height_; ++y) {
         const std::uint8_t* in = labels.row(y);
         std::uint8_t* o = out.row(y);
-        const std::uint16_t* r = reach_.data() + index(0, y);
-        for (int x = 0; x < width_; ++x) {
-            const bool removed = in[x] == params_.twigLabel && r[x] > 0;
+        if (o != in) std::memcpy(o, in, static_cast<std::size_t>(width_));
+        std::uint16_t* r = reach_.data() + index(0, y);
+        const int hi = rowHi_[static_cast<std::size_t>(y)];
+        for (int x = rowLo_[static_cast<std::size_t>(y)]; x <= hi; ++x) {
+            const bool removed = o[x] == params_.twigLabel && r[x] > 0;
             stats_.removedPixels += removed ? 1u : 0u;
-            o[x] = removed ? params_.replaceLabel : in[x];
+            o[x] = removed ? params_.replaceLabel : o[x];
+            r[x] = 0;
         }
     }
     return {};

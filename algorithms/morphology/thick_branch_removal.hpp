@@ -23,6 +23,8 @@
 // The raster passes run row by row: the three terms from the row before are independent across
 // the row and vectorise; the term along the row is then a short scalar scan (splitPasses; the
 // plain passes are kept as the reference). min and max are associative, so both give the same.
+// The split reconstruction also works per row only over the columns the reach can have reached
+// (the cores' columns and the neighbouring row's range, carried along the row while it lasts).
 //
 // O(pixels), fixed memory (two uint16 planes, padded by one pixel). Integer arithmetic except the
 // width test (float, fixed order): bit-identical on x86_64 and aarch64.
@@ -49,6 +51,10 @@ struct ThickBranchParams {
     // Sec. II-B-3, 550 mm) makes a pixel look thinnest, so unknown depth never removes a twig.
     float fallbackDepth_mm = 550.0f;
     float farDepth_mm = 1200.0f;  // the working range's far end: bounds the pixels looked up
+    // The nearest depth the lookup returns when it knows one (the working range's near end, when
+    // the caller's depths are range-checked): a pixel that is a core at this depth is one at any,
+    // and is not looked up. 0: every candidate is looked up. Speed only; the output is the same.
+    float nearDepth_mm = 0.0f;
     std::uint8_t twigLabel = kLabelTwig;
     std::uint8_t replaceLabel = kLabelBackground;
     // Each raster pass split per row into the terms from the previous row (independent across the
@@ -96,7 +102,10 @@ private:
     int maxWidth_ = 0, maxHeight_ = 0;
     int width_ = 0, height_ = 0, stride_ = 0;
     std::span<std::uint16_t> dist_;   // chamfer distance (thirds of a pixel), 0 off the twig
-    std::span<std::uint16_t> reach_;  // reconstruction value; > 0 inside the thick region
+    std::span<std::uint16_t> reach_;  // reconstruction value; > 0 inside the thick region; all 0
+                                      // between frames
+    std::span<std::int32_t> rowLo_;   // per row: columns [lo, hi] outside which reach is 0
+    std::span<std::int32_t> rowHi_;
     ThickBranchStats stats_;
 };
 

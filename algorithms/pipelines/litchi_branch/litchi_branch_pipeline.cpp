@@ -76,6 +76,8 @@ Status LitchiBranchPipeline::configure(const LitchiBranchParams& params,
         morphology::ThickBranchParams thick = params.thickBranches;
         thick.fallbackDepth_mm = static_cast<float>(params.registration.minDepth_mm);
         thick.farDepth_mm = static_cast<float>(params.registration.maxDepth_mm);
+        // gridDepthAt() gives registered depths, inside the working range.
+        thick.nearDepth_mm = static_cast<float>(params.registration.minDepth_mm);
         PICKLINE_TRY(thick_.configure(thick, grid_.focalX(), w, h, arena));
         if (!pointsAlongTwig_) {
             const auto depthPixels = static_cast<std::size_t>(depthCamera.intrinsics.width) *
