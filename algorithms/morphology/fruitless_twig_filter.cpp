@@ -213,17 +213,30 @@ Status FruitlessTwigFilter::process(ConstLabelView labels, LabelView twigMask) n
     resolve();
     const auto w = static_cast<std::size_t>(width_);
     const std::uint64_t twigBytes = 0x0101010101010101ull * params_.twigLabel;
+    stats_.keptX0 = width_;
     for (int y = 0; y < height_; ++y) {
         const std::uint32_t* row = labels_.data() + static_cast<std::size_t>(y) * w;
         std::uint8_t* out = twigMask.row(y);
         const std::uint8_t* in = labels.row(y);
+        int lo = width_, hi = -1;
         for (int x = 0; x < width_; ++x) {
             if (x + 8 <= width_ && !hasByte(in + x, twigBytes)) {
                 std::memset(out + x, 0, 8);
                 x += 7;
                 continue;
             }
-            out[x] = (row[x] != 0 && fruitful_[parent_[row[x]]] != 0) ? 1 : 0;
+            const bool kept = row[x] != 0 && fruitful_[parent_[row[x]]] != 0;
+            out[x] = kept ? 1 : 0;
+            if (kept) {
+                lo = std::min(lo, x);
+                hi = x;
+            }
+        }
+        if (lo <= hi) {
+            if (stats_.keptX1 < stats_.keptX0) stats_.keptY0 = y;
+            stats_.keptX0 = std::min(stats_.keptX0, lo);
+            stats_.keptX1 = std::max(stats_.keptX1, hi);
+            stats_.keptY1 = y;
         }
     }
     return {};

@@ -30,6 +30,9 @@ struct FruitlessTwigParams {
 struct FruitlessTwigStats {
     std::uint32_t regions = 0;      // 8-connected twig regions
     std::uint32_t regionsKept = 0;  // of which bear fruit
+    // Bounding box of the output's twig pixels, inclusive; empty (keptX1 < keptX0) when none: the
+    // later stages need look no further.
+    int keptX0 = 0, keptY0 = 0, keptX1 = -1, keptY1 = -1;
 };
 
 class FruitlessTwigFilter {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace pickline::registration {
 
@@ -286,6 +287,14 @@ Expected<SkeletonPointsStats> SkeletonPoints::process(ConstLabelView skeleton,
     const double spacing = static_cast<double>(params_.spacing_mm);
     const auto w = static_cast<std::uint32_t>(width_);
     for (std::uint32_t start = 0; start < cells; ++start) {
+        if (start + 8 <= cells) {  // skeletons are sparse: skip background eight cells at a time
+            std::uint64_t chunk;
+            std::memcpy(&chunk, mask_ + start, sizeof chunk);
+            if (chunk == 0) {
+                start += 7;
+                continue;
+            }
+        }
         if (mask_[start] == 0 || stamp_[start] > frameBase_) continue;
         ++stats.regions;
         std::uint32_t end = start;

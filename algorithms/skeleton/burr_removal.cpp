@@ -1,6 +1,7 @@
 #include "algorithms/skeleton/burr_removal.hpp"
 
 #include <algorithm>
+#include <cstring>
 
 #include "algorithms/skeleton/neighbourhood.hpp"
 
@@ -171,10 +172,19 @@ std::uint32_t BurrRemoval::collect() noexcept {
     const std::ptrdiff_t stride = image_.stride();
     std::uint32_t count = 0;
     std::fill(lengthCounts_.begin(), lengthCounts_.end(), 0u);
+    const int width = image_.width();
     for (int y = 0; y < image_.height(); ++y) {
         const std::uint32_t rowIndex = image_.index(0, y);
-        for (int x = 0; x < image_.width(); ++x) {
+        for (int x = 0; x < width; ++x) {
             const std::uint32_t index = rowIndex + static_cast<std::uint32_t>(x);
+            if (x + 8 <= width) {  // skeletons are sparse: skip background eight bytes at a time
+                std::uint64_t chunk;
+                std::memcpy(&chunk, image + index, sizeof chunk);
+                if (chunk == 0) {
+                    x += 7;
+                    continue;
+                }
+            }
             if (image[index] == 0 || kNeighbourCountTable[neighbourCode(image + index, stride)] > 1) {
                 continue;
             }

@@ -156,17 +156,25 @@ Expected<LitchiBranchReport> LitchiBranchPipeline::process(ConstDepthView depth,
         report.twigRegions = fruitlessTwigs_.stats().regions;
         report.twigRegionsKept = fruitlessTwigs_.stats().regionsKept;
     }
+    // Thinning, burrs and pruning on the bounding box of the kept twigs: outside it the mask is
+    // background, which is what these stages take beyond an image's edge, so the result is the same.
+    const morphology::FruitlessTwigStats& kept = fruitlessTwigs_.stats();
+    const LabelView box = kept.keptX1 < kept.keptX0
+                              ? LabelView{}
+                              : LabelView::unchecked(mask_.row(kept.keptY0) + kept.keptX0,
+                                                     kept.keptX1 - kept.keptX0 + 1,
+                                                     kept.keptY1 - kept.keptY0 + 1, mask_.strideBytes());
     {
         HookedStage stage(hooks, "thinning");
-        PICKLINE_TRY(thinning_.process(mask_, mask_));
+        if (!box.empty()) PICKLINE_TRY(thinning_.process(box, box));
     }
     {
         HookedStage stage(hooks, "burrs");
-        PICKLINE_TRY(burrs_.process(mask_, mask_));
+        if (!box.empty()) PICKLINE_TRY(burrs_.process(box, box));
     }
     {
         HookedStage stage(hooks, "pruning");
-        PICKLINE_TRY(pruning_.process(mask_, mask_));
+        if (!box.empty()) PICKLINE_TRY(pruning_.process(box, box));
     }
     {
         HookedStage stage(hooks, "points");
