@@ -1,7 +1,9 @@
 #include "algorithms/registration/depth_registration.hpp"
 
+#include <bit>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 
 #include "algorithms/core/labels.hpp"
 
@@ -36,7 +38,19 @@ Status DepthRegistration::configure(const RegistrationParams& params, const Came
     minDepth_mm_ = static_cast<float>(params.minDepth_mm);
     maxDepth_mm_ = static_cast<float>(params.maxDepth_mm);
     gatherLabels_ = params.gatherLabels;
+    kernel_ = params.kernel;
     projection_.configure(colour.intrinsics);
+    const Intrinsics& ci = colour.intrinsics;
+    fx_ = static_cast<float>(ci.fx);
+    fy_ = static_cast<float>(ci.fy);
+    cx_ = static_cast<float>(ci.cx);
+    cy_ = static_cast<float>(ci.cy);
+    k1_ = static_cast<float>(ci.distortion[0]);
+    k2_ = static_cast<float>(ci.distortion[1]);
+    p1_ = static_cast<float>(ci.distortion[2]);
+    p2_ = static_cast<float>(ci.distortion[3]);
+    k3_ = static_cast<float>(ci.distortion[4]);
+    distorted_ = ci.hasDistortion();
     tx_ = static_cast<float>(colourFromDepth.translation_mm.x());
     ty_ = static_cast<float>(colourFromDepth.translation_mm.y());
     tz_ = static_cast<float>(colourFromDepth.translation_mm.z());
@@ -97,8 +111,8 @@ Status DepthRegistration::configure(const RegistrationParams& params, const Came
     return {};
 }
 
-void DepthRegistration::registerRow(const std::uint16_t* depthRow, int v,
-                                    ConstLabelView colourLabels, RegistrationStats& stats) noexcept {
+void DepthRegistration::registerPixels(const std::uint16_t* depthRow, int v, int u0,
+                                       ConstLabelView colourLabels, RegistrationStats& stats) noexcept {
     const std::size_t base = static_cast<std::size_t>(v) * static_cast<std::size_t>(width_);
     float* xRow = x_.row(v);
     float* yRow = y_.row(v);
@@ -106,7 +120,7 @@ void DepthRegistration::registerRow(const std::uint16_t* depthRow, int v,
     std::uint8_t* labelRow = labels_.row(v);
     std::uint32_t* colourPixel = colourPixel_.data() + base;
     float* colourZ = colourZ_.data() + base;
-    for (int u = 0; u < width_; ++u) {
+    for (int u = u0; u < width_; ++u) {
         const std::size_t i = base + static_cast<std::size_t>(u);
         const std::uint16_t count = depthRow[u];
         const float z = static_cast<float>(count) * depthUnit_mm_;
@@ -143,6 +157,100 @@ void DepthRegistration::registerRow(const std::uint16_t* depthRow, int v,
     }
 }
 
+namespace {
+
+using Float4 = float __attribute__((vector_size(16)));
+using Int4 = std::int32_t __attribute__((vector_size(16)));
+
+inline Float4 loadFloat4(const float* p) noexcept {
+    Float4 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+inline void storeFloat4(float* p, Float4 v) noexcept { std::memcpy(p, &v, sizeof v); }
+inline Float4 splat(float v) noexcept { return Float4{v, v, v, v}; }
+inline Int4 splat(std::int32_t v) noexcept { return Int4{v, v, v, v}; }
+// mask ? a : b, lane by lane (mask lanes all ones or zero).
+inline Float4 select(Int4 mask, Float4 a, Float4 b) noexcept {
+    return std::bit_cast<Float4>((mask & std::bit_cast<Int4>(a)) | (~mask & std::bit_cast<Int4>(b)));
+}
+inline Int4 select(Int4 mask, Int4 a, Int4 b) noexcept { return (mask & a) | (~mask & b); }
+
+}  // namespace
+
+// Four pixels a step, each lane the expression of registerPixels() and ColourProjection in the
+// same order. "floor(t) >= 0 and floor(t) < W" is "t >= 0 and t < W" for an integer W (false
+// for NaN in both), and inside that range floor is the truncating conversion, so the lanes test
+// the projected coordinate first and convert only the lanes inside the image.
+void DepthRegistration::registerRowLanes(const std::uint16_t* depthRow, int v,
+                                         ConstLabelView colourLabels, RegistrationStats& stats) noexcept {
+    const std::size_t base = static_cast<std::size_t>(v) * static_cast<std::size_t>(width_);
+    float* xRow = x_.row(v);
+    float* yRow = y_.row(v);
+    float* zRow = z_.row(v);
+    std::uint8_t* labelRow = labels_.row(v);
+    std::uint32_t* colourPixel = colourPixel_.data() + base;
+    float* colourZ = colourZ_.data() + base;
+    const float* rayX = rayX_.data() + base;
+    const float* rayY = rayY_.data() + base;
+    const float* rotX = rotX_.data() + base;
+    const float* rotY = rotY_.data() + base;
+    const float* rotZ = rotZ_.data() + base;
+    const Float4 zero = splat(0.0f), one = splat(1.0f), two = splat(2.0f), half = splat(0.5f);
+    const Float4 unit = splat(depthUnit_mm_), lo = splat(minDepth_mm_), hi = splat(maxDepth_mm_);
+    const Float4 tx = splat(tx_), ty = splat(ty_), tz = splat(tz_);
+    const Float4 fx = splat(fx_), fy = splat(fy_), cx = splat(cx_), cy = splat(cy_);
+    const Float4 k1 = splat(k1_), k2 = splat(k2_), k3 = splat(k3_), p1 = splat(p1_), p2 = splat(p2_);
+    const Float4 colourW = splat(static_cast<float>(colourWidth_));
+    const Float4 colourH = splat(static_cast<float>(colourHeight_));
+    const Int4 cw = splat(static_cast<std::int32_t>(colourWidth_));
+    Int4 noDepth = splat(0), outOfRange = splat(0), valid = splat(0), outside = splat(0);
+    int u = 0;
+    for (; u + 4 <= width_; u += 4) {
+        const Int4 count = Int4{depthRow[u], depthRow[u + 1], depthRow[u + 2], depthRow[u + 3]};
+        const Float4 z = __builtin_convertvector(count, Float4) * unit;
+        const Int4 none = count == splat(0);
+        const Int4 inRange = ~none & (z >= lo) & (z <= hi);
+        noDepth -= none;  // all ones is -1
+        outOfRange -= ~none & ~inRange;
+        valid -= inRange;
+        storeFloat4(xRow + u, select(inRange, z * loadFloat4(rayX + u), zero));
+        storeFloat4(yRow + u, select(inRange, z * loadFloat4(rayY + u), zero));
+        storeFloat4(zRow + u, select(inRange, z, splat(kNoDepth_mm)));
+        const Float4 pcx = z * loadFloat4(rotX + u) + tx;
+        const Float4 pcy = z * loadFloat4(rotY + u) + ty;
+        const Float4 pcz = z * loadFloat4(rotZ + u) + tz;
+        Float4 nx = pcx / pcz;
+        Float4 ny = pcy / pcz;
+        if (distorted_) {
+            const Float4 r2 = nx * nx + ny * ny;
+            const Float4 radial = one + r2 * (k1 + r2 * (k2 + r2 * k3));
+            const Float4 xd = nx * radial + two * p1 * nx * ny + p2 * (r2 + two * nx * nx);
+            const Float4 yd = ny * radial + p1 * (r2 + two * ny * ny) + two * p2 * nx * ny;
+            nx = xd;
+            ny = yd;
+        }
+        const Float4 uf = fx * nx + cx + half;
+        const Float4 vf = fy * ny + cy + half;
+        const Int4 inside = inRange & (pcz > zero) & (uf >= zero) & (vf >= zero) & (uf < colourW) & (vf < colourH);
+        outside -= inRange & ~inside;
+        const Int4 ui = __builtin_convertvector(select(inside, uf, zero), Int4);
+        const Int4 vi = __builtin_convertvector(select(inside, vf, zero), Int4);
+        const Int4 pixel = select(inside, vi * cw + ui, splat(static_cast<std::int32_t>(kNoColourPixel)));
+        std::memcpy(colourPixel + u, &pixel, sizeof pixel);
+        storeFloat4(colourZ + u, select(inside, pcz, loadFloat4(colourZ + u)));
+        for (int l = 0; l < 4; ++l) {
+            labelRow[u + l] = gatherLabels_ && inside[l] != 0 ? colourLabels.at(ui[l], vi[l])
+                                                               : std::uint8_t{kLabelBackground};
+        }
+    }
+    stats.noDepth += static_cast<std::uint32_t>(noDepth[0] + noDepth[1] + noDepth[2] + noDepth[3]);
+    stats.outOfRange += static_cast<std::uint32_t>(outOfRange[0] + outOfRange[1] + outOfRange[2] + outOfRange[3]);
+    stats.valid += static_cast<std::uint32_t>(valid[0] + valid[1] + valid[2] + valid[3]);
+    stats.outsideColour += static_cast<std::uint32_t>(outside[0] + outside[1] + outside[2] + outside[3]);
+    if (u < width_) registerPixels(depthRow, v, u, colourLabels, stats);
+}
+
 Expected<RegistrationStats> DepthRegistration::process(ConstDepthView depth,
                                                        ConstLabelView colourLabels) noexcept {
     if (labels_.empty()) {
@@ -153,7 +261,11 @@ Expected<RegistrationStats> DepthRegistration::process(ConstDepthView depth,
     PICKLINE_TRY(checkSize(colourLabels, colourWidth_, colourHeight_, "registration: label map"));
     RegistrationStats stats;
     for (int v = 0; v < height_; ++v) {
-        registerRow(depth.row(v), v, colourLabels, stats);
+        if (kernel_ == Kernel::kVector) {
+            registerRowLanes(depth.row(v), v, colourLabels, stats);
+        } else {
+            registerRow(depth.row(v), v, colourLabels, stats);
+        }
     }
     return stats;
 }

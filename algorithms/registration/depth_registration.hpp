@@ -29,6 +29,7 @@
 #include "algorithms/core/camera_model.hpp"
 #include "algorithms/core/error.hpp"
 #include "algorithms/core/image_view.hpp"
+#include "algorithms/core/kernel.hpp"
 #include "algorithms/core/rigid_transform.hpp"
 #include "algorithms/registration/colour_projection.hpp"
 #include "algorithms/registration/xyz_planes.hpp"
@@ -42,6 +43,11 @@ struct RegistrationParams {
     // needs only the XYZ planes and the projections (the colour grid) turns it off: the gather is
     // a random read of the colour label map per pixel. Off: alignedLabels() is all background.
     bool gatherLabels = true;
+    // Kernel::kVector: four depth pixels a step in float32 lanes (GCC vector types: one Advanced
+    // SIMD register on aarch64, SSE on x86_64), each lane the scalar expression in the same
+    // order, so the outputs are bit-identical; Kernel::kScalar: the plain per-pixel loop, kept as
+    // its reference (tests hold the two equal). Not in the paper.
+    Kernel kernel = Kernel::kVector;
 };
 
 struct RegistrationStats {
@@ -77,7 +83,14 @@ public:
 
 private:
     void registerRow(const std::uint16_t* depthRow, int v, ConstLabelView colourLabels,
-                     RegistrationStats& stats) noexcept;
+                     RegistrationStats& stats) noexcept {
+        registerPixels(depthRow, v, 0, colourLabels, stats);
+    }
+    // Pixels u0 .. width - 1 of row v, one at a time (the scalar kernel, and the vector one's tail).
+    void registerPixels(const std::uint16_t* depthRow, int v, int u0, ConstLabelView colourLabels,
+                        RegistrationStats& stats) noexcept;
+    void registerRowLanes(const std::uint16_t* depthRow, int v, ConstLabelView colourLabels,
+                          RegistrationStats& stats) noexcept;
 
     RegistrationParams params_{};
     int width_ = 0;
@@ -88,7 +101,11 @@ private:
     float minDepth_mm_ = 0.0f;
     float maxDepth_mm_ = 0.0f;
     bool gatherLabels_ = true;
-    // Colour camera, float copies.
+    Kernel kernel_ = Kernel::kVector;
+    // Colour camera, float copies (the projection's, for the lanes).
+    float fx_ = 0.0f, fy_ = 0.0f, cx_ = 0.0f, cy_ = 0.0f;
+    float k1_ = 0.0f, k2_ = 0.0f, p1_ = 0.0f, p2_ = 0.0f, k3_ = 0.0f;
+    bool distorted_ = false;
     ColourProjection projection_;
     float tx_ = 0.0f, ty_ = 0.0f, tz_ = 0.0f;
     // Per depth pixel: the unit-z ray in the depth frame (x, y; z = 1) and the same ray rotated

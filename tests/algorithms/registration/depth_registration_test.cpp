@@ -1,5 +1,6 @@
 #include "algorithms/registration/depth_registration.hpp"
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -236,6 +237,87 @@ TEST(DepthRegistration, KinectFrameIsBitIdenticalEverywhereAndDoesNotAllocate) {
     const std::uint64_t h = hashFrame(rig.reg);
     std::printf("golden: registration hash %llx\n", static_cast<unsigned long long>(h));
     EXPECT_EQ(h, kGoldenKinectHash);
+}
+
+// The lane kernel against its scalar reference: every output plane, the projections and the
+// counts identical, on random depth (zeros, out of range both ways, a width that leaves a tail of
+// one to three pixels for the scalar finish) and on a generated scene-like frame, with and
+// without distortion, a rotation and the label gather, over several frames (colourZ keeps what
+// earlier frames wrote where a pixel has no projection, so repeated frames check that too).
+struct KernelPair {
+    Rig vector, scalar;
+    KernelPair(const CameraModel& d, const CameraModel& c, const RigidTransform& t, bool gather)
+        : vector(d, c, t, params(Kernel::kVector, gather)), scalar(d, c, t, params(Kernel::kScalar, gather)) {}
+    static RegistrationParams params(Kernel k, bool gather) {
+        RegistrationParams p;
+        p.kernel = k;
+        p.gatherLabels = gather;
+        return p;
+    }
+    void expectEqual(const char* what) {
+        auto a = vector.run();
+        auto b = scalar.run();
+        ASSERT_TRUE(a && b) << what;
+        EXPECT_EQ(a->valid, b->valid) << what;
+        EXPECT_EQ(a->noDepth, b->noDepth) << what;
+        EXPECT_EQ(a->outOfRange, b->outOfRange) << what;
+        EXPECT_EQ(a->outsideColour, b->outsideColour) << what;
+        const int w = vector.reg.width(), h = vector.reg.height();
+        for (int v = 0; v < h; ++v) {
+            for (int u = 0; u < w; ++u) {
+                const std::size_t i = static_cast<std::size_t>(v * w + u);
+                ASSERT_EQ(std::memcmp(&vector.reg.xyz().x_mm.at(u, v), &scalar.reg.xyz().x_mm.at(u, v), 4), 0) << what << " " << u << "," << v;
+                ASSERT_EQ(std::memcmp(&vector.reg.xyz().y_mm.at(u, v), &scalar.reg.xyz().y_mm.at(u, v), 4), 0) << what;
+                ASSERT_EQ(std::memcmp(&vector.reg.xyz().z_mm.at(u, v), &scalar.reg.xyz().z_mm.at(u, v), 4), 0) << what;
+                ASSERT_EQ(vector.reg.alignedLabels().at(u, v), scalar.reg.alignedLabels().at(u, v)) << what;
+                ASSERT_EQ(vector.reg.colourPixels()[i], scalar.reg.colourPixels()[i]) << what << " " << u << "," << v;
+                ASSERT_EQ(std::memcmp(&vector.reg.colourZ()[i], &scalar.reg.colourZ()[i], 4), 0) << what;
+            }
+        }
+    }
+};
+
+TEST(DepthRegistration, VectorKernelEqualsScalarKernel) {
+    RigidTransform t;
+    const double a = 0.02;
+    t.rotation << std::sqrt(1 - a * a), 0, a, 0, 1, 0, -a, 0, std::sqrt(1 - a * a);
+    t.translation_mm = {52.0, 1.5, -2.0};
+    const std::array<double, 5> kinectDepth = {0.091, -0.271, 0.0005, -0.0003, 0.094};
+    const std::array<double, 5> kinectColour = {0.021, -0.034, 0.0002, 0.0001, 0.0};
+    Random rng(31);
+    for (const int width : {512, 509, 514, 3}) {
+        for (const bool distorted : {true, false}) {
+            for (const bool gather : {true, false}) {
+                const int height = width == 3 ? 5 : 424;
+                CameraModel d = camera(width, height, 365.1, distorted ? kinectDepth : std::array<double, 5>{});
+                CameraModel c = camera(1920, 1080, 1060.7, distorted ? kinectColour : std::array<double, 5>{});
+                KernelPair pair(d, c, distorted ? t : RigidTransform::identity(), gather);
+                for (int frame = 0; frame < 3; ++frame) {
+                    for (std::size_t i = 0; i < pair.vector.depthPixels.size(); ++i) {
+                        const std::uint32_t r = rng.below(10);
+                        const auto depth = static_cast<std::uint16_t>(
+                            r == 0 ? 0 : (r == 1 ? rng.below(600) : (r == 2 ? 1150 + rng.below(200) : 500 + rng.below(800))));
+                        pair.vector.depthPixels[i] = depth;
+                        pair.scalar.depthPixels[i] = depth;
+                    }
+                    pair.expectEqual("random");
+                }
+                // A scene-like frame: a tilted plane with a nearer disc and a hole in it.
+                for (int v = 0; v < height; ++v) {
+                    for (int u = 0; u < width; ++u) {
+                        const int du = u - width / 2, dv = v - height / 3;
+                        int depth = 700 + u / 2 + v / 3;
+                        if (du * du + dv * dv < 60 * 60) depth = 560 + (du + dv) / 4;
+                        if (du * du + dv * dv < 10 * 10) depth = 0;
+                        const auto i = static_cast<std::size_t>(v * width + u);
+                        pair.vector.depthPixels[i] = static_cast<std::uint16_t>(depth);
+                        pair.scalar.depthPixels[i] = static_cast<std::uint16_t>(depth);
+                    }
+                }
+                pair.expectEqual("generated");
+            }
+        }
+    }
 }
 
 }  // namespace
