@@ -47,6 +47,24 @@ Status ColourGridRegistration::configure(const ColourGridParams& params, const C
     if (!z) return std::unexpected(z.error());
     cellZ_ = *z;
 
+    // Colour pixel index -> grid cell: row = index / width as (index * m) >> 40 with
+    // m = floor(2^40 / width) + 1, exact for index < 2^24 and width <= 2^16 (the error
+    // index * (m - 2^40 / width) / 2^40 < 2^-16 stays below the 1 / width that the fraction of
+    // index / width is short of the next integer), then per-row and per-column tables.
+    if (static_cast<std::uint64_t>(colourWidth_) * static_cast<std::uint64_t>(colourHeight_) >= (1ull << 24) ||
+        colourWidth_ > (1 << 16)) {
+        return PICKLINE_FAIL(ErrorCode::kOutOfRange,
+                             "colour grid: colour image %dx%d beyond 2^24 pixels or 65536 columns",
+                             colourWidth_, colourHeight_);
+    }
+    rowDivisor_ = (std::uint64_t{1} << kDivisorShift) / static_cast<std::uint32_t>(colourWidth_) + 1;
+    auto rowCell = arena.allocate<std::uint32_t>(static_cast<std::size_t>(colourHeight_), "colour_grid.row_cell");
+    if (!rowCell) return std::unexpected(rowCell.error());
+    rowCell_ = *rowCell;
+    auto columnCell = arena.allocate<std::uint32_t>(static_cast<std::size_t>(colourWidth_), "colour_grid.column_cell");
+    if (!columnCell) return std::unexpected(columnCell.error());
+    columnCell_ = *columnCell;
+
     const int r = params.maxLookupRadius;
     const auto side = static_cast<std::size_t>(2 * r + 1);
     auto offsets = arena.allocate<Offset>(side * side, "colour_grid.offsets");
@@ -57,6 +75,12 @@ Status ColourGridRegistration::configure(const ColourGridParams& params, const C
     if (!within) return std::unexpected(within.error());
     offsetsWithin_ = *within;
     if (arena.isSizing()) return {};
+    for (int v = 0; v < colourHeight_; ++v) {
+        rowCell_[static_cast<std::size_t>(v)] = static_cast<std::uint32_t>((v / params.scale) * gridWidth_);
+    }
+    for (int u = 0; u < colourWidth_; ++u) {
+        columnCell_[static_cast<std::size_t>(u)] = static_cast<std::uint32_t>(u / params.scale);
+    }
     std::size_t n = 0;
     for (int dy = -r; dy <= r; ++dy) {
         for (int dx = -r; dx <= r; ++dx) {
@@ -202,10 +226,10 @@ void ColourGridRegistration::splatProjected(const XyzPlanes& xyz,
                                             std::span<const std::uint32_t> colourPixels,
                                             std::span<const float> colourZ,
                                             ColourGridStats& stats) noexcept {
-    const auto s = static_cast<std::uint32_t>(params_.scale);
     const auto cw = static_cast<std::uint32_t>(colourWidth_);
-    const auto gw = static_cast<std::size_t>(gridWidth_);
     const float* zs = xyz.z_mm.data();
+    const std::uint32_t* rowCell = rowCell_.data();
+    const std::uint32_t* columnCell = columnCell_.data();
     const std::size_t n = static_cast<std::size_t>(depthWidth_) * static_cast<std::size_t>(depthHeight_);
     for (std::size_t i = 0; i < n; ++i) {
         if (!hasDepth(zs[i])) continue;
@@ -214,9 +238,10 @@ void ColourGridRegistration::splatProjected(const XyzPlanes& xyz,
             ++stats.outside;
             continue;
         }
-        const std::uint32_t gx = (pixel % cw) / s;
-        const std::uint32_t gy = (pixel / cw) / s;
-        const std::size_t cell = static_cast<std::size_t>(gy) * gw + gx;
+        // pixel / cw by a multiply and shift (exact: see configure()), then the cell of that
+        // row and column from the tables.
+        const auto row = static_cast<std::uint32_t>((static_cast<std::uint64_t>(pixel) * rowDivisor_) >> kDivisorShift);
+        const std::size_t cell = static_cast<std::size_t>(rowCell[row]) + columnCell[pixel - row * cw];
         const float cz = colourZ[i];
         ++stats.samples;
         if (cellSample_[cell] == kNoSample || cz < cellZ_[cell]) {

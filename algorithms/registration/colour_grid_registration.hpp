@@ -118,6 +118,10 @@ private:
     std::span<float> cellZ_;               // colour-frame z of that sample
     std::span<Offset> offsets_;            // window offsets by increasing distance
     std::span<std::uint32_t> offsetsWithin_;  // offsets_ entries with r2 <= radius^2, per radius
+    static constexpr unsigned kDivisorShift = 40;
+    std::uint64_t rowDivisor_ = 1;          // colour index -> row by multiply and shift
+    std::span<std::uint32_t> rowCell_;      // per colour row: first cell of its grid row
+    std::span<std::uint32_t> columnCell_;   // per colour column: its grid column
 };
 
 }  // namespace pickline::registration

@@ -291,6 +291,51 @@ void thinning(benchmark::State& state, const char* workload, Kernel kernel) {
     state.counters["deleted"] = thin.stats().deleted;
 }
 
+// ---- registration ----------------------------------------------------------------------------
+
+// A Kinect V2 pair (512x424 depth, 1920x1080 colour, Brown-Conrady distortion on both, a 52 mm
+// baseline and a small rotation) and a depth frame of a tilted plane 600-1300 mm away with a nearer
+// disc, a hole and one pixel in 16 dropped: every branch of the registration (no depth, out of
+// range, outside the colour image) is taken. The same on x86_64 and aarch64.
+void registration(benchmark::State& state, Kernel kernel) {
+    CameraModel depth, colour;
+    depth.intrinsics = {512, 424, 365.1, 365.1, 257.3, 205.8, {0.091, -0.271, 0.0005, -0.0003, 0.094}};
+    colour.intrinsics = {1920, 1080, 1060.7, 1060.7, 959.5, 539.5, {0.021, -0.034, 0.0002, 0.0001, 0.0}};
+    RigidTransform colourFromDepth;
+    const double a = 0.01;
+    colourFromDepth.rotation << std::sqrt(1 - a * a), 0, a, 0, 1, 0, -a, 0, std::sqrt(1 - a * a);
+    colourFromDepth.translation_mm = {52.0, 1.5, -2.0};
+    std::vector<std::uint16_t> frame(512u * 424u);
+    Random random(kWorkloadSeed);
+    for (int v = 0; v < 424; ++v) {
+        for (int u = 0; u < 512; ++u) {
+            const int du = u - 300, dv = v - 180;
+            int z = 600 + u + v / 2;
+            if (du * du + dv * dv < 80 * 80) z = 560 + (du + dv) / 3;
+            if (du * du + dv * dv < 12 * 12 || random.below(16) == 0) z = 0;
+            frame[static_cast<std::size_t>(v * 512 + u)] = static_cast<std::uint16_t>(z);
+        }
+    }
+    const std::vector<std::uint8_t> labels(1920u * 1080u, kLabelTwig);
+    registration::DepthRegistration reg;
+    registration::RegistrationParams params;
+    params.kernel = kernel;
+    params.gatherLabels = false;  // as the litchi profile's colour grid runs it
+    auto arena = configureTwice("registration", [&](Arena& ar) {
+        return reg.configure(params, depth, colour, colourFromDepth, ar);
+    });
+    const auto in = ConstDepthView::packed(frame.data(), 512, 424);
+    const auto l = ConstLabelView::packed(labels.data(), 1920, 1080);
+    std::uint32_t valid = 0;
+    for (auto _ : state) {
+        auto r = reg.process(in, l);
+        if (!r) return failed(state, r.error());
+        valid = r->valid;
+        benchmark::ClobberMemory();
+    }
+    state.counters["valid"] = valid;
+}
+
 // ---- one replayed frame through the litchi image stages -------------------------------------
 
 struct ReplayFrames {
@@ -642,6 +687,8 @@ void registerStageBenchmarks() {
             Kernel::kScalar)
             ->Unit(benchmark::kMicrosecond);
     }
+    add("registration/kinect_v2", registration, Kernel::kVector)->Unit(benchmark::kMicrosecond);
+    add("registration_scalar/kinect_v2", registration, Kernel::kScalar)->Unit(benchmark::kMicrosecond);
     add("thinning_reference/mask_512x424", thinning<skeleton::ZhangSuenReference>,
         "mask_512x424", Kernel::kScalar)
         ->Unit(benchmark::kMicrosecond);
