@@ -97,21 +97,27 @@ Status ThickBranchRemoval::configure(const ThickBranchParams& params, float foca
     return {};
 }
 
-void ThickBranchRemoval::load(ConstLabelView labels) noexcept {
-    // Every pixel of the distance plane is written here and its frame zeroed; the reach plane is
-    // all zero between frames (process() clears what it set), so neither is filled whole.
+void ThickBranchRemoval::zeroFrameRows() noexcept {
     const auto s = static_cast<std::size_t>(stride_);
     std::fill_n(dist_.begin(), s, std::uint16_t{0});
     std::fill_n(dist_.begin() + static_cast<std::ptrdiff_t>(s * static_cast<std::size_t>(height_ + 1)), s,
                 std::uint16_t{0});
+}
+
+// Every pixel of the distance plane is written here and its frame zeroed; the reach plane is all
+// zero between frames (process() clears what it set), so neither is filled whole.
+void ThickBranchRemoval::loadRow(ConstLabelView labels, int y) noexcept {
     const std::uint8_t twig = params_.twigLabel;
-    for (int y = 0; y < height_; ++y) {
-        const std::uint8_t* in = labels.row(y);
-        std::uint16_t* d = dist_.data() + index(0, y);
-        d[-1] = 0;
-        d[width_] = 0;
-        for (int x = 0; x < width_; ++x) d[x] = in[x] == twig ? kFar : std::uint16_t{0};
-    }
+    const std::uint8_t* in = labels.row(y);
+    std::uint16_t* d = dist_.data() + index(0, y);
+    d[-1] = 0;
+    d[width_] = 0;
+    for (int x = 0; x < width_; ++x) d[x] = in[x] == twig ? kFar : std::uint16_t{0};
+}
+
+void ThickBranchRemoval::load(ConstLabelView labels) noexcept {
+    zeroFrameRows();
+    for (int y = 0; y < height_; ++y) loadRow(labels, y);
 }
 
 void ThickBranchRemoval::distanceTransform() noexcept {
@@ -143,147 +149,73 @@ void ThickBranchRemoval::distanceTransform() noexcept {
 }
 
 // Forward pass row y: first the previous row's three terms for every twig pixel (no dependency
-// along the row), then the left neighbour's term in a scan; backward passes mirror it.
-void ThickBranchRemoval::distanceTransformSplit() noexcept {
-    const auto s = static_cast<std::ptrdiff_t>(stride_);
+// along the row), then the left neighbour's term in a scan; the backward pass mirrors it.
+void ThickBranchRemoval::distanceRowForward(int y) noexcept {
     const int w = width_;
-    for (int y = 0; y < height_; ++y) {
-        std::uint16_t* d = dist_.data() + index(0, y);
-        const std::uint16_t* up = d - s;
-        verticalMin(d, up, w);
-        for (int x = 0; x < w; ++x) {
-            if (x + 4 <= w && zeroQuad(d + x)) {
-                x += 3;
-                continue;
-            }
-            if (d[x] == 0) continue;
-            d[x] = minPlus(d[x], d[x - 1], kStraight);
+    std::uint16_t* d = dist_.data() + index(0, y);
+    verticalMin(d, d - stride_, w);
+    for (int x = 0; x < w; ++x) {
+        if (x + 4 <= w && zeroQuad(d + x)) {
+            x += 3;
+            continue;
         }
-    }
-    for (int y = height_ - 1; y >= 0; --y) {
-        std::uint16_t* d = dist_.data() + index(0, y);
-        const std::uint16_t* down = d + s;
-        verticalMin(d, down, w);
-        for (int x = w - 1; x >= 0; --x) {
-            if (x >= 3 && zeroQuad(d + x - 3)) {
-                x -= 3;
-                continue;
-            }
-            if (d[x] == 0) continue;
-            d[x] = minPlus(d[x], d[x + 1], kStraight);
-        }
+        if (d[x] == 0) continue;
+        d[x] = minPlus(d[x], d[x - 1], kStraight);
     }
 }
 
-// Row by row as the plain passes, over the columns where the reach can be non-zero only: row y
-// gains values from row y -/+ 1 within that row's range widened by one, keeps its own, and the
-// scan along the row carries them on until they run out. Outside the ranges every value is 0 in
-// both forms, so the result is the same.
-void ThickBranchRemoval::reconstructSplit() noexcept {
-    const auto s = static_cast<std::ptrdiff_t>(stride_);
+void ThickBranchRemoval::distanceRowBackward(int y) noexcept {
     const int w = width_;
-    // max(r, o[x] - 3, o[x-1] - 4, o[x+1] - 4) over x in [lo, hi], each term only when positive.
-    auto fromRow = [](std::uint16_t* r, const std::uint16_t* o, int lo, int hi) {
-        for (int x = lo; x <= hi; ++x) {
-            const std::uint16_t a = std::max(minusOrZero(o[x], kStraight),
-                                             minusOrZero(std::max(o[x - 1], o[x + 1]), kDiagonal));
-            r[x] = std::max(r[x], a);
+    std::uint16_t* d = dist_.data() + index(0, y);
+    verticalMin(d, d + stride_, w);
+    for (int x = w - 1; x >= 0; --x) {
+        if (x >= 3 && zeroQuad(d + x - 3)) {
+            x -= 3;
+            continue;
         }
-    };
-    int prevLo = w, prevHi = -1;  // the previous row's range (empty)
-    for (int y = 0; y < height_; ++y) {
-        std::uint16_t* r = reach_.data() + index(0, y);
-        const auto row = static_cast<std::size_t>(y);
-        int lo = rowLo_[row], hi = rowHi_[row];  // the cores of the row
-        if (prevLo <= prevHi) {
-            const int a = std::max(0, prevLo - 1), b = std::min(w - 1, prevHi + 1);
-            fromRow(r, r - s, a, b);
-            lo = std::min(lo, a);
-            hi = std::max(hi, b);
-        }
-        if (lo <= hi) {
-            int x = lo + 1;
-            while (x < w && (x <= hi || r[x - 1] > kStraight)) {
-                if (r[x - 1] <= kStraight && x + 4 <= w && lowQuad(r + x)) {  // nothing to carry
-                    x += 4;
-                    continue;
-                }
-                r[x] = maxMinus(r[x], r[x - 1], kStraight);
-                ++x;
-            }
-            hi = x - 1;
-        }
-        rowLo_[row] = lo;
-        rowHi_[row] = hi;
-        prevLo = lo;
-        prevHi = hi;
-    }
-    prevLo = w;
-    prevHi = -1;
-    for (int y = height_ - 1; y >= 0; --y) {
-        std::uint16_t* r = reach_.data() + index(0, y);
-        const auto row = static_cast<std::size_t>(y);
-        int lo = rowLo_[row], hi = rowHi_[row];
-        if (prevLo <= prevHi) {
-            const int a = std::max(0, prevLo - 1), b = std::min(w - 1, prevHi + 1);
-            fromRow(r, r + s, a, b);
-            lo = std::min(lo, a);
-            hi = std::max(hi, b);
-        }
-        if (lo <= hi) {
-            int x = hi - 1;
-            while (x >= 0 && (x >= lo || r[x + 1] > kStraight)) {
-                if (r[x + 1] <= kStraight && x >= 3 && lowQuad(r + x - 3)) {
-                    x -= 4;
-                    continue;
-                }
-                r[x] = maxMinus(r[x], r[x + 1], kStraight);
-                --x;
-            }
-            lo = x + 1;
-        }
-        rowLo_[row] = lo;
-        rowHi_[row] = hi;
-        prevLo = lo;
-        prevHi = hi;
+        if (d[x] == 0) continue;
+        d[x] = minPlus(d[x], d[x + 1], kStraight);
     }
 }
 
-void ThickBranchRemoval::findCores(const DepthLookup& depth) noexcept {
+// The cores of row y (its distances final) seed its reach; rowLo_/rowHi_[y] get their columns.
+void ThickBranchRemoval::coresOfRow(int y, const DepthLookup& depth) noexcept {
     // d / 3 pixels * z / focal >= half-width  <=>  d * z >= 3 * half-width * focal.
     const float need = static_cast<float>(kStraight) * params_.coreHalfWidth_mm * focal_px_;
     const float farNeed = need / params_.farDepth_mm;  // smallest d that can be a core
     // A pixel wide enough at the nearest depth a lookup can give is a core whatever its depth.
     const float nearDepth = std::min(params_.nearDepth_mm, params_.fallbackDepth_mm);
     const auto margin = static_cast<std::uint32_t>(params_.marginPx) * kStraight;
-    for (int y = 0; y < height_; ++y) {
-        const std::uint16_t* d = dist_.data() + index(0, y);
-        std::uint16_t* r = reach_.data() + index(0, y);
-        int lo = width_, hi = -1;
-        for (int x = 0; x < width_; ++x) {
-            if (x + 4 <= width_ && zeroQuad(d + x)) {
-                x += 3;
-                continue;
-            }
-            const float dx = static_cast<float>(d[x]);
-            if (d[x] == 0 || dx < farNeed) continue;
-            if (!(nearDepth > 0.0f && dx * nearDepth >= need)) {
-                float z = 0.0f;
-                if (depth.depthAt != nullptr) {
-                    z = depth.depthAt(depth.context, x, y);
-                    ++stats_.lookups;
-                }
-                if (!(z > 0.0f)) z = params_.fallbackDepth_mm;
-                if (dx * z < need) continue;
-            }
-            ++stats_.corePixels;
-            r[x] = static_cast<std::uint16_t>(std::min<std::uint32_t>(d[x] + margin, 0xFFFEu));
-            lo = std::min(lo, x);
-            hi = x;
+    const std::uint16_t* d = dist_.data() + index(0, y);
+    std::uint16_t* r = reach_.data() + index(0, y);
+    int lo = width_, hi = -1;
+    for (int x = 0; x < width_; ++x) {
+        if (x + 4 <= width_ && zeroQuad(d + x)) {
+            x += 3;
+            continue;
         }
-        rowLo_[static_cast<std::size_t>(y)] = lo;
-        rowHi_[static_cast<std::size_t>(y)] = hi;
+        const float dx = static_cast<float>(d[x]);
+        if (d[x] == 0 || dx < farNeed) continue;
+        if (!(nearDepth > 0.0f && dx * nearDepth >= need)) {
+            float z = 0.0f;
+            if (depth.depthAt != nullptr) {
+                z = depth.depthAt(depth.context, x, y);
+                ++stats_.lookups;
+            }
+            if (!(z > 0.0f)) z = params_.fallbackDepth_mm;
+            if (dx * z < need) continue;
+        }
+        ++stats_.corePixels;
+        r[x] = static_cast<std::uint16_t>(std::min<std::uint32_t>(d[x] + margin, 0xFFFEu));
+        lo = std::min(lo, x);
+        hi = x;
     }
+    rowLo_[static_cast<std::size_t>(y)] = lo;
+    rowHi_[static_cast<std::size_t>(y)] = hi;
+}
+
+void ThickBranchRemoval::findCores(const DepthLookup& depth) noexcept {
+    for (int y = 0; y < height_; ++y) coresOfRow(y, depth);
 }
 
 void ThickBranchRemoval::reconstruct() noexcept {
@@ -312,6 +244,106 @@ void ThickBranchRemoval::reconstruct() noexcept {
     }
 }
 
+// One row of a split reconstruction pass, from the finished row `from` (y - 1 going down, y + 1
+// going up, whose range is [prevLo, prevHi]) over the columns the reach can have reached: the
+// row's own range (its cores, or the earlier pass) and the neighbour's widened by one, then the
+// scan along the row (rightwards going down, leftwards going up) while values last. Outside the
+// ranges every value is 0 in both forms, so the result is the plain passes'.
+void ThickBranchRemoval::reachRow(int y, int from, int& prevLo, int& prevHi) noexcept {
+    const int w = width_;
+    std::uint16_t* r = reach_.data() + index(0, y);
+    const std::uint16_t* o = r + (from - y) * stride_;
+    const auto row = static_cast<std::size_t>(y);
+    int lo = rowLo_[row], hi = rowHi_[row];
+    if (prevLo <= prevHi) {
+        // max(r, o[x] - 3, o[x-1] - 4, o[x+1] - 4), each term only when positive: uint16 lanes.
+        const int a = std::max(0, prevLo - 1), b = std::min(w - 1, prevHi + 1);
+        for (int x = a; x <= b; ++x) {
+            const std::uint16_t t = std::max(minusOrZero(o[x], kStraight),
+                                             minusOrZero(std::max(o[x - 1], o[x + 1]), kDiagonal));
+            r[x] = std::max(r[x], t);
+        }
+        lo = std::min(lo, a);
+        hi = std::max(hi, b);
+    }
+    if (lo <= hi && from < y) {
+        int x = lo + 1;
+        while (x < w && (x <= hi || r[x - 1] > kStraight)) {
+            if (r[x - 1] <= kStraight && x + 4 <= w && lowQuad(r + x)) {  // nothing to carry
+                x += 4;
+                continue;
+            }
+            r[x] = maxMinus(r[x], r[x - 1], kStraight);
+            ++x;
+        }
+        hi = x - 1;
+    } else if (lo <= hi) {
+        int x = hi - 1;
+        while (x >= 0 && (x >= lo || r[x + 1] > kStraight)) {
+            if (r[x + 1] <= kStraight && x >= 3 && lowQuad(r + x - 3)) {
+                x -= 4;
+                continue;
+            }
+            r[x] = maxMinus(r[x], r[x + 1], kStraight);
+            --x;
+        }
+        lo = x + 1;
+    }
+    rowLo_[row] = lo;
+    rowHi_[row] = hi;
+    prevLo = lo;
+    prevHi = hi;
+}
+
+// The labels of row y copied, twig pixels with reach removed inside the row's range.
+void ThickBranchRemoval::outputRow(ConstLabelView labels, LabelView out, int y) noexcept {
+    const std::uint8_t* in = labels.row(y);
+    std::uint8_t* o = out.row(y);
+    if (o != in) std::memcpy(o, in, static_cast<std::size_t>(width_));
+    const std::uint16_t* r = reach_.data() + index(0, y);
+    const int hi = rowHi_[static_cast<std::size_t>(y)];
+    for (int x = rowLo_[static_cast<std::size_t>(y)]; x <= hi; ++x) {
+        const bool removed = o[x] == params_.twigLabel && r[x] > 0;
+        stats_.removedPixels += removed ? 1u : 0u;
+        o[x] = removed ? params_.replaceLabel : o[x];
+    }
+}
+
+void ThickBranchRemoval::clearReachRow(int y) noexcept {
+    std::uint16_t* r = reach_.data() + index(0, y);
+    const int lo = rowLo_[static_cast<std::size_t>(y)], hi = rowHi_[static_cast<std::size_t>(y)];
+    if (lo <= hi) std::fill(r + lo, r + hi + 1, std::uint16_t{0});
+}
+
+// The split form in three sweeps over the rows, each row's steps while it is in cache: (1) load
+// and the distance's forward pass, going down; (2) its backward pass, the row's cores (its
+// distances are final then) and the reconstruction's upward pass, going up; (3) the downward
+// pass, the output and the clearing of the reach, going down. The reconstruction runs its two
+// passes upward first: with nothing in the way, both orders give every pixel the largest
+// R(core) - chamfer distance (a best path can take its moves of either pass first).
+void ThickBranchRemoval::processSplit(ConstLabelView labels, LabelView out,
+                                      const DepthLookup& depth) noexcept {
+    zeroFrameRows();
+    for (int y = 0; y < height_; ++y) {
+        loadRow(labels, y);
+        distanceRowForward(y);
+    }
+    int lo = width_, hi = -1;
+    for (int y = height_ - 1; y >= 0; --y) {
+        distanceRowBackward(y);
+        coresOfRow(y, depth);
+        reachRow(y, y + 1, lo, hi);
+    }
+    lo = width_;
+    hi = -1;
+    for (int y = 0; y < height_; ++y) {
+        reachRow(y, y - 1, lo, hi);
+        outputRow(labels, out, y);
+        if (y > 0) clearReachRow(y - 1);  // row y has read it
+    }
+    clearReachRow(height_ - 1);
+}
+
 Status ThickBranchRemoval::process(ConstLabelView labels, LabelView out,
                                    const DepthLookup& depth) noexcept {
     if (labels.width() > maxWidth_ || labels.height() > maxHeight_ || labels.empty()) {
@@ -324,34 +356,19 @@ Status ThickBranchRemoval::process(ConstLabelView labels, LabelView out,
     height_ = labels.height();
     stride_ = width_ + 2;
     stats_ = {};
+    if (params_.splitPasses) {
+        processSplit(labels, out, depth);
+        return {};
+    }
     load(labels);
-    if (params_.splitPasses) {
-        distanceTransformSplit();
-    } else {
-        distanceTransform();
-    }
+    distanceTransform();
     findCores(depth);
-    if (params_.splitPasses) {
-        reconstructSplit();
-    } else {
-        reconstruct();
-        std::fill_n(rowLo_.begin(), height_, 0);
-        std::fill_n(rowHi_.begin(), height_, width_ - 1);
-    }
-    // The labels copied, then twig pixels with reach removed inside each row's range, where the
-    // reach plane is cleared for the next frame as it is read.
+    reconstruct();
+    std::fill_n(rowLo_.begin(), height_, 0);
+    std::fill_n(rowHi_.begin(), height_, width_ - 1);
     for (int y = 0; y < height_; ++y) {
-        const std::uint8_t* in = labels.row(y);
-        std::uint8_t* o = out.row(y);
-        if (o != in) std::memcpy(o, in, static_cast<std::size_t>(width_));
-        std::uint16_t* r = reach_.data() + index(0, y);
-        const int hi = rowHi_[static_cast<std::size_t>(y)];
-        for (int x = rowLo_[static_cast<std::size_t>(y)]; x <= hi; ++x) {
-            const bool removed = o[x] == params_.twigLabel && r[x] > 0;
-            stats_.removedPixels += removed ? 1u : 0u;
-            o[x] = removed ? params_.replaceLabel : o[x];
-            r[x] = 0;
-        }
+        outputRow(labels, out, y);
+        clearReachRow(y);
     }
     return {};
 }

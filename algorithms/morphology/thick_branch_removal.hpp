@@ -23,8 +23,10 @@
 // The raster passes run row by row: the three terms from the row before are independent across
 // the row and vectorise; the term along the row is then a short scalar scan (splitPasses; the
 // plain passes are kept as the reference). min and max are associative, so both give the same.
-// The split reconstruction also works per row only over the columns the reach can have reached
-// (the cores' columns and the neighbouring row's range, carried along the row while it lasts).
+// The split form also works per row only over the columns the reach can have reached (the cores'
+// columns and the neighbouring row's range, carried along the row while it lasts), and fuses the
+// passes into three sweeps over the rows (process() in the .cpp), each row's steps done while it
+// is in cache.
 //
 // O(pixels), fixed memory (two uint16 planes, padded by one pixel). Integer arithmetic except the
 // width test (float, fixed order): bit-identical on x86_64 and aarch64.
@@ -86,12 +88,19 @@ public:
     const ThickBranchStats& stats() const noexcept { return stats_; }
 
 private:
+    void zeroFrameRows() noexcept;
+    void loadRow(ConstLabelView labels, int y) noexcept;
     void load(ConstLabelView labels) noexcept;
     void distanceTransform() noexcept;
-    void distanceTransformSplit() noexcept;
-    void reconstructSplit() noexcept;
+    void distanceRowForward(int y) noexcept;
+    void distanceRowBackward(int y) noexcept;
+    void coresOfRow(int y, const DepthLookup& depth) noexcept;
     void findCores(const DepthLookup& depth) noexcept;
     void reconstruct() noexcept;
+    void reachRow(int y, int from, int& prevLo, int& prevHi) noexcept;
+    void outputRow(ConstLabelView labels, LabelView out, int y) noexcept;
+    void clearReachRow(int y) noexcept;
+    void processSplit(ConstLabelView labels, LabelView out, const DepthLookup& depth) noexcept;
     std::size_t index(int x, int y) const noexcept {
         return static_cast<std::size_t>(y + 1) * static_cast<std::size_t>(stride_) +
                static_cast<std::size_t>(x + 1);

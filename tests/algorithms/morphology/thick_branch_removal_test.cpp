@@ -109,12 +109,25 @@ TEST(ThickBranchRemoval, InPlaceEqualsSeparateOutputAndAllocatesNothing) {
     EXPECT_EQ(inPlace.px, out.px);
 }
 
-// Random blobs of twig (discs of radius 1-20 cells) and fruit, at random depths: the split passes
-// give the plain passes' output pixel for pixel.
+// Random bars and blobs of twig (discs of radius 1-20 cells) and fruit, at random depths: the split
+// passes (fused sweeps, row ranges, the reconstruction's passes in the other order) give the plain
+// passes' output pixel for pixel.
 TEST(ThickBranchRemoval, SplitPassesEqualThePlainPasses) {
     Random random(77);
-    for (int trial = 0; trial < 20; ++trial) {
+    for (int trial = 0; trial < 60; ++trial) {
         Map in;
+        // Thick bars across the map (main branches running off its edges), then the blobs.
+        const int bars = static_cast<int>(random.below(4));
+        for (int b = 0; b < bars; ++b) {
+            const int y0 = static_cast<int>(random.below(kH)), y1 = static_cast<int>(random.below(kH));
+            const int half = 1 + static_cast<int>(random.below(10));
+            for (int x = 0; x < kW; ++x) {
+                const int yc = y0 + (y1 - y0) * x / kW;
+                for (int y = std::max(0, yc - half); y <= std::min(kH - 1, yc + half); ++y) {
+                    in.px[static_cast<std::size_t>(y * kW + x)] = kLabelTwig;
+                }
+            }
+        }
         const int blobs = 5 + static_cast<int>(random.below(40));
         for (int b = 0; b < blobs; ++b) {
             const int cx = static_cast<int>(random.below(kW)), cy = static_cast<int>(random.below(kH));
