@@ -289,6 +289,25 @@ void ThickBranchRemoval::reachRow(int y, int from, int& prevLo, int& prevHi) noe
         }
         lo = x + 1;
     }
+    // Trimmed to the non-zero values, so that a range shrinks where the reach runs out.
+    while (lo <= hi && r[lo] == 0) {
+        if (lo + 4 <= hi && zeroQuad(r + lo)) {
+            lo += 4;
+        } else {
+            ++lo;
+        }
+    }
+    while (hi >= lo && r[hi] == 0) {
+        if (hi - 4 >= lo && zeroQuad(r + hi - 3)) {
+            hi -= 4;
+        } else {
+            --hi;
+        }
+    }
+    if (lo > hi) {
+        lo = w;
+        hi = -1;
+    }
     rowLo_[row] = lo;
     rowHi_[row] = hi;
     prevLo = lo;
