@@ -161,6 +161,7 @@ namespace {
 
 using Float4 = float __attribute__((vector_size(16)));
 using Int4 = std::int32_t __attribute__((vector_size(16)));
+using Count4 = std::uint16_t __attribute__((vector_size(8)));
 
 inline Float4 loadFloat4(const float* p) noexcept {
     Float4 v;
@@ -207,7 +208,9 @@ void DepthRegistration::registerRowLanes(const std::uint16_t* depthRow, int v,
     Int4 noDepth = splat(0), outOfRange = splat(0), valid = splat(0), outside = splat(0);
     int u = 0;
     for (; u + 4 <= width_; u += 4) {
-        const Int4 count = Int4{depthRow[u], depthRow[u + 1], depthRow[u + 2], depthRow[u + 3]};
+        Count4 counts;
+        std::memcpy(&counts, depthRow + u, sizeof counts);
+        const Int4 count = __builtin_convertvector(counts, Int4);
         const Float4 z = __builtin_convertvector(count, Float4) * unit;
         const Int4 none = count == splat(0);
         const Int4 inRange = ~none & (z >= lo) & (z <= hi);
@@ -239,9 +242,12 @@ void DepthRegistration::registerRowLanes(const std::uint16_t* depthRow, int v,
         const Int4 pixel = select(inside, vi * cw + ui, splat(static_cast<std::int32_t>(kNoColourPixel)));
         std::memcpy(colourPixel + u, &pixel, sizeof pixel);
         storeFloat4(colourZ + u, select(inside, pcz, loadFloat4(colourZ + u)));
-        for (int l = 0; l < 4; ++l) {
-            labelRow[u + l] = gatherLabels_ && inside[l] != 0 ? colourLabels.at(ui[l], vi[l])
-                                                               : std::uint8_t{kLabelBackground};
+        if (gatherLabels_) {
+            for (int l = 0; l < 4; ++l) {
+                labelRow[u + l] = inside[l] != 0 ? colourLabels.at(ui[l], vi[l]) : std::uint8_t{kLabelBackground};
+            }
+        } else {
+            std::memset(labelRow + u, kLabelBackground, 4);
         }
     }
     stats.noDepth += static_cast<std::uint32_t>(noDepth[0] + noDepth[1] + noDepth[2] + noDepth[3]);
