@@ -93,6 +93,12 @@ Status ThickBranchRemoval::configure(const ThickBranchParams& params, float foca
     auto rowHi = arena.allocate<std::int32_t>(static_cast<std::size_t>(maxHeight), "thick_branches.row_hi");
     if (!rowHi) return std::unexpected(rowHi.error());
     rowHi_ = *rowHi;
+    auto twigLo = arena.allocate<std::int32_t>(static_cast<std::size_t>(maxHeight), "thick_branches.twig_lo");
+    if (!twigLo) return std::unexpected(twigLo.error());
+    twigLo_ = *twigLo;
+    auto twigHi = arena.allocate<std::int32_t>(static_cast<std::size_t>(maxHeight), "thick_branches.twig_hi");
+    if (!twigHi) return std::unexpected(twigHi.error());
+    twigHi_ = *twigHi;
     if (!arena.isSizing()) std::fill(reach_.begin(), reach_.end(), std::uint16_t{0});
     return {};
 }
@@ -113,6 +119,16 @@ void ThickBranchRemoval::loadRow(ConstLabelView labels, int y) noexcept {
     d[-1] = 0;
     d[width_] = 0;
     for (int x = 0; x < width_; ++x) d[x] = in[x] == twig ? kFar : std::uint16_t{0};
+    // The row's twig columns [lo, hi]: the distance passes need look no further along it.
+    int lo = 0, hi = width_ - 1;
+    while (lo <= hi && (lo + 8 <= width_ ? zeroQuad(d + lo) && zeroQuad(d + lo + 4) : d[lo] == 0)) {
+        lo += lo + 8 <= width_ ? 8 : 1;
+    }
+    while (hi >= lo && (hi >= 7 ? zeroQuad(d + hi - 3) && zeroQuad(d + hi - 7) : d[hi] == 0)) {
+        hi -= hi >= 7 ? 8 : 1;
+    }
+    twigLo_[static_cast<std::size_t>(y)] = lo;
+    twigHi_[static_cast<std::size_t>(y)] = hi;
 }
 
 void ThickBranchRemoval::load(ConstLabelView labels) noexcept {
@@ -151,10 +167,12 @@ void ThickBranchRemoval::distanceTransform() noexcept {
 // Forward pass row y: first the previous row's three terms for every twig pixel (no dependency
 // along the row), then the left neighbour's term in a scan; the backward pass mirrors it.
 void ThickBranchRemoval::distanceRowForward(int y) noexcept {
-    const int w = width_;
+    const int lo = twigLo_[static_cast<std::size_t>(y)];
+    const int w = twigHi_[static_cast<std::size_t>(y)] + 1;
+    if (lo >= w) return;
     std::uint16_t* d = dist_.data() + index(0, y);
-    verticalMin(d, d - stride_, w);
-    for (int x = 0; x < w; ++x) {
+    verticalMin(d + lo, d + lo - stride_, w - lo);
+    for (int x = lo; x < w; ++x) {
         if (x + 4 <= w && zeroQuad(d + x)) {
             x += 3;
             continue;
@@ -165,11 +183,13 @@ void ThickBranchRemoval::distanceRowForward(int y) noexcept {
 }
 
 void ThickBranchRemoval::distanceRowBackward(int y) noexcept {
-    const int w = width_;
+    const int lo = twigLo_[static_cast<std::size_t>(y)];
+    const int w = twigHi_[static_cast<std::size_t>(y)] + 1;
+    if (lo >= w) return;
     std::uint16_t* d = dist_.data() + index(0, y);
-    verticalMin(d, d + stride_, w);
-    for (int x = w - 1; x >= 0; --x) {
-        if (x >= 3 && zeroQuad(d + x - 3)) {
+    verticalMin(d + lo, d + lo + stride_, w - lo);
+    for (int x = w - 1; x >= lo; --x) {
+        if (x >= lo + 3 && zeroQuad(d + x - 3)) {
             x -= 3;
             continue;
         }
@@ -189,8 +209,9 @@ void ThickBranchRemoval::coresOfRow(int y, const DepthLookup& depth) noexcept {
     const std::uint16_t* d = dist_.data() + index(0, y);
     std::uint16_t* r = reach_.data() + index(0, y);
     int lo = width_, hi = -1;
-    for (int x = 0; x < width_; ++x) {
-        if (x + 4 <= width_ && zeroQuad(d + x)) {
+    const int end = twigHi_[static_cast<std::size_t>(y)] + 1;
+    for (int x = twigLo_[static_cast<std::size_t>(y)]; x < end; ++x) {
+        if (x + 4 <= end && zeroQuad(d + x)) {
             x += 3;
             continue;
         }

@@ -115,6 +115,8 @@ private:
                                       // between frames
     std::span<std::int32_t> rowLo_;   // per row: columns [lo, hi] outside which reach is 0
     std::span<std::int32_t> rowHi_;
+    std::span<std::int32_t> twigLo_;  // per row: columns [lo, hi] holding its twig pixels
+    std::span<std::int32_t> twigHi_;
     ThickBranchStats stats_;
 };
 
