@@ -1,3 +1,4 @@
+#include <algorithm>
 #include "algorithms/morphology/fruitless_twig_filter.hpp"
 
 #include <gtest/gtest.h>
@@ -147,6 +148,47 @@ TEST(FruitlessTwigFilter, EqualsTheLiteralStepsOnRandomMaps) {
         params.windowSize = 1 + 2 * static_cast<int>(seed % 5);
         ASSERT_EQ(filter(in, params), referenceFilter(in, params)) << "seed " << seed << test::imageToText(in);
     }
+}
+
+// The reported box is the bounding box of the output's twig pixels, empty when there is none.
+TEST(FruitlessTwigFilter, ReportsTheBoundingBoxOfTheKeptTwigs) {
+    int empty = 0;
+    for (std::uint64_t seed = 1; seed <= 120; ++seed) {
+        Random random(seed);
+        const int w = 1 + static_cast<int>(random.below(70));
+        const int h = 1 + static_cast<int>(random.below(40));
+        TestImage in(w, h);
+        const double pTwig = random.uniform(0.0, 0.3), pFruit = random.uniform(0.0, 0.01);
+        for (auto& v : in.pixels) {
+            const double u = random.uniform();
+            v = u < pTwig ? 2 : u < pTwig + pFruit ? 1 : 0;
+        }
+        auto stage = test::configureStage<FruitlessTwigFilter>(FruitlessTwigParams{}, w, h);
+        TestImage out(w, h);
+        ASSERT_TRUE(stage.stage.process(in.view(), out.view()));
+        int x0 = w, y0 = h, x1 = -1, y1 = -1;
+        for (int y = 0; y < h; ++y) {
+            for (int x = 0; x < w; ++x) {
+                if (out.pixels[static_cast<std::size_t>(y * w + x)] == 0) continue;
+                x0 = std::min(x0, x);
+                x1 = std::max(x1, x);
+                y0 = std::min(y0, y);
+                y1 = std::max(y1, y);
+            }
+        }
+        const FruitlessTwigStats& s = stage.stage.stats();
+        if (x1 < 0) {
+            ++empty;
+            EXPECT_LT(s.keptX1, s.keptX0) << "seed " << seed;
+            continue;
+        }
+        EXPECT_EQ(s.keptX0, x0) << "seed " << seed;
+        EXPECT_EQ(s.keptX1, x1) << "seed " << seed;
+        EXPECT_EQ(s.keptY0, y0) << "seed " << seed;
+        EXPECT_EQ(s.keptY1, y1) << "seed " << seed;
+    }
+    EXPECT_GT(empty, 0);   // both cases occur
+    EXPECT_LT(empty, 120);
 }
 
 TEST(FruitlessTwigFilter, DropsTheFruitlessTwigsOfAScene) {
