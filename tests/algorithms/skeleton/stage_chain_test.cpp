@@ -102,6 +102,30 @@ TEST(StageChain, D435iSceneGivesTheSameMasksEverywhere) {
                                   0x7c0de67c52e8eb1dULL, 0xcf921adf56fcd52aULL});
 }
 
+// As the litchi pipeline runs them: thinning, burrs and pruning in place on the bounding box of
+// the twigs the fruitless-twig filter kept (a strided view into the full mask) give the full
+// mask's result, the box framed by the image's own background on every side or none.
+TEST(StageChain, LaterStagesOnTheKeptBoxEqualTheFullMask) {
+    for (const std::uint64_t seed : {1u, 3u, 11u}) {
+        test::TwigSceneParams params;
+        params.seed = seed;
+        StageChain chain(512, 424);
+        ASSERT_TRUE(chain.run(test::makeTwigScene(params)));
+        const morphology::FruitlessTwigStats& kept = chain.twigFilter.stage.stats();
+        ASSERT_LE(kept.keptX0, kept.keptX1);
+        TestImage boxed = chain.twigs;
+        const LabelView full = boxed.view();
+        const LabelView box = LabelView::unchecked(full.row(kept.keptY0) + kept.keptX0,
+                                                   kept.keptX1 - kept.keptX0 + 1,
+                                                   kept.keptY1 - kept.keptY0 + 1, full.strideBytes());
+        EXPECT_LT(box.pixelCount(), full.pixelCount());  // a box that leaves something out
+        ASSERT_TRUE(chain.thinning.stage.process(box, box));
+        ASSERT_TRUE(chain.burrRemoval.stage.process(box, box));
+        ASSERT_TRUE(chain.pruning.stage.process(box, box));
+        EXPECT_EQ(boxed, chain.pruned) << "seed " << seed;
+    }
+}
+
 TEST(StageChain, AllocatesNothingPerFrameAfterWarmUp) {
     StageChain chain(848, 480);
     test::TwigSceneParams params;
