@@ -8,7 +8,7 @@
 # kernels beside their *_scalar references)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-filter="${1:-^(grid_build|dbscan|dbscan_scalar|dbscan_adaptive|pca_lines|thinning|thinning_scalar)/}"
+filter="${1:-^(grid_build|dbscan|dbscan_scalar|dbscan_adaptive|pca_lines|thinning|thinning_scalar|registration|registration_scalar)/}"
 tools/setup/install-deps.sh host aarch64 >/dev/null
 [ -f build/aarch64/build.ninja ] || cmake --preset aarch64 >/dev/null
 cmake --build build/aarch64 --target pickline-bench
