@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace pickline::morphology {
 
@@ -9,11 +10,43 @@ namespace {
 
 constexpr std::uint16_t kStraight = 3;  // chamfer 3-4: thirds of a pixel
 constexpr std::uint16_t kDiagonal = 4;
-constexpr std::uint16_t kFar = 0xFFFF;
+// "Not reached yet": above every finite distance (at most 3 * 8192 on the largest map) and low
+// enough that kFar + kDiagonal fits 16 bits, so the split passes add and compare in uint16 lanes.
+constexpr std::uint16_t kFar = 0xFFFF - kDiagonal;
 
 inline std::uint16_t minPlus(std::uint16_t a, std::uint16_t b, std::uint16_t w) noexcept {
     const std::uint32_t bw = static_cast<std::uint32_t>(b) + w;
     return static_cast<std::uint16_t>(std::min<std::uint32_t>(a, bw));
+}
+
+// Four consecutive values all zero (one 64-bit load): the scans skip background this way.
+inline bool zeroQuad(const std::uint16_t* p) noexcept {
+    std::uint64_t v;
+    std::memcpy(&v, p, sizeof v);
+    return v == 0;
+}
+
+// d[x] = min(d[x], o[x] + 3, o[x -/+ 1] + 4) where d[x] != 0: uint16 throughout (values <= kFar,
+// so nothing wraps), eight or more lanes a vector.
+inline void verticalMin(std::uint16_t* d, const std::uint16_t* o, int w) noexcept {
+    for (int x = 0; x < w; ++x) {
+        const auto side = static_cast<std::uint16_t>(std::min(o[x - 1], o[x + 1]) + kDiagonal);
+        const auto a = std::min(static_cast<std::uint16_t>(o[x] + kStraight), side);
+        const std::uint16_t v = std::min(d[x], a);
+        d[x] = d[x] == 0 ? std::uint16_t{0} : v;
+    }
+}
+
+// v - w, or 0 when v <= w: the saturating subtraction of the vector units.
+inline std::uint16_t minusOrZero(std::uint16_t v, std::uint16_t w) noexcept {
+    return v > w ? static_cast<std::uint16_t>(v - w) : std::uint16_t{0};
+}
+
+// Four consecutive values all at most kStraight: nothing to carry along a row from them.
+inline bool lowQuad(const std::uint16_t* p) noexcept {
+    std::uint64_t v;
+    std::memcpy(&v, p, sizeof v);
+    return (v & 0xFFFCFFFCFFFCFFFCull) == 0;
 }
 
 inline std::uint16_t maxMinus(std::uint16_t a, std::uint16_t b, std::uint16_t w) noexcept {
@@ -54,19 +87,53 @@ Status ThickBranchRemoval::configure(const ThickBranchParams& params, float foca
     auto reach = arena.allocate<std::uint16_t>(padded, "thick_branches.reach");
     if (!reach) return std::unexpected(reach.error());
     reach_ = *reach;
+    auto rowLo = arena.allocate<std::int32_t>(static_cast<std::size_t>(maxHeight), "thick_branches.row_lo");
+    if (!rowLo) return std::unexpected(rowLo.error());
+    rowLo_ = *rowLo;
+    auto rowHi = arena.allocate<std::int32_t>(static_cast<std::size_t>(maxHeight), "thick_branches.row_hi");
+    if (!rowHi) return std::unexpected(rowHi.error());
+    rowHi_ = *rowHi;
+    auto twigLo = arena.allocate<std::int32_t>(static_cast<std::size_t>(maxHeight), "thick_branches.twig_lo");
+    if (!twigLo) return std::unexpected(twigLo.error());
+    twigLo_ = *twigLo;
+    auto twigHi = arena.allocate<std::int32_t>(static_cast<std::size_t>(maxHeight), "thick_branches.twig_hi");
+    if (!twigHi) return std::unexpected(twigHi.error());
+    twigHi_ = *twigHi;
+    if (!arena.isSizing()) std::fill(reach_.begin(), reach_.end(), std::uint16_t{0});
     return {};
 }
 
-void ThickBranchRemoval::load(ConstLabelView labels) noexcept {
-    std::fill(dist_.begin(), dist_.begin() + static_cast<std::ptrdiff_t>(stride_ * (height_ + 2)),
-              std::uint16_t{0});
-    std::fill(reach_.begin(), reach_.begin() + static_cast<std::ptrdiff_t>(stride_ * (height_ + 2)),
-              std::uint16_t{0});
-    for (int y = 0; y < height_; ++y) {
-        const std::uint8_t* in = labels.row(y);
-        std::uint16_t* d = dist_.data() + index(0, y);
-        for (int x = 0; x < width_; ++x) d[x] = in[x] == params_.twigLabel ? kFar : 0;
+void ThickBranchRemoval::zeroFrameRows() noexcept {
+    const auto s = static_cast<std::size_t>(stride_);
+    std::fill_n(dist_.begin(), s, std::uint16_t{0});
+    std::fill_n(dist_.begin() + static_cast<std::ptrdiff_t>(s * static_cast<std::size_t>(height_ + 1)), s,
+                std::uint16_t{0});
+}
+
+// Every pixel of the distance plane is written here and its frame zeroed; the reach plane is all
+// zero between frames (process() clears what it set), so neither is filled whole.
+void ThickBranchRemoval::loadRow(ConstLabelView labels, int y) noexcept {
+    const std::uint8_t twig = params_.twigLabel;
+    const std::uint8_t* in = labels.row(y);
+    std::uint16_t* d = dist_.data() + index(0, y);
+    d[-1] = 0;
+    d[width_] = 0;
+    for (int x = 0; x < width_; ++x) d[x] = in[x] == twig ? kFar : std::uint16_t{0};
+    // The row's twig columns [lo, hi]: the distance passes need look no further along it.
+    int lo = 0, hi = width_ - 1;
+    while (lo <= hi && (lo + 8 <= width_ ? zeroQuad(d + lo) && zeroQuad(d + lo + 4) : d[lo] == 0)) {
+        lo += lo + 8 <= width_ ? 8 : 1;
     }
+    while (hi >= lo && (hi >= 7 ? zeroQuad(d + hi - 3) && zeroQuad(d + hi - 7) : d[hi] == 0)) {
+        hi -= hi >= 7 ? 8 : 1;
+    }
+    twigLo_[static_cast<std::size_t>(y)] = lo;
+    twigHi_[static_cast<std::size_t>(y)] = hi;
+}
+
+void ThickBranchRemoval::load(ConstLabelView labels) noexcept {
+    zeroFrameRows();
+    for (int y = 0; y < height_; ++y) loadRow(labels, y);
 }
 
 void ThickBranchRemoval::distanceTransform() noexcept {
@@ -98,81 +165,59 @@ void ThickBranchRemoval::distanceTransform() noexcept {
 }
 
 // Forward pass row y: first the previous row's three terms for every twig pixel (no dependency
-// along the row), then the left neighbour's term in a scan; backward passes mirror it.
-void ThickBranchRemoval::distanceTransformSplit() noexcept {
-    const auto s = static_cast<std::ptrdiff_t>(stride_);
-    const int w = width_;
-    for (int y = 0; y < height_; ++y) {
-        std::uint16_t* d = dist_.data() + index(0, y);
-        const std::uint16_t* up = d - s;
-        for (int x = 0; x < w; ++x) {
-            const std::uint32_t a = std::min<std::uint32_t>(up[x] + kStraight,
-                                                            std::min<std::uint32_t>(up[x - 1], up[x + 1]) + kDiagonal);
-            const std::uint16_t v = static_cast<std::uint16_t>(std::min<std::uint32_t>(d[x], a));
-            d[x] = d[x] == 0 ? std::uint16_t{0} : v;
+// along the row), then the left neighbour's term in a scan; the backward pass mirrors it.
+void ThickBranchRemoval::distanceRowForward(int y) noexcept {
+    const int lo = twigLo_[static_cast<std::size_t>(y)];
+    const int w = twigHi_[static_cast<std::size_t>(y)] + 1;
+    if (lo >= w) return;
+    std::uint16_t* d = dist_.data() + index(0, y);
+    verticalMin(d + lo, d + lo - stride_, w - lo);
+    for (int x = lo; x < w; ++x) {
+        if (x + 4 <= w && zeroQuad(d + x)) {
+            x += 3;
+            continue;
         }
-        for (int x = 0; x < w; ++x) {
-            if (d[x] == 0) continue;
-            d[x] = minPlus(d[x], d[x - 1], kStraight);
-        }
-    }
-    for (int y = height_ - 1; y >= 0; --y) {
-        std::uint16_t* d = dist_.data() + index(0, y);
-        const std::uint16_t* down = d + s;
-        for (int x = 0; x < w; ++x) {
-            const std::uint32_t a = std::min<std::uint32_t>(down[x] + kStraight,
-                                                            std::min<std::uint32_t>(down[x - 1], down[x + 1]) + kDiagonal);
-            const std::uint16_t v = static_cast<std::uint16_t>(std::min<std::uint32_t>(d[x], a));
-            d[x] = d[x] == 0 ? std::uint16_t{0} : v;
-        }
-        for (int x = w - 1; x >= 0; --x) {
-            if (d[x] == 0) continue;
-            d[x] = minPlus(d[x], d[x + 1], kStraight);
-        }
+        if (d[x] == 0) continue;
+        d[x] = minPlus(d[x], d[x - 1], kStraight);
     }
 }
 
-void ThickBranchRemoval::reconstructSplit() noexcept {
-    const auto s = static_cast<std::ptrdiff_t>(stride_);
-    const int w = width_;
-    // Returns the row's largest value: a row whose values are all <= kStraight cannot change
-    // along itself (every r[x-1] - 3 <= 0), so its scan is skipped. Most rows hold no thick branch.
-    auto fromRow = [w](std::uint16_t* r, const std::uint16_t* o) {
-        int top = 0;
-        for (int x = 0; x < w; ++x) {
-            // max(r, o[x] - 3, o[x-1] - 4, o[x+1] - 4), each term only when positive.
-            const int a = std::max(static_cast<int>(o[x]) - static_cast<int>(kStraight),
-                                   std::max(static_cast<int>(o[x - 1]), static_cast<int>(o[x + 1])) -
-                                       static_cast<int>(kDiagonal));
-            const int v = std::max(static_cast<int>(r[x]), a);
-            r[x] = static_cast<std::uint16_t>(v);
-            top = std::max(top, v);
+void ThickBranchRemoval::distanceRowBackward(int y) noexcept {
+    const int lo = twigLo_[static_cast<std::size_t>(y)];
+    const int w = twigHi_[static_cast<std::size_t>(y)] + 1;
+    if (lo >= w) return;
+    std::uint16_t* d = dist_.data() + index(0, y);
+    verticalMin(d + lo, d + lo + stride_, w - lo);
+    for (int x = w - 1; x >= lo; --x) {
+        if (x >= lo + 3 && zeroQuad(d + x - 3)) {
+            x -= 3;
+            continue;
         }
-        return top;
-    };
-    for (int y = 0; y < height_; ++y) {
-        std::uint16_t* r = reach_.data() + index(0, y);
-        if (fromRow(r, r - s) <= static_cast<int>(kStraight)) continue;
-        for (int x = 0; x < w; ++x) r[x] = maxMinus(r[x], r[x - 1], kStraight);
-    }
-    for (int y = height_ - 1; y >= 0; --y) {
-        std::uint16_t* r = reach_.data() + index(0, y);
-        if (fromRow(r, r + s) <= static_cast<int>(kStraight)) continue;
-        for (int x = w - 1; x >= 0; --x) r[x] = maxMinus(r[x], r[x + 1], kStraight);
+        if (d[x] == 0) continue;
+        d[x] = minPlus(d[x], d[x + 1], kStraight);
     }
 }
 
-void ThickBranchRemoval::findCores(const DepthLookup& depth) noexcept {
+// The cores of row y (its distances final) seed its reach; rowLo_/rowHi_[y] get their columns.
+void ThickBranchRemoval::coresOfRow(int y, const DepthLookup& depth) noexcept {
     // d / 3 pixels * z / focal >= half-width  <=>  d * z >= 3 * half-width * focal.
     const float need = static_cast<float>(kStraight) * params_.coreHalfWidth_mm * focal_px_;
     const float farNeed = need / params_.farDepth_mm;  // smallest d that can be a core
+    // A pixel wide enough at the nearest depth a lookup can give is a core whatever its depth.
+    const float nearDepth = std::min(params_.nearDepth_mm, params_.fallbackDepth_mm);
     const auto margin = static_cast<std::uint32_t>(params_.marginPx) * kStraight;
-    for (int y = 0; y < height_; ++y) {
-        const std::uint16_t* d = dist_.data() + index(0, y);
-        std::uint16_t* r = reach_.data() + index(0, y);
-        for (int x = 0; x < width_; ++x) {
-            const float dx = static_cast<float>(d[x]);
-            if (d[x] == 0 || dx < farNeed) continue;
+    const std::uint16_t* d = dist_.data() + index(0, y);
+    std::uint16_t* r = reach_.data() + index(0, y);
+    int lo = width_, hi = -1;
+    const int end = twigHi_[static_cast<std::size_t>(y)] + 1;
+    for (int x = twigLo_[static_cast<std::size_t>(y)]; x < end; ++x) {
+        if (x + 4 <= end && zeroQuad(d + x)) {
+            x += 3;
+            continue;
+        }
+        const float dx = static_cast<float>(d[x]);
+        if (d[x] == 0 || dx < farNeed) continue;
+        if (!(nearDepth > 0.0f && dx * nearDepth >= need)) {
             float z = 0.0f;
             if (depth.depthAt != nullptr) {
                 z = depth.depthAt(depth.context, x, y);
@@ -180,10 +225,18 @@ void ThickBranchRemoval::findCores(const DepthLookup& depth) noexcept {
             }
             if (!(z > 0.0f)) z = params_.fallbackDepth_mm;
             if (dx * z < need) continue;
-            ++stats_.corePixels;
-            r[x] = static_cast<std::uint16_t>(std::min<std::uint32_t>(d[x] + margin, 0xFFFEu));
         }
+        ++stats_.corePixels;
+        r[x] = static_cast<std::uint16_t>(std::min<std::uint32_t>(d[x] + margin, 0xFFFEu));
+        lo = std::min(lo, x);
+        hi = x;
     }
+    rowLo_[static_cast<std::size_t>(y)] = lo;
+    rowHi_[static_cast<std::size_t>(y)] = hi;
+}
+
+void ThickBranchRemoval::findCores(const DepthLookup& depth) noexcept {
+    for (int y = 0; y < height_; ++y) coresOfRow(y, depth);
 }
 
 void ThickBranchRemoval::reconstruct() noexcept {
@@ -212,6 +265,125 @@ void ThickBranchRemoval::reconstruct() noexcept {
     }
 }
 
+// One row of a split reconstruction pass, from the finished row `from` (y - 1 going down, y + 1
+// going up, whose range is [prevLo, prevHi]) over the columns the reach can have reached: the
+// row's own range (its cores, or the earlier pass) and the neighbour's widened by one, then the
+// scan along the row (rightwards going down, leftwards going up) while values last. Outside the
+// ranges every value is 0 in both forms, so the result is the plain passes'.
+void ThickBranchRemoval::reachRow(int y, int from, int& prevLo, int& prevHi) noexcept {
+    const int w = width_;
+    std::uint16_t* r = reach_.data() + index(0, y);
+    const std::uint16_t* o = r + (from - y) * stride_;
+    const auto row = static_cast<std::size_t>(y);
+    int lo = rowLo_[row], hi = rowHi_[row];
+    if (prevLo <= prevHi) {
+        // max(r, o[x] - 3, o[x-1] - 4, o[x+1] - 4), each term only when positive: uint16 lanes.
+        const int a = std::max(0, prevLo - 1), b = std::min(w - 1, prevHi + 1);
+        for (int x = a; x <= b; ++x) {
+            const std::uint16_t t = std::max(minusOrZero(o[x], kStraight),
+                                             minusOrZero(std::max(o[x - 1], o[x + 1]), kDiagonal));
+            r[x] = std::max(r[x], t);
+        }
+        lo = std::min(lo, a);
+        hi = std::max(hi, b);
+    }
+    if (lo <= hi && from < y) {
+        int x = lo + 1;
+        while (x < w && (x <= hi || r[x - 1] > kStraight)) {
+            if (r[x - 1] <= kStraight && x + 4 <= w && lowQuad(r + x)) {  // nothing to carry
+                x += 4;
+                continue;
+            }
+            r[x] = maxMinus(r[x], r[x - 1], kStraight);
+            ++x;
+        }
+        hi = x - 1;
+    } else if (lo <= hi) {
+        int x = hi - 1;
+        while (x >= 0 && (x >= lo || r[x + 1] > kStraight)) {
+            if (r[x + 1] <= kStraight && x >= 3 && lowQuad(r + x - 3)) {
+                x -= 4;
+                continue;
+            }
+            r[x] = maxMinus(r[x], r[x + 1], kStraight);
+            --x;
+        }
+        lo = x + 1;
+    }
+    // Trimmed to the non-zero values, so that a range shrinks where the reach runs out.
+    while (lo <= hi && r[lo] == 0) {
+        if (lo + 4 <= hi && zeroQuad(r + lo)) {
+            lo += 4;
+        } else {
+            ++lo;
+        }
+    }
+    while (hi >= lo && r[hi] == 0) {
+        if (hi - 4 >= lo && zeroQuad(r + hi - 3)) {
+            hi -= 4;
+        } else {
+            --hi;
+        }
+    }
+    if (lo > hi) {
+        lo = w;
+        hi = -1;
+    }
+    rowLo_[row] = lo;
+    rowHi_[row] = hi;
+    prevLo = lo;
+    prevHi = hi;
+}
+
+// The labels of row y copied, twig pixels with reach removed inside the row's range.
+void ThickBranchRemoval::outputRow(ConstLabelView labels, LabelView out, int y) noexcept {
+    const std::uint8_t* in = labels.row(y);
+    std::uint8_t* o = out.row(y);
+    if (o != in) std::memcpy(o, in, static_cast<std::size_t>(width_));
+    const std::uint16_t* r = reach_.data() + index(0, y);
+    const int hi = rowHi_[static_cast<std::size_t>(y)];
+    for (int x = rowLo_[static_cast<std::size_t>(y)]; x <= hi; ++x) {
+        const bool removed = o[x] == params_.twigLabel && r[x] > 0;
+        stats_.removedPixels += removed ? 1u : 0u;
+        o[x] = removed ? params_.replaceLabel : o[x];
+    }
+}
+
+void ThickBranchRemoval::clearReachRow(int y) noexcept {
+    std::uint16_t* r = reach_.data() + index(0, y);
+    const int lo = rowLo_[static_cast<std::size_t>(y)], hi = rowHi_[static_cast<std::size_t>(y)];
+    if (lo <= hi) std::fill(r + lo, r + hi + 1, std::uint16_t{0});
+}
+
+// The split form in three sweeps over the rows, each row's steps while it is in cache: (1) load
+// and the distance's forward pass, going down; (2) its backward pass, the row's cores (its
+// distances are final then) and the reconstruction's upward pass, going up; (3) the downward
+// pass, the output and the clearing of the reach, going down. The reconstruction runs its two
+// passes upward first: with nothing in the way, both orders give every pixel the largest
+// R(core) - chamfer distance (a best path can take its moves of either pass first).
+void ThickBranchRemoval::processSplit(ConstLabelView labels, LabelView out,
+                                      const DepthLookup& depth) noexcept {
+    zeroFrameRows();
+    for (int y = 0; y < height_; ++y) {
+        loadRow(labels, y);
+        distanceRowForward(y);
+    }
+    int lo = width_, hi = -1;
+    for (int y = height_ - 1; y >= 0; --y) {
+        distanceRowBackward(y);
+        coresOfRow(y, depth);
+        reachRow(y, y + 1, lo, hi);
+    }
+    lo = width_;
+    hi = -1;
+    for (int y = 0; y < height_; ++y) {
+        reachRow(y, y - 1, lo, hi);
+        outputRow(labels, out, y);
+        if (y > 0) clearReachRow(y - 1);  // row y has read it
+    }
+    clearReachRow(height_ - 1);
+}
+
 Status ThickBranchRemoval::process(ConstLabelView labels, LabelView out,
                                    const DepthLookup& depth) noexcept {
     if (labels.width() > maxWidth_ || labels.height() > maxHeight_ || labels.empty()) {
@@ -224,27 +396,19 @@ Status ThickBranchRemoval::process(ConstLabelView labels, LabelView out,
     height_ = labels.height();
     stride_ = width_ + 2;
     stats_ = {};
+    if (params_.splitPasses) {
+        processSplit(labels, out, depth);
+        return {};
+    }
     load(labels);
-    if (params_.splitPasses) {
-        distanceTransformSplit();
-    } else {
-        distanceTransform();
-    }
+    distanceTransform();
     findCores(depth);
-    if (params_.splitPasses) {
-        reconstructSplit();
-    } else {
-        reconstruct();
-    }
+    reconstruct();
+    std::fill_n(rowLo_.begin(), height_, 0);
+    std::fill_n(rowHi_.begin(), height_, width_ - 1);
     for (int y = 0; y < height_; ++y) {
-        const std::uint8_t* in = labels.row(y);
-        std::uint8_t* o = out.row(y);
-        const std::uint16_t* r = reach_.data() + index(0, y);
-        for (int x = 0; x < width_; ++x) {
-            const bool removed = in[x] == params_.twigLabel && r[x] > 0;
-            stats_.removedPixels += removed ? 1u : 0u;
-            o[x] = removed ? params_.replaceLabel : in[x];
-        }
+        outputRow(labels, out, y);
+        clearReachRow(y);
     }
     return {};
 }
