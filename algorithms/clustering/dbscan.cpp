@@ -1,8 +1,10 @@
 #include "algorithms/clustering/dbscan.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
+#include <limits>
 
 #include "algorithms/clustering/distance_lanes.hpp"
 
@@ -36,6 +38,25 @@ constexpr std::uint32_t kOctantMasks[8] = {octantMask(0), octantMask(1), octantM
                                            octantMask(4), octantMask(5), octantMask(6), octantMask(7)};
 constexpr std::uint8_t kOwnCell = 13;  // block offset of dx = dy = dz = 0
 
+// Per set of occupied octants (GridIndex::cellSides), the block offsets some point of the cell
+// faces: the union of those octants' masks.
+constexpr std::uint32_t facingMask(unsigned sides) {
+    std::uint32_t m = 0;
+    for (unsigned o = 0; o < 8; ++o) {
+        if (((sides >> o) & 1u) != 0) m |= octantMask(o);
+    }
+    return m;
+}
+constexpr std::array<std::uint32_t, 256> makeFacingMasks() {
+    std::array<std::uint32_t, 256> masks{};
+    for (unsigned s = 0; s < 256; ++s) masks[s] = facingMask(s);
+    return masks;
+}
+constexpr std::array<std::uint32_t, 256> kFacingMasks = makeFacingMasks();
+
+// Label lanes past the last point: never kNoise, so the expansion's lanes never take them.
+constexpr std::int32_t kPaddingLabel = std::numeric_limits<std::int32_t>::max();
+
 // The halves of its cell a point is in (bit 0: upper half in x, bit 1: in y, bit 2: in z).
 unsigned sideOf(const GridIndex& grid, float qx, float qy, float qz) noexcept {
     return (grid.fractionInCell(qx) < 0.5 ? 0u : 1u) | (grid.fractionInCell(qy) < 0.5 ? 0u : 2u) |
@@ -64,17 +85,11 @@ Status Dbscan::configure(std::size_t maxPoints, Arena& arena) noexcept {
     block_ = *block;
     blockSize_ = *blockSize;
     unlabelled_ = *unlabelled;
-    auto slotOf = arena.allocate<std::uint32_t>(maxPoints, "dbscan.slot_of");
-    if (!slotOf) return std::unexpected(slotOf.error());
     auto slotLabel = arena.allocate<std::int32_t>(maxPoints + lanes::kLanes - 1, "dbscan.slot_label");
     if (!slotLabel) return std::unexpected(slotLabel.error());
-    auto slotCell = arena.allocate<std::uint32_t>(maxPoints, "dbscan.slot_cell");
-    if (!slotCell) return std::unexpected(slotCell.error());
     auto slotCore = arena.allocate<std::uint8_t>(maxPoints, "dbscan.slot_core");
     if (!slotCore) return std::unexpected(slotCore.error());
-    slotOf_ = *slotOf;
     slotLabel_ = *slotLabel;
-    slotCell_ = *slotCell;
     slotCore_ = *slotCore;
     maxPoints_ = maxPoints;
     return {};
@@ -89,11 +104,16 @@ void Dbscan::prepareBlocks() noexcept {
     }
 }
 
-// The same blocks as prepareBlocks, each pair of neighbouring cells looked up once (from its
-// earlier cell) and entered in both blocks; entries are in no particular order, which the vector
-// kernel's results do not depend on (see vectorPasses).
+// The blocks of the vector kernel: each pair of neighbouring cells looked up once (from its
+// earlier cell) and entered in both blocks, and only the pairs that face each other: a point p of
+// cell c can have a neighbour q in cell d only when d is on p's side of c and c is on q's side of
+// d (kCellPerEps), so a pair where no point of c faces d, or no point of d faces c, holds no
+// neighbours and is left out (the offsets no point of c faces are not even looked up). Entries
+// are in no particular order, which the vector kernel's results do not depend on (see
+// vectorPasses).
 void Dbscan::prepareBlocksFromPairs() noexcept {
     const auto cells = static_cast<std::uint32_t>(grid_.cellCount());
+    const std::uint8_t* sides = grid_.cellSides();
     std::uint32_t* blocks = block_.data();
     std::uint8_t* codes = blockCode_.data();
     std::uint8_t* sizes = blockSize_.data();
@@ -105,15 +125,17 @@ void Dbscan::prepareBlocksFromPairs() noexcept {
     std::uint32_t found[13];
     std::uint8_t offsets[13];
     for (std::uint32_t c = 0; c < cells; ++c) {
-        const std::uint32_t m = grid_.forwardCells(c, found, offsets);
+        const std::uint32_t m = grid_.forwardCells(c, found, offsets, kFacingMasks[sides[c]]);
         for (std::uint32_t k = 0; k < m; ++k) {
             const std::uint32_t d = found[k];
+            const auto back = static_cast<std::uint8_t>(26 - offsets[k]);
+            if (((kFacingMasks[sides[d]] >> back) & 1u) == 0) continue;
             const std::size_t atC = std::size_t{27} * c + sizes[c]++;
             blocks[atC] = d;
             codes[atC] = offsets[k];
             const std::size_t atD = std::size_t{27} * d + sizes[d]++;
             blocks[atD] = c;
-            codes[atD] = static_cast<std::uint8_t>(26 - offsets[k]);
+            codes[atD] = back;
         }
     }
 }
@@ -140,9 +162,11 @@ Expected<DbscanResult> Dbscan::process(const PointCloud& cloud, const DbscanPara
     // A point is core as soon as `threshold` neighbours are seen: the count stops there.
     const std::uint32_t threshold = params.core.coreThreshold(params.minPts);
     DbscanResult result;
-    result.clusterCount = params.kernel == Kernel::kVector
-                              ? vectorPasses(n, eps2, threshold, labels, result)
-                              : scalarPasses(cloud, eps2, threshold, labels, result);
+    if (params.kernel == Kernel::kVector) {
+        result.clusterCount = vectorPasses(n, eps2, threshold, labels, result);
+        return result;
+    }
+    result.clusterCount = scalarPasses(cloud, eps2, threshold, labels, result);
     for (std::size_t i = 0; i < n; ++i) {
         if (labels[i] == kNoise) ++result.noisePoints;
     }
@@ -230,53 +254,67 @@ std::uint32_t Dbscan::vectorPasses(std::size_t n, float eps2, std::uint32_t thre
     const float* sx = grid_.sortedX();
     const float* sy = grid_.sortedY();
     const float* sz = grid_.sortedZ();
-    const std::uint32_t* sortedIndex = grid_.sortedIndex();
     const std::uint32_t* start = grid_.cellStarts();
-    const std::uint32_t* blocks = block_.data();
-    const std::uint8_t* codes = blockCode_.data();
-    const std::uint8_t* blockSizes = blockSize_.data();
+    const std::uint32_t* slotCell = grid_.sortedCell();
+    const std::uint32_t* slotOf = grid_.pointSlot();
+    const std::uint8_t* slotSide = grid_.sortedSide();
+    std::uint32_t* blocks = block_.data();
+    std::uint8_t* codes = blockCode_.data();
+    std::uint8_t* blockSizes = blockSize_.data();
     std::uint32_t* unlabelled = unlabelled_.data();
-    std::uint32_t* slotOf = slotOf_.data();
     std::int32_t* slotLabel = slotLabel_.data();
-    std::uint32_t* slotCell = slotCell_.data();
     std::uint8_t* slotCore = slotCore_.data();
     std::uint32_t* queue = queue_.data();
     const auto cells = static_cast<std::uint32_t>(grid_.cellCount());
-    for (std::uint32_t c = 0; c < cells; ++c) {
-        for (std::uint32_t s = start[c]; s < start[c + 1]; ++s) slotCell[s] = c;
-        unlabelled[c] = start[c + 1] - start[c];
-    }
-    const std::uint8_t* slotSide = grid_.sortedSide();
-    for (std::uint32_t s = 0; s < n; ++s) {
-        slotOf[sortedIndex[s]] = s;
-        slotLabel[s] = kNoise;
-    }
-    // Core points: the own cell first (it holds most neighbours), then the other cells on the
-    // point's side until the threshold is met; the verdict does not depend on the order.
+    // Core points. The own cell first (it holds most neighbours), each pair of its points tested
+    // once: point s against the points after it, four a lane, the hits added to s's count and,
+    // lane by lane, to theirs (the counts kept in slotLabel's lanes until the labels start). Then
+    // the other cells of the block on the point's side, until the threshold is met. The verdict
+    // does not depend on the order.
+    std::int32_t* ownCount = slotLabel;
+    for (std::size_t s = 0; s < n + lanes::kLanes - 1; ++s) ownCount[s] = 0;
     std::uint32_t corePoints = 0;
     for (std::uint32_t c = 0; c < cells; ++c) {
+        const std::uint32_t begin = start[c];
+        const std::uint32_t end = start[c + 1];
+        unlabelled[c] = end - begin;
+        for (std::uint32_t s = begin; s < end; ++s) {
+            const lanes::Query q(sx[s], sy[s], sz[s], eps2);
+            lanes::Int4 own = lanes::broadcast(0);
+            for (std::uint32_t t = s + 1; t < end; t += lanes::kLanes) {
+                const lanes::Int4 hit = lanes::within(q, sx, sy, sz, t) & lanes::before(t, end);
+                own -= hit;  // all ones is -1
+                lanes::store(ownCount + t, lanes::load(ownCount + t) - hit);
+            }
+            ownCount[s] += 1 + lanes::sum(own);  // the point itself, then the points after it
+        }
         const std::uint32_t* b = blocks + std::size_t{27} * c;
         const std::uint8_t* code = codes + std::size_t{27} * c;
         const std::uint32_t blockSize = blockSizes[c];
-        const std::uint32_t begin = start[c];
-        const std::uint32_t end = start[c + 1];
         for (std::uint32_t s = begin; s < end; ++s) {
-            const lanes::Query q(sx[s], sy[s], sz[s], eps2);
-            std::uint32_t count = lanes::countWithin(q, sx, sy, sz, begin, end);
-            const std::uint32_t mask = kOctantMasks[slotSide[s]];
-            for (std::uint32_t k = 0; k < blockSize && count < threshold; ++k) {
-                if (code[k] == kOwnCell || ((mask >> code[k]) & 1u) == 0) continue;
-                count += lanes::countWithin(q, sx, sy, sz, start[b[k]], start[b[k] + 1]);
+            auto count = static_cast<std::uint32_t>(ownCount[s]);
+            if (count < threshold && blockSize > 1) {
+                const lanes::Query q(sx[s], sy[s], sz[s], eps2);
+                const std::uint32_t mask = kOctantMasks[slotSide[s]];
+                for (std::uint32_t k = 1; k < blockSize && count < threshold; ++k) {  // 0: own
+                    if (((mask >> code[k]) & 1u) == 0) continue;
+                    count += lanes::countWithin(q, sx, sy, sz, start[b[k]], start[b[k] + 1]);
+                }
             }
             slotCore[s] = count >= threshold ? 1 : 0;
             corePoints += slotCore[s];
         }
     }
     result.corePoints = corePoints;
+    for (std::size_t s = 0; s < n; ++s) slotLabel[s] = kNoise;
+    for (std::size_t k = 0; k < lanes::kLanes - 1; ++k) slotLabel[n + k] = kPaddingLabel;
     // Expansion: seeds by index as in the scalar form, a run's unlabelled neighbours found four
     // at a time. The order in which one cluster's points are reached (blocks in any order) does
     // not change the labels: a cluster takes every core point density-connected to its seed and
     // every border point next to one of them that no earlier cluster took, whatever the order.
+    // Lanes past a run's end read the points after it (the next cells, then the padding, whose
+    // labels are never kNoise): a hit there is a neighbour all the same, and is taken as one
+    // (its own cell's count of unlabelled points goes down).
     const lanes::Int4 noise = lanes::broadcast(kNoise);
     std::int32_t clusters = 0;
     for (std::uint32_t i = 0; i < n; ++i) {
@@ -291,33 +329,48 @@ std::uint32_t Dbscan::vectorPasses(std::size_t n, float eps2, std::uint32_t thre
         while (head < tail) {
             const std::uint32_t p = queue[head++];
             const std::uint32_t home = slotCell[p];
-            const std::uint32_t* b = blocks + std::size_t{27} * home;
-            const std::uint8_t* code = codes + std::size_t{27} * home;
-            const std::uint32_t blockSize = blockSizes[home];
+            std::uint32_t* b = blocks + std::size_t{27} * home;
+            std::uint8_t* code = codes + std::size_t{27} * home;
+            std::uint32_t blockSize = blockSizes[home];
             const std::uint32_t mask = kOctantMasks[slotSide[p]];
             const lanes::Query q(sx[p], sy[p], sz[p], eps2);
             for (std::uint32_t k = 0; k < blockSize; ++k) {
-                const std::uint32_t near = b[k];
-                if (unlabelled[near] == 0 || ((mask >> code[k]) & 1u) == 0) continue;
+                std::uint32_t near = b[k];
+                // A cell with every point labelled stays so: it leaves the block (the last
+                // entry takes its place), and the cell's later points do not meet it again.
+                while (unlabelled[near] == 0) {
+                    if (--blockSize == k) break;
+                    b[k] = b[blockSize];
+                    code[k] = code[blockSize];
+                    near = b[k];
+                }
+                if (k == blockSize) break;
+                if (((mask >> code[k]) & 1u) == 0) continue;
                 const std::uint32_t end = start[near + 1];
                 for (std::uint32_t t = start[near]; t < end; t += lanes::kLanes) {
                     unsigned hits = lanes::bits(lanes::within(q, sx, sy, sz, t) &
-                                                lanes::before(t, end) &
                                                 (lanes::load(slotLabel + t) == noise));
                     if (hits == 0) continue;
                     do {
                         const std::uint32_t s = t + static_cast<std::uint32_t>(std::countr_zero(hits));
                         hits &= hits - 1;
                         slotLabel[s] = id;
-                        --unlabelled[near];
+                        --unlabelled[slotCell[s]];
                         if (slotCore[s] != 0) queue[tail++] = s;  // queued at most once
                     } while (hits != 0);
                     if (unlabelled[near] == 0) break;
                 }
             }
+            blockSizes[home] = static_cast<std::uint8_t>(blockSize);
         }
     }
-    for (std::uint32_t i = 0; i < n; ++i) labels[i] = slotLabel[slotOf[i]];
+    std::uint32_t noisePoints = 0;
+    for (std::uint32_t i = 0; i < n; ++i) {
+        const std::int32_t label = slotLabel[slotOf[i]];
+        labels[i] = label;
+        noisePoints += label == kNoise ? 1u : 0u;
+    }
+    result.noisePoints = noisePoints;
     return static_cast<std::uint32_t>(clusters);
 }
 

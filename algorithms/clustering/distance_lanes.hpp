@@ -36,6 +36,7 @@ inline Int4 load(const std::int32_t* p) noexcept {
     std::memcpy(&v, p, sizeof v);
     return v;
 }
+inline void store(std::int32_t* p, Int4 v) noexcept { std::memcpy(p, &v, sizeof v); }
 inline Float4 broadcast(float v) noexcept { return Float4{v, v, v, v}; }
 inline Int4 broadcast(std::int32_t v) noexcept { return Int4{v, v, v, v}; }
 
@@ -73,6 +74,15 @@ inline unsigned bits(Int4 m) noexcept {
 #endif
 }
 
+// The sum of the four lanes.
+inline std::int32_t sum(Int4 v) noexcept {
+#if defined(__ARM_NEON)
+    return vaddvq_s32(std::bit_cast<int32x4_t>(v));
+#else
+    return v[0] + v[1] + v[2] + v[3];
+#endif
+}
+
 // How many points of the run [begin, end) are within the radius of q.
 inline std::uint32_t countWithin(const Query& q, const float* x, const float* y, const float* z,
                                  std::uint32_t begin, std::uint32_t end) noexcept {
@@ -80,11 +90,7 @@ inline std::uint32_t countWithin(const Query& q, const float* x, const float* y,
     for (std::uint32_t t = begin; t < end; t += kLanes) {
         count -= within(q, x, y, z, t) & before(t, end);  // all ones is -1
     }
-#if defined(__ARM_NEON)
-    return static_cast<std::uint32_t>(vaddvq_s32(std::bit_cast<int32x4_t>(count)));
-#else
-    return static_cast<std::uint32_t>(count[0] + count[1] + count[2] + count[3]);
-#endif
+    return static_cast<std::uint32_t>(sum(count));
 }
 
 }  // namespace pickline::clustering::lanes

@@ -1,6 +1,7 @@
 #include "algorithms/clustering/grid_index.hpp"
 
 #include <array>
+#include <bit>
 #include <cmath>
 
 #include "algorithms/clustering/distance_lanes.hpp"
@@ -108,6 +109,15 @@ Status GridIndex::configure(std::size_t maxPoints, Arena& arena) noexcept {
     if (!pointSide) return std::unexpected(pointSide.error());
     auto sortedSide = arena.allocate<std::uint8_t>(maxPoints, "grid.sortedSide");
     if (!sortedSide) return std::unexpected(sortedSide.error());
+    auto sortedCell = arena.allocate<std::uint32_t>(maxPoints, "grid.sortedCell");
+    if (!sortedCell) return std::unexpected(sortedCell.error());
+    auto pointSlot = arena.allocate<std::uint32_t>(maxPoints, "grid.pointSlot");
+    if (!pointSlot) return std::unexpected(pointSlot.error());
+    auto cellSides = arena.allocate<std::uint8_t>(maxPoints, "grid.cellSides");
+    if (!cellSides) return std::unexpected(cellSides.error());
+    sortedCell_ = *sortedCell;
+    pointSlot_ = *pointSlot;
+    cellSides_ = *cellSides;
     pointX_ = *pointX;
     pointY_ = *pointY;
     pointZ_ = *pointZ;
@@ -168,16 +178,17 @@ std::uint32_t GridIndex::findCell(std::int32_t cx, std::int32_t cy, std::int32_t
 
 std::uint32_t GridIndex::blockCells(std::uint32_t cell, std::uint32_t* out,
                                     std::uint8_t* offsets) const noexcept {
-    return blockRange(cell, 0, kBlockKeyOffsets.size(), out, offsets);
+    return blockRange(cell, kAllOffsets, out, offsets);
 }
 
-std::uint32_t GridIndex::forwardCells(std::uint32_t cell, std::uint32_t* out,
-                                      std::uint8_t* offsets) const noexcept {
-    return blockRange(cell, kBlockKeyOffsets.size() / 2 + 1, kBlockKeyOffsets.size(), out, offsets);
+std::uint32_t GridIndex::forwardCells(std::uint32_t cell, std::uint32_t* out, std::uint8_t* offsets,
+                                      std::uint32_t wanted) const noexcept {
+    constexpr std::uint32_t kForward = kAllOffsets & ~((1u << (kBlockKeyOffsets.size() / 2 + 1)) - 1);
+    return blockRange(cell, wanted & kForward, out, offsets);
 }
 
-std::uint32_t GridIndex::blockRange(std::uint32_t cell, std::size_t first, std::size_t last,
-                                    std::uint32_t* out, std::uint8_t* offsets) const noexcept {
+std::uint32_t GridIndex::blockRange(std::uint32_t cell, std::uint32_t offsetBits, std::uint32_t* out,
+                                    std::uint8_t* offsets) const noexcept {
     const std::int32_t cx = cellX_[cell];
     const std::int32_t cy = cellY_[cell];
     const std::int32_t cz = cellZ_[cell];
@@ -191,21 +202,29 @@ std::uint32_t GridIndex::blockRange(std::uint32_t cell, std::size_t first, std::
         const std::uint64_t* slotKey = slotKey_.data();
         const unsigned shift = 64u - tableBits_;
         const std::size_t mask = (std::size_t{1} << tableBits_) - 1;
-        for (std::size_t b = first; b < last; ++b) {
+        const auto probe = [&](std::size_t b) noexcept {
             const std::uint64_t k = key + kBlockKeyOffsets[b];
             for (std::size_t s = static_cast<std::size_t>((k * kSlotHash) >> shift);; s = (s + 1) & mask) {
                 const std::uint32_t c = slotCell[s];
-                if (c == kNone) break;
+                if (c == kNone) return;
                 if (slotKey[s] == k) {
                     if (offsets != nullptr) offsets[n] = static_cast<std::uint8_t>(b);
                     out[n++] = c;
-                    break;
+                    return;
                 }
+            }
+        };
+        if (offsetBits == kAllOffsets) {
+            for (std::size_t b = 0; b < kBlockKeyOffsets.size(); ++b) probe(b);
+        } else {
+            for (std::uint32_t left = offsetBits; left != 0; left &= left - 1) {
+                probe(static_cast<std::size_t>(std::countr_zero(left)));
             }
         }
         return n;
     }
-    for (std::size_t b = first; b < last; ++b) {
+    for (std::uint32_t left = offsetBits; left != 0; left &= left - 1) {
+        const auto b = static_cast<std::size_t>(std::countr_zero(left));
         const auto dx = static_cast<std::int32_t>(b % 3) - 1;
         const auto dy = static_cast<std::int32_t>(b / 3 % 3) - 1;
         const auto dz = static_cast<std::int32_t>(b / 9) - 1;
@@ -243,6 +262,7 @@ std::uint32_t GridIndex::findOrInsertCell(std::uint64_t key) noexcept {
             slotCell_[s] = created;
             slotKey_[s] = key;
             cellStart_[created + 1] = 0;
+            cellSides_[created] = 0;
             return created;
         }
         if (slotKey_[s] == key) return cell;
@@ -304,12 +324,17 @@ Status GridIndex::build(const float* x, const float* y, const float* z, std::siz
     }
     if (bad != 0) return firstBadPoint(x, y, z, count, cellSize_mm);
     // Consecutive points often share a cell (a scan of a twig or a surface): the previous key
-    // answers those without the table.
+    // answers those without the table, and the run's length is added to the cell's count once.
+    std::uint32_t* pointCell = pointCell_.data();
+    std::uint32_t* cellStart = cellStart_.data();
     std::uint64_t lastKey = ~std::uint64_t{0};  // no packed key has the top bit set
     std::uint32_t lastCell = kNone;
+    std::uint32_t run = 0;
     for (std::size_t i = 0; i < count; ++i) {
         const std::uint64_t key = packKey(px[i], py[i], pz[i]);
         if (key != lastKey) {
+            if (run != 0) cellStart[lastCell + 1] += run;
+            run = 0;
             const std::size_t before = cellCount_;
             lastCell = findOrInsertCell(key);
             lastKey = key;
@@ -319,20 +344,35 @@ Status GridIndex::build(const float* x, const float* y, const float* z, std::siz
                 cellZ_[lastCell] = pz[i];
             }
         }
-        pointCell_[i] = lastCell;
-        ++cellStart_[lastCell + 1];
+        pointCell[i] = lastCell;
+        ++run;
     }
+    if (run != 0) cellStart[lastCell + 1] += run;
+    std::uint32_t* fill = cellFill_.data();
     for (std::size_t c = 0; c < cellCount_; ++c) {
-        cellStart_[c + 1] += cellStart_[c];
-        cellFill_[c] = cellStart_[c];
+        cellStart[c + 1] += cellStart[c];
+        fill[c] = cellStart[c];
     }
+    // Plain pointers: the stores cannot alias the members then, which stay in registers.
+    float* sx = sx_.data();
+    float* sy = sy_.data();
+    float* sz = sz_.data();
+    std::uint32_t* sortedIndex = sortedIndex_.data();
+    std::uint32_t* sortedCell = sortedCell_.data();
+    std::uint32_t* pointSlot = pointSlot_.data();
+    std::uint8_t* sortedSide = sortedSide_.data();
+    std::uint8_t* cellSides = cellSides_.data();
     for (std::size_t i = 0; i < count; ++i) {
-        const std::uint32_t s = cellFill_[pointCell_[i]]++;
-        sx_[s] = x[i];
-        sy_[s] = y[i];
-        sz_[s] = z[i];
-        sortedIndex_[s] = static_cast<std::uint32_t>(i);
-        sortedSide_[s] = side[i];
+        const std::uint32_t c = pointCell[i];
+        const std::uint32_t s = fill[c]++;
+        sx[s] = x[i];
+        sy[s] = y[i];
+        sz[s] = z[i];
+        sortedIndex[s] = static_cast<std::uint32_t>(i);
+        sortedCell[s] = c;
+        pointSlot[i] = s;
+        sortedSide[s] = side[i];
+        cellSides[c] = static_cast<std::uint8_t>(cellSides[c] | (1u << side[i]));
     }
     for (int a = 0; a < 3; ++a) {
         minCell_[a] = 0;

@@ -98,9 +98,11 @@ public:
                              std::uint8_t* offsets = nullptr) const noexcept;
     // The occupied cells among the 13 of the block that come after `cell` in (dz, dy, dx) order
     // (each neighbouring pair of cells is met once from its earlier side), with their block
-    // offsets 14..26 into `offsets`; returns how many.
-    std::uint32_t forwardCells(std::uint32_t cell, std::uint32_t* out,
-                               std::uint8_t* offsets) const noexcept;
+    // offsets 14..26 into `offsets`; returns how many. Only the offsets whose bit is set in
+    // `wanted` (bit b for block offset b) are looked up.
+    std::uint32_t forwardCells(std::uint32_t cell, std::uint32_t* out, std::uint8_t* offsets,
+                               std::uint32_t wanted = kAllOffsets) const noexcept;
+    static constexpr std::uint32_t kAllOffsets = (1u << 27) - 1;
     // cellBegin(c) = cellStarts()[c], cellEnd(c) = cellStarts()[c + 1].
     const std::uint32_t* cellStarts() const noexcept { return cellStart_.data(); }
     const float* sortedX() const noexcept { return sx_.data(); }
@@ -110,6 +112,13 @@ public:
     // Per sorted point, the halves of its cell it lies in: bit 0 set when fractionInCell(x) >=
     // 0.5, bit 1 for y, bit 2 for z (the side whose neighbouring cells are nearer).
     const std::uint8_t* sortedSide() const noexcept { return sortedSide_.data(); }
+    // Per sorted point, its cell (cellOfPoint in sorted order); per original point, its sorted
+    // slot (the inverse of sortedIndex).
+    const std::uint32_t* sortedCell() const noexcept { return sortedCell_.data(); }
+    const std::uint32_t* pointSlot() const noexcept { return pointSlot_.data(); }
+    // Per cell, the halves its points lie in: bit (sortedSide of the point) set for each of its
+    // points, so bit o for octant o (bit 0 of o: upper half in x, bit 1: in y, bit 2: in z).
+    const std::uint8_t* cellSides() const noexcept { return cellSides_.data(); }
 
     // The k nearest points to point i other than i itself: squared distances ascending into
     // d2[0..), their indices into index[0..) (ties in the order met). Returns how many were
@@ -138,8 +147,10 @@ private:
     struct TopK;
     std::uint32_t findCell(std::int32_t cx, std::int32_t cy, std::int32_t cz) const noexcept;
     std::uint32_t findOrInsertCell(std::uint64_t key) noexcept;
-    std::uint32_t blockRange(std::uint32_t cell, std::size_t first, std::size_t last,
-                             std::uint32_t* out, std::uint8_t* offsets) const noexcept;
+    // The occupied cells at the block offsets whose bits are set in `offsetBits` (0..26), in
+    // increasing offset order.
+    std::uint32_t blockRange(std::uint32_t cell, std::uint32_t offsetBits, std::uint32_t* out,
+                             std::uint8_t* offsets) const noexcept;
     Status firstBadPoint(const float* x, const float* y, const float* z, std::size_t count,
                          float cellSize_mm) const noexcept;
     std::size_t slotOf(std::uint64_t key) const noexcept;
@@ -168,6 +179,9 @@ private:
     std::span<std::int32_t> pointX_, pointY_, pointZ_;  // cell coordinates per point (scratch)
     std::span<std::uint8_t> pointSide_;        // cell halves per point (scratch)
     std::span<std::uint8_t> sortedSide_;       // cell halves in sorted order
+    std::span<std::uint32_t> sortedCell_;      // cell of each sorted point
+    std::span<std::uint32_t> pointSlot_;       // sorted slot of each original point
+    std::span<std::uint8_t> cellSides_;        // per cell, the octants its points occupy
     std::span<std::uint32_t> cellStart_;       // cellCount_ + 1 offsets into the sorted arrays
     std::span<std::uint32_t> cellFill_;        // build scratch
     std::span<std::int32_t> cellX_, cellY_, cellZ_;
