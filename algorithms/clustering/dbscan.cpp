@@ -122,22 +122,18 @@ void Dbscan::prepareBlocksFromPairs() noexcept {
         codes[std::size_t{27} * c] = kOwnCell;
         sizes[c] = 1;
     }
-    std::uint32_t found[13];
-    std::uint8_t offsets[13];
-    for (std::uint32_t c = 0; c < cells; ++c) {
-        const std::uint32_t m = grid_.forwardCells(c, found, offsets, kFacingMasks[sides[c]]);
-        for (std::uint32_t k = 0; k < m; ++k) {
-            const std::uint32_t d = found[k];
-            const auto back = static_cast<std::uint8_t>(26 - offsets[k]);
-            if (((kFacingMasks[sides[d]] >> back) & 1u) == 0) continue;
+    grid_.forEachForwardPair(
+        [&](std::uint32_t c) noexcept { return kFacingMasks[sides[c]]; },
+        [&](std::uint32_t c, std::uint32_t d, std::uint8_t offset) noexcept {
+            const auto back = static_cast<std::uint8_t>(26 - offset);
+            if (((kFacingMasks[sides[d]] >> back) & 1u) == 0) return;
             const std::size_t atC = std::size_t{27} * c + sizes[c]++;
             blocks[atC] = d;
-            codes[atC] = offsets[k];
+            codes[atC] = offset;
             const std::size_t atD = std::size_t{27} * d + sizes[d]++;
             blocks[atD] = c;
             codes[atD] = back;
-        }
-    }
+        });
 }
 
 Expected<DbscanResult> Dbscan::process(const PointCloud& cloud, const DbscanParams& params,
@@ -278,6 +274,9 @@ std::uint32_t Dbscan::vectorPasses(std::size_t n, float eps2, std::uint32_t thre
         const std::uint32_t begin = start[c];
         const std::uint32_t end = start[c + 1];
         unlabelled[c] = end - begin;
+        const std::uint32_t* b = blocks + std::size_t{27} * c;
+        const std::uint8_t* code = codes + std::size_t{27} * c;
+        const std::uint32_t blockSize = blockSizes[c];
         for (std::uint32_t s = begin; s < end; ++s) {
             const lanes::Query q(sx[s], sy[s], sz[s], eps2);
             lanes::Int4 own = lanes::broadcast(0);
@@ -286,15 +285,9 @@ std::uint32_t Dbscan::vectorPasses(std::size_t n, float eps2, std::uint32_t thre
                 own -= hit;  // all ones is -1
                 lanes::store(ownCount + t, lanes::load(ownCount + t) - hit);
             }
-            ownCount[s] += 1 + lanes::sum(own);  // the point itself, then the points after it
-        }
-        const std::uint32_t* b = blocks + std::size_t{27} * c;
-        const std::uint8_t* code = codes + std::size_t{27} * c;
-        const std::uint32_t blockSize = blockSizes[c];
-        for (std::uint32_t s = begin; s < end; ++s) {
-            auto count = static_cast<std::uint32_t>(ownCount[s]);
+            // The point itself, the points after it, and (already in) the points before it.
+            auto count = static_cast<std::uint32_t>(ownCount[s] + 1 + lanes::sum(own));
             if (count < threshold && blockSize > 1) {
-                const lanes::Query q(sx[s], sy[s], sz[s], eps2);
                 const std::uint32_t mask = kOctantMasks[slotSide[s]];
                 for (std::uint32_t k = 1; k < blockSize && count < threshold; ++k) {  // 0: own
                     if (((mask >> code[k]) & 1u) == 0) continue;

@@ -14,38 +14,13 @@ constexpr double kBinMargin = 1.0 + 1.0 / 1024.0;
 // The k-th distance is certified when it is below the shell bound by this relative margin, which
 // dwarfs float rounding of a squared distance (a few 2^-24).
 constexpr double kCertifyMargin = 1.0 - 1e-5;
-constexpr std::uint32_t kCoordinateOffset = 1u << 20;
-constexpr std::uint64_t kSlotHash = 0x9E3779B97F4A7C15ull;  // Fibonacci hashing of cell keys
+using grid_keys::kBlockKeyOffsets;
+using grid_keys::kSlotHash;
+using grid_keys::packKey;
 // The sorted arrays are readable this far past the last point (distance_lanes.hpp).
 constexpr std::size_t kLanePadding = lanes::kLanes - 1;
 
-std::uint64_t packKey(std::int32_t cx, std::int32_t cy, std::int32_t cz) noexcept {
-    const auto ux = static_cast<std::uint64_t>(static_cast<std::uint32_t>(cx) + kCoordinateOffset);
-    const auto uy = static_cast<std::uint64_t>(static_cast<std::uint32_t>(cy) + kCoordinateOffset);
-    const auto uz = static_cast<std::uint64_t>(static_cast<std::uint32_t>(cz) + kCoordinateOffset);
-    return (ux << 42) | (uy << 21) | uz;
-}
-
-// packKey(cx + dx, cy + dy, cz + dz) - packKey(cx, cy, cz) for the block offsets in (dz, dy, dx)
-// order, modulo 2^64.
-constexpr std::array<std::uint64_t, 27> makeBlockKeyOffsets() noexcept {
-    std::array<std::uint64_t, 27> offsets{};
-    std::size_t k = 0;
-    for (std::int64_t dz = -1; dz <= 1; ++dz) {
-        for (std::int64_t dy = -1; dy <= 1; ++dy) {
-            for (std::int64_t dx = -1; dx <= 1; ++dx) {
-                offsets[k++] = static_cast<std::uint64_t>(dx * (std::int64_t{1} << 42) +
-                                                          dy * (std::int64_t{1} << 21) + dz);
-            }
-        }
-    }
-    return offsets;
-}
-constexpr std::array<std::uint64_t, 27> kBlockKeyOffsets = makeBlockKeyOffsets();
-
-bool inCoordinateRange(std::int32_t c) noexcept {
-    return c >= -GridIndex::kMaxCellCoordinate && c <= GridIndex::kMaxCellCoordinate;
-}
+bool inCoordinateRange(std::int32_t c) noexcept { return grid_keys::inCoordinateRange(c); }
 
 std::int32_t absInt(std::int32_t v) noexcept { return v < 0 ? -v : v; }
 
@@ -183,8 +158,7 @@ std::uint32_t GridIndex::blockCells(std::uint32_t cell, std::uint32_t* out,
 
 std::uint32_t GridIndex::forwardCells(std::uint32_t cell, std::uint32_t* out, std::uint8_t* offsets,
                                       std::uint32_t wanted) const noexcept {
-    constexpr std::uint32_t kForward = kAllOffsets & ~((1u << (kBlockKeyOffsets.size() / 2 + 1)) - 1);
-    return blockRange(cell, wanted & kForward, out, offsets);
+    return blockRange(cell, wanted & kForwardOffsets, out, offsets);
 }
 
 std::uint32_t GridIndex::blockRange(std::uint32_t cell, std::uint32_t offsetBits, std::uint32_t* out,

@@ -15,6 +15,8 @@
 // Reused by the litchi adaptive DBSCAN, and by Euclidean clustering and density peaks.
 #pragma once
 
+#include <array>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -27,11 +29,48 @@
 
 namespace pickline::clustering {
 
+// Cell keys: the three cell coordinates in 21 bits each, offset to be non-negative.
+namespace grid_keys {
+
+inline constexpr std::int32_t kMaxCellCoordinate = (1 << 20) - 1;
+inline constexpr std::uint32_t kCoordinateOffset = 1u << 20;
+inline constexpr std::uint64_t kSlotHash = 0x9E3779B97F4A7C15ull;  // Fibonacci hashing of keys
+
+inline std::uint64_t packKey(std::int32_t cx, std::int32_t cy, std::int32_t cz) noexcept {
+    const auto ux = static_cast<std::uint64_t>(static_cast<std::uint32_t>(cx) + kCoordinateOffset);
+    const auto uy = static_cast<std::uint64_t>(static_cast<std::uint32_t>(cy) + kCoordinateOffset);
+    const auto uz = static_cast<std::uint64_t>(static_cast<std::uint32_t>(cz) + kCoordinateOffset);
+    return (ux << 42) | (uy << 21) | uz;
+}
+
+inline bool inCoordinateRange(std::int32_t c) noexcept {
+    return c >= -kMaxCellCoordinate && c <= kMaxCellCoordinate;
+}
+
+// packKey(cx + dx, cy + dy, cz + dz) - packKey(cx, cy, cz) for the block offsets in (dz, dy, dx)
+// order, modulo 2^64 (exact while every coordinate involved is in range).
+constexpr std::array<std::uint64_t, 27> makeBlockKeyOffsets() noexcept {
+    std::array<std::uint64_t, 27> offsets{};
+    std::size_t k = 0;
+    for (std::int64_t dz = -1; dz <= 1; ++dz) {
+        for (std::int64_t dy = -1; dy <= 1; ++dy) {
+            for (std::int64_t dx = -1; dx <= 1; ++dx) {
+                offsets[k++] = static_cast<std::uint64_t>(dx * (std::int64_t{1} << 42) +
+                                                          dy * (std::int64_t{1} << 21) + dz);
+            }
+        }
+    }
+    return offsets;
+}
+inline constexpr std::array<std::uint64_t, 27> kBlockKeyOffsets = makeBlockKeyOffsets();
+
+}  // namespace grid_keys
+
 class GridIndex {
 public:
     static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
     // Cell coordinates are packed in 21 bits each: |coordinate / cell| must stay below 2^20.
-    static constexpr std::int32_t kMaxCellCoordinate = (1 << 20) - 1;
+    static constexpr std::int32_t kMaxCellCoordinate = grid_keys::kMaxCellCoordinate;
     static constexpr float kMinCellSize_mm = 1e-3f;
 
     // Carves room for up to `maxPoints` points and as many cells, with a hash table of at least
@@ -103,6 +142,51 @@ public:
     std::uint32_t forwardCells(std::uint32_t cell, std::uint32_t* out, std::uint8_t* offsets,
                                std::uint32_t wanted = kAllOffsets) const noexcept;
     static constexpr std::uint32_t kAllOffsets = (1u << 27) - 1;
+    static constexpr std::uint32_t kForwardOffsets = kAllOffsets & ~((1u << 14) - 1);  // 14..26
+    // forwardCells for every cell at once: fn(c, d, offset) for each occupied cell d at a forward
+    // block offset (14..26) of cell c whose bit is set in wanted(c), cells c in order, each c's
+    // offsets in increasing order.
+    template <typename Wanted, typename Fn>
+    void forEachForwardPair(Wanted&& wanted, Fn&& fn) const noexcept {
+        const std::uint32_t* slotCell = slotCell_.data();
+        const std::uint64_t* slotKey = slotKey_.data();
+        const unsigned shift = 64u - tableBits_;
+        const std::size_t mask = (std::size_t{1} << tableBits_) - 1;
+        // Every cell's neighbours in coordinate range (all but clouds at the range's ends): each
+        // neighbour's key is its cell's plus a constant offset.
+        const bool interior = grid_keys::inCoordinateRange(minCell_[0] - 1) &&
+                              grid_keys::inCoordinateRange(maxCell_[0] + 1) &&
+                              grid_keys::inCoordinateRange(minCell_[1] - 1) &&
+                              grid_keys::inCoordinateRange(maxCell_[1] + 1) &&
+                              grid_keys::inCoordinateRange(minCell_[2] - 1) &&
+                              grid_keys::inCoordinateRange(maxCell_[2] + 1);
+        const auto cells = static_cast<std::uint32_t>(cellCount_);
+        for (std::uint32_t c = 0; c < cells; ++c) {
+            const std::uint32_t bits = wanted(c) & kForwardOffsets;
+            if (bits == 0) continue;
+            if (!interior) {
+                std::uint32_t found[13];
+                std::uint8_t offsets[13];
+                const std::uint32_t m = blockRange(c, bits, found, offsets);
+                for (std::uint32_t k = 0; k < m; ++k) fn(c, found[k], offsets[k]);
+                continue;
+            }
+            const std::uint64_t key = grid_keys::packKey(cellX_[c], cellY_[c], cellZ_[c]);
+            for (std::uint32_t left = bits; left != 0; left &= left - 1) {
+                const auto b = static_cast<unsigned>(std::countr_zero(left));
+                const std::uint64_t k = key + grid_keys::kBlockKeyOffsets[b];
+                for (std::size_t s = static_cast<std::size_t>((k * grid_keys::kSlotHash) >> shift);;
+                     s = (s + 1) & mask) {
+                    const std::uint32_t d = slotCell[s];
+                    if (d == kNone) break;
+                    if (slotKey[s] == k) {
+                        fn(c, d, static_cast<std::uint8_t>(b));
+                        break;
+                    }
+                }
+            }
+        }
+    }
     // cellBegin(c) = cellStarts()[c], cellEnd(c) = cellStarts()[c + 1].
     const std::uint32_t* cellStarts() const noexcept { return cellStart_.data(); }
     const float* sortedX() const noexcept { return sx_.data(); }
