@@ -54,6 +54,10 @@ constexpr std::array<std::uint32_t, 256> makeFacingMasks() {
 }
 constexpr std::array<std::uint32_t, 256> kFacingMasks = makeFacingMasks();
 
+// The vector kernel's per-slot byte: GridIndex::sortedSide in the low bits, the core flag above.
+constexpr unsigned kSideBits = 7;
+constexpr unsigned kCoreFlag = 8;
+
 // Label lanes past the last point: never kNoise, so the expansion's lanes never take them.
 constexpr std::int32_t kPaddingLabel = std::numeric_limits<std::int32_t>::max();
 
@@ -294,8 +298,10 @@ std::uint32_t Dbscan::vectorPasses(std::size_t n, float eps2, std::uint32_t thre
                     count += lanes::countWithin(q, sx, sy, sz, start[b[k]], start[b[k] + 1]);
                 }
             }
-            slotCore[s] = count >= threshold ? 1 : 0;
-            corePoints += slotCore[s];
+            const bool core = count >= threshold;
+            // The expansion's one byte per slot: its cell halves, and whether it is core.
+            slotCore[s] = static_cast<std::uint8_t>(slotSide[s] | (core ? kCoreFlag : 0u));
+            corePoints += core ? 1u : 0u;
         }
     }
     result.corePoints = corePoints;
@@ -312,7 +318,7 @@ std::uint32_t Dbscan::vectorPasses(std::size_t n, float eps2, std::uint32_t thre
     std::int32_t clusters = 0;
     for (std::uint32_t i = 0; i < n; ++i) {
         const std::uint32_t seed = slotOf[i];
-        if (slotLabel[seed] != kNoise || slotCore[seed] == 0) continue;
+        if (slotLabel[seed] != kNoise || (slotCore[seed] & kCoreFlag) == 0) continue;
         const std::int32_t id = clusters++;
         slotLabel[seed] = id;
         --unlabelled[slotCell[seed]];
@@ -325,7 +331,7 @@ std::uint32_t Dbscan::vectorPasses(std::size_t n, float eps2, std::uint32_t thre
             std::uint32_t* b = blocks + std::size_t{27} * home;
             std::uint8_t* code = codes + std::size_t{27} * home;
             std::uint32_t blockSize = blockSizes[home];
-            const std::uint32_t mask = kOctantMasks[slotSide[p]];
+            const std::uint32_t mask = kOctantMasks[slotCore[p] & kSideBits];
             const lanes::Query q(sx[p], sy[p], sz[p], eps2);
             for (std::uint32_t k = 0; k < blockSize; ++k) {
                 std::uint32_t near = b[k];
@@ -349,7 +355,7 @@ std::uint32_t Dbscan::vectorPasses(std::size_t n, float eps2, std::uint32_t thre
                         hits &= hits - 1;
                         slotLabel[s] = id;
                         --unlabelled[slotCell[s]];
-                        if (slotCore[s] != 0) queue[tail++] = s;  // queued at most once
+                        if ((slotCore[s] & kCoreFlag) != 0) queue[tail++] = s;  // at most once
                     } while (hits != 0);
                     if (unlabelled[near] == 0) break;
                 }

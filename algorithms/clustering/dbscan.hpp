@@ -123,7 +123,7 @@ private:
     std::span<std::uint8_t> blockCode_;    // per block entry: its offset from the cell, 0..26
     std::span<std::uint32_t> unlabelled_;  // per cell: points not in a cluster yet
     // Kernel::kVector, per sorted slot of the grid: its label (padded for lane reads; the core
-    // test's own-cell counts before that) and core flag.
+    // test's own-cell counts before that) and its cell halves with the core flag.
     std::span<std::int32_t> slotLabel_;
     std::span<std::uint8_t> slotCore_;
 };

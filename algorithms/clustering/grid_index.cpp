@@ -1,8 +1,10 @@
 #include "algorithms/clustering/grid_index.hpp"
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
+#include <limits>
 
 #include "algorithms/clustering/distance_lanes.hpp"
 
@@ -301,17 +303,21 @@ Status GridIndex::build(const float* x, const float* y, const float* z, std::siz
     // answers those without the table, and the run's length is added to the cell's count once.
     std::uint32_t* pointCell = pointCell_.data();
     std::uint32_t* cellStart = cellStart_.data();
-    std::uint64_t lastKey = ~std::uint64_t{0};  // no packed key has the top bit set
+    // The previous point's cell coordinates, none at first (coordinates are within +-2^20).
+    std::int32_t lastX = std::numeric_limits<std::int32_t>::min();
+    std::int32_t lastY = 0;
+    std::int32_t lastZ = 0;
     std::uint32_t lastCell = kNone;
     std::uint32_t run = 0;
     for (std::size_t i = 0; i < count; ++i) {
-        const std::uint64_t key = packKey(px[i], py[i], pz[i]);
-        if (key != lastKey) {
+        if (px[i] != lastX || py[i] != lastY || pz[i] != lastZ) {
             if (run != 0) cellStart[lastCell + 1] += run;
             run = 0;
+            lastX = px[i];
+            lastY = py[i];
+            lastZ = pz[i];
             const std::size_t before = cellCount_;
-            lastCell = findOrInsertCell(key);
-            lastKey = key;
+            lastCell = findOrInsertCell(packKey(lastX, lastY, lastZ));
             if (cellCount_ != before) {
                 cellX_[lastCell] = px[i];
                 cellY_[lastCell] = py[i];
@@ -353,15 +359,18 @@ Status GridIndex::build(const float* x, const float* y, const float* z, std::siz
         maxCell_[a] = 0;
     }
     if (cellCount_ > 0) {
-        minCell_[0] = maxCell_[0] = cellX_[0];
-        minCell_[1] = maxCell_[1] = cellY_[0];
-        minCell_[2] = maxCell_[2] = cellZ_[0];
-        for (std::size_t c = 1; c < cellCount_; ++c) {
-            const std::int32_t v[3] = {cellX_[c], cellY_[c], cellZ_[c]};
-            for (int a = 0; a < 3; ++a) {
-                if (v[a] < minCell_[a]) minCell_[a] = v[a];
-                if (v[a] > maxCell_[a]) maxCell_[a] = v[a];
+        // One axis a loop: plain min/max reductions, which the compiler runs four lanes wide.
+        const std::int32_t* axes[3] = {cellX_.data(), cellY_.data(), cellZ_.data()};
+        for (int a = 0; a < 3; ++a) {
+            const std::int32_t* v = axes[a];
+            std::int32_t lo = v[0];
+            std::int32_t hi = v[0];
+            for (std::size_t c = 1; c < cellCount_; ++c) {
+                lo = std::min(lo, v[c]);
+                hi = std::max(hi, v[c]);
             }
+            minCell_[a] = lo;
+            maxCell_[a] = hi;
         }
     }
     count_ = count;
