@@ -282,16 +282,20 @@ std::uint32_t Dbscan::vectorPasses(std::size_t n, float eps2, std::uint32_t thre
         const std::uint8_t* code = codes + std::size_t{27} * c;
         const std::uint32_t blockSize = blockSizes[c];
         for (std::uint32_t s = begin; s < end; ++s) {
-            const lanes::Query q(sx[s], sy[s], sz[s], eps2);
-            lanes::Int4 own = lanes::broadcast(0);
-            for (std::uint32_t t = s + 1; t < end; t += lanes::kLanes) {
-                const lanes::Int4 hit = lanes::within(q, sx, sy, sz, t) & lanes::before(t, end);
-                own -= hit;  // all ones is -1
-                lanes::store(ownCount + t, lanes::load(ownCount + t) - hit);
+            // The point itself and (already in) the points before it, then the points after it.
+            auto count = static_cast<std::uint32_t>(ownCount[s] + 1);
+            if (s + 1 < end) {
+                const lanes::Query q(sx[s], sy[s], sz[s], eps2);
+                lanes::Int4 own = lanes::broadcast(0);
+                for (std::uint32_t t = s + 1; t < end; t += lanes::kLanes) {
+                    const lanes::Int4 hit = lanes::within(q, sx, sy, sz, t) & lanes::before(t, end);
+                    own -= hit;  // all ones is -1
+                    lanes::store(ownCount + t, lanes::load(ownCount + t) - hit);
+                }
+                count += static_cast<std::uint32_t>(lanes::sum(own));
             }
-            // The point itself, the points after it, and (already in) the points before it.
-            auto count = static_cast<std::uint32_t>(ownCount[s] + 1 + lanes::sum(own));
             if (count < threshold && blockSize > 1) {
+                const lanes::Query q(sx[s], sy[s], sz[s], eps2);
                 const std::uint32_t mask = kOctantMasks[slotSide[s]];
                 for (std::uint32_t k = 1; k < blockSize && count < threshold; ++k) {  // 0: own
                     if (((mask >> code[k]) & 1u) == 0) continue;
@@ -334,17 +338,17 @@ std::uint32_t Dbscan::vectorPasses(std::size_t n, float eps2, std::uint32_t thre
             const std::uint32_t mask = kOctantMasks[slotCore[p] & kSideBits];
             const lanes::Query q(sx[p], sy[p], sz[p], eps2);
             for (std::uint32_t k = 0; k < blockSize; ++k) {
-                std::uint32_t near = b[k];
+                if (((mask >> code[k]) & 1u) == 0) continue;
+                const std::uint32_t near = b[k];
                 // A cell with every point labelled stays so: it leaves the block (the last
-                // entry takes its place), and the cell's later points do not meet it again.
-                while (unlabelled[near] == 0) {
-                    if (--blockSize == k) break;
+                // entry takes its place, met next), and the cell's later points do not meet it.
+                if (unlabelled[near] == 0) {
+                    --blockSize;
                     b[k] = b[blockSize];
                     code[k] = code[blockSize];
-                    near = b[k];
+                    --k;
+                    continue;
                 }
-                if (k == blockSize) break;
-                if (((mask >> code[k]) & 1u) == 0) continue;
                 const std::uint32_t end = start[near + 1];
                 for (std::uint32_t t = start[near]; t < end; t += lanes::kLanes) {
                     unsigned hits = lanes::bits(lanes::within(q, sx, sy, sz, t) &
