@@ -248,15 +248,19 @@ std::uint32_t Dbscan::scalarPasses(const PointCloud& cloud, float eps2, std::uin
     return static_cast<std::uint32_t>(clusters);
 }
 
+// The vector kernel's two passes are separate functions, each with its own registers.
 std::uint32_t Dbscan::vectorPasses(std::size_t n, float eps2, std::uint32_t threshold,
                                    std::span<std::int32_t> labels, DbscanResult& result) noexcept {
+    result.corePoints = vectorCore(n, eps2, threshold);
+    return vectorExpansion(n, eps2, labels, result);
+}
+
+std::uint32_t Dbscan::vectorCore(std::size_t n, float eps2, std::uint32_t threshold) noexcept {
     // Plain pointers: the stores below cannot alias the grid's members then.
     const float* sx = grid_.sortedX();
     const float* sy = grid_.sortedY();
     const float* sz = grid_.sortedZ();
     const std::uint32_t* start = grid_.cellStarts();
-    const std::uint32_t* slotCell = grid_.sortedCell();
-    const std::uint32_t* slotOf = grid_.pointSlot();
     const std::uint8_t* slotSide = grid_.sortedSide();
     std::uint32_t* blocks = block_.data();
     std::uint8_t* codes = blockCode_.data();
@@ -264,7 +268,6 @@ std::uint32_t Dbscan::vectorPasses(std::size_t n, float eps2, std::uint32_t thre
     std::uint32_t* unlabelled = unlabelled_.data();
     std::int32_t* slotLabel = slotLabel_.data();
     std::uint8_t* slotCore = slotCore_.data();
-    std::uint32_t* queue = queue_.data();
     const auto cells = static_cast<std::uint32_t>(grid_.cellCount());
     // Core points. The own cell first (it holds most neighbours), each pair of its points tested
     // once: point s against the points after it, four a lane, the hits added to s's count and,
@@ -308,7 +311,25 @@ std::uint32_t Dbscan::vectorPasses(std::size_t n, float eps2, std::uint32_t thre
             corePoints += core ? 1u : 0u;
         }
     }
-    result.corePoints = corePoints;
+    return corePoints;
+}
+
+std::uint32_t Dbscan::vectorExpansion(std::size_t n, float eps2, std::span<std::int32_t> labels,
+                                      DbscanResult& result) noexcept {
+    // Plain pointers: the stores below cannot alias the grid's members then.
+    const float* sx = grid_.sortedX();
+    const float* sy = grid_.sortedY();
+    const float* sz = grid_.sortedZ();
+    const std::uint32_t* start = grid_.cellStarts();
+    const std::uint32_t* slotCell = grid_.sortedCell();
+    const std::uint32_t* slotOf = grid_.pointSlot();
+    std::uint32_t* blocks = block_.data();
+    std::uint8_t* codes = blockCode_.data();
+    std::uint8_t* blockSizes = blockSize_.data();
+    std::uint32_t* unlabelled = unlabelled_.data();
+    std::int32_t* slotLabel = slotLabel_.data();
+    const std::uint8_t* slotCore = slotCore_.data();
+    std::uint32_t* queue = queue_.data();
     for (std::size_t s = 0; s < n; ++s) slotLabel[s] = kNoise;
     for (std::size_t k = 0; k < lanes::kLanes - 1; ++k) slotLabel[n + k] = kPaddingLabel;
     // Expansion: seeds by index as in the scalar form, a run's unlabelled neighbours found four

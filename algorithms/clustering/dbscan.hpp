@@ -111,6 +111,9 @@ private:
                                std::span<std::int32_t> labels, DbscanResult& result) noexcept;
     std::uint32_t vectorPasses(std::size_t n, float eps2, std::uint32_t threshold,
                                std::span<std::int32_t> labels, DbscanResult& result) noexcept;
+    [[gnu::noinline]] std::uint32_t vectorCore(std::size_t n, float eps2, std::uint32_t threshold) noexcept;
+    [[gnu::noinline]] std::uint32_t vectorExpansion(std::size_t n, float eps2, std::span<std::int32_t> labels,
+                                                    DbscanResult& result) noexcept;
 
     std::size_t maxPoints_ = 0;
     GridIndex grid_;
