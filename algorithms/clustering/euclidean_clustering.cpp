@@ -24,14 +24,9 @@ Status EuclideanClustering::configure(std::size_t maxPoints, Arena& arena) noexc
     PICKLINE_TRY(grid_.configure(maxPoints, arena));
     auto queue = arena.allocate<std::uint32_t>(maxPoints, "euclidean_clustering.queue");
     if (!queue) return std::unexpected(queue.error());
-    auto slotOf = arena.allocate<std::uint32_t>(maxPoints, "euclidean_clustering.slot_of");
-    if (!slotOf) return std::unexpected(slotOf.error());
     auto slotLabel = arena.allocate<std::int32_t>(maxPoints + lanes::kLanes - 1,
                                                   "euclidean_clustering.slot_label");
     if (!slotLabel) return std::unexpected(slotLabel.error());
-    auto slotCell = arena.allocate<std::uint32_t>(maxPoints, "euclidean_clustering.slot_cell");
-    if (!slotCell) return std::unexpected(slotCell.error());
-    slotCell_ = *slotCell;
     auto left = arena.allocate<std::uint32_t>(maxPoints, "euclidean_clustering.cell_left");
     if (!left) return std::unexpected(left.error());
     auto block = arena.allocate<std::uint32_t>(maxPoints * 27, "euclidean_clustering.cell_blocks");
@@ -41,7 +36,6 @@ Status EuclideanClustering::configure(std::size_t maxPoints, Arena& arena) noexc
     block_ = *block;
     blockSize_ = *blockSize;
     queue_ = *queue;
-    slotOf_ = *slotOf;
     slotLabel_ = *slotLabel;
     cellLeft_ = *left;
     maxPoints_ = maxPoints;
@@ -67,7 +61,7 @@ std::uint32_t EuclideanClustering::grow(std::uint32_t p, std::int32_t id, float 
     const float qx = sx[p];
     const float qy = sy[p];
     const float qz = sz[p];
-    const std::uint32_t home = slotCell_[p];
+    const std::uint32_t home = grid_.sortedCell()[p];
     const std::uint32_t* block = blockOf(home);
     // Cells are kCellPerTolerance tolerances wide, so a neighbour of q lies in q's cell or, along
     // each axis, in the one neighbouring cell on the side of the cell's half that q is in: the
@@ -107,7 +101,7 @@ std::uint32_t EuclideanClustering::growLanes(std::uint32_t p, std::int32_t id, f
     std::uint32_t* cellLeft = cellLeft_.data();
     std::uint32_t* queue = queue_.data();
     const lanes::Query q(sx[p], sy[p], sz[p], within2);
-    const std::uint32_t home = slotCell_[p];
+    const std::uint32_t home = grid_.sortedCell()[p];
     const std::uint32_t* block = blockOf(home);
     const std::uint32_t blockSize = blockSize_[home];
     const unsigned side = grid_.sortedSide()[p];
@@ -164,26 +158,24 @@ Expected<EuclideanClusteringResult> EuclideanClustering::process(
     // d2 < tol^2 is d2 <= the largest float below tol^2.
     const float tol2 = params.tolerance_mm * params.tolerance_mm;
     const float within2 = std::nextafter(tol2, 0.0f);
-    const std::uint32_t* original = grid_.sortedIndex();
-    for (std::size_t s = 0; s < n; ++s) {
-        slotOf_[original[s]] = static_cast<std::uint32_t>(s);
-        slotLabel_[s] = kUnvisited;
-    }
+    // The grid's slot of each point and cell of each slot.
+    const std::uint32_t* slotOf = grid_.pointSlot();
+    const std::uint32_t* slotCell = grid_.sortedCell();
+    for (std::size_t s = 0; s < n; ++s) slotLabel_[s] = kUnvisited;
     for (std::uint32_t c = 0; c < grid_.cellCount(); ++c) {
         cellLeft_[c] = grid_.cellEnd(c) - grid_.cellBegin(c);
         blockSize_[c] = kBlockUnknown;
-        for (std::uint32_t s = grid_.cellBegin(c); s < grid_.cellEnd(c); ++s) slotCell_[s] = c;
     }
     EuclideanClusteringResult result;
     std::int32_t next = 0;
     // Seeds in original index order, so cluster ids follow their lowest-index point.
     for (std::size_t i = 0; i < n; ++i) {
-        const std::uint32_t seed = slotOf_[i];
+        const std::uint32_t seed = slotOf[i];
         if (slotLabel_[seed] != kUnvisited) continue;
         // Grow with a provisional id; the queue ends up holding the whole component.
         const std::int32_t id = next;
         slotLabel_[seed] = id;
-        --cellLeft_[slotCell_[seed]];
+        --cellLeft_[slotCell[seed]];
         std::uint32_t head = 0;
         std::uint32_t tail = 0;
         queue_[tail++] = seed;
@@ -204,7 +196,7 @@ Expected<EuclideanClusteringResult> EuclideanClustering::process(
         }
         ++next;
     }
-    for (std::size_t i = 0; i < n; ++i) labels[i] = slotLabel_[slotOf_[i]];
+    for (std::size_t i = 0; i < n; ++i) labels[i] = slotLabel_[slotOf[i]];
     result.clusterCount = static_cast<std::uint32_t>(next);
     return result;
 }

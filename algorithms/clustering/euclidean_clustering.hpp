@@ -68,7 +68,6 @@ private:
     std::size_t maxPoints_ = 0;
     GridIndex grid_;
     std::span<std::uint32_t> queue_;      // slots of the growing cluster
-    std::span<std::uint32_t> slotOf_;     // sorted slot of each original point
     std::span<std::int32_t> slotLabel_;   // label per sorted slot, padded for lane reads
     std::span<std::uint32_t> cellLeft_;   // unvisited points per grid cell
     // Per cell: its occupied 3x3x3 block (27 slots a cell), looked up the first time a point of
@@ -76,7 +75,6 @@ private:
     static constexpr std::uint8_t kBlockUnknown = 0xFF;
     std::span<std::uint32_t> block_;
     std::span<std::uint8_t> blockSize_;
-    std::span<std::uint32_t> slotCell_;   // grid cell of each sorted slot
 };
 
 }  // namespace pickline::clustering

@@ -185,6 +185,56 @@ TEST(DbscanKernels, VectorEqualsBruteForceOnBorderTies) {
     }
 }
 
+TEST(DbscanKernels, VectorEqualsScalarOnCloudsSmallerThanTheLastOne) {
+    // The vector kernel's lanes read up to three slots past a run's end, into the next cells
+    // and past the last point, where the grid's arrays still hold the previous, larger cloud's
+    // points (here the same points: within eps of the new ones). Prefixes of one cloud, every
+    // size modulo 4, each after the whole cloud.
+    Fixture f(3000);
+    test::makeSkeletonCloud({.points = 2500, .branches = 6, .seed = 12}, f.cloud);
+    std::vector<float> x(f.cloud.x(), f.cloud.x() + f.cloud.size());
+    std::vector<float> y(f.cloud.y(), f.cloud.y() + f.cloud.size());
+    std::vector<float> z(f.cloud.z(), f.cloud.z() + f.cloud.size());
+    for (std::size_t size : {2499u, 2498u, 2497u, 2496u, 1201u, 1202u, 1203u, 1204u, 7u, 5u}) {
+        f.cloud.clear();
+        for (std::size_t i = 0; i < x.size(); ++i) f.cloud.push(x[i], y[i], z[i], 0);
+        ASSERT_TRUE(f.dbscan.process(f.cloud, withKernel(6.0f, 4, {}, Kernel::kVector), f.labels));
+        f.cloud.clear();
+        for (std::size_t i = 0; i < size; ++i) f.cloud.push(x[i], y[i], z[i], 0);
+        expectKernelsAgree(f, 6.0f, 4, {}, "prefix");
+        if (HasFatalFailure()) return;
+    }
+}
+
+TEST(DbscanKernels, VectorIgnoresTheLastCloudsPointsPastTheEnd) {
+    // Five core points near the upper x face of one cell, and one point r in the next cell,
+    // 7.1 mm from the nearest of them (eps 6): r is noise. Before it, a cloud with three more
+    // points between them (within eps of both): the grid's arrays keep them just past the new
+    // cloud's last slot, where the five points' lanes read. Taken as neighbours, they would
+    // pull r into the cluster.
+    Fixture f(16);
+    const auto fill = [&](bool between) {
+        f.cloud.clear();
+        for (int k = 0; k < 5; ++k) f.cloud.push(10.5f + 0.5f * static_cast<float>(k), 0.5f, 0.5f, 0);
+        if (between) {
+            for (int k = 0; k < 3; ++k) f.cloud.push(14.0f + 0.5f * static_cast<float>(k), 0.5f, 0.5f, 0);
+        }
+        f.cloud.push(19.6f, 0.5f, 0.5f, 0);
+    };
+    const auto params = withKernel(6.0f, 4, {}, Kernel::kVector);
+    fill(true);
+    auto r = f.dbscan.process(f.cloud, params, f.labels);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->noisePoints, 0u);
+    fill(false);
+    r = f.dbscan.process(f.cloud, params, f.labels);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->clusterCount, 1u);
+    EXPECT_EQ(r->noisePoints, 1u);
+    EXPECT_EQ(f.labels[5], kNoise);
+    expectKernelsAgree(f, 6.0f, 4, {}, "after a larger cloud");
+}
+
 TEST(DbscanKernels, VectorProcessDoesNotAllocate) {
     Fixture f(6000);
     test::makeSkeletonCloud({.points = 5000, .seed = 4}, f.cloud);

@@ -156,6 +156,39 @@ void expectBlocksAndSidesConsistent(const GridIndex& g) {
         }
         ASSERT_EQ(std::vector<std::uint32_t>(forward, forward + m), later) << "cell " << c;
         for (std::uint32_t k = 0; k < m; ++k) ASSERT_GT(forwardOffsets[k], 13);
+        // With a set of wanted offsets: exactly the forward cells at those offsets.
+        const std::uint32_t wanted = 0x5A5A5A5Au ^ (c * 0x9E3779B9u);
+        const std::uint32_t mw = g.forwardCells(c, forward, forwardOffsets, wanted);
+        std::vector<std::uint32_t> laterWanted;
+        for (std::uint32_t k = 0; k < n; ++k) {
+            if (offsets[k] > 13 && ((wanted >> offsets[k]) & 1u) != 0) laterWanted.push_back(block[k]);
+        }
+        ASSERT_EQ(std::vector<std::uint32_t>(forward, forward + mw), laterWanted) << "cell " << c;
+    }
+    // forEachForwardPair: forwardCells of every cell in order, with the same wanted offsets.
+    std::vector<std::uint32_t> pairs, expectedPairs;
+    const auto wantedOf = [](std::uint32_t c) { return 0x36C36C36u ^ (c * 0x85EBCA6Bu); };
+    g.forEachForwardPair(wantedOf, [&](std::uint32_t c, std::uint32_t d, std::uint8_t offset) {
+        pairs.insert(pairs.end(), {c, d, offset});
+    });
+    for (std::uint32_t c = 0; c < g.cellCount(); ++c) {
+        std::uint32_t forward[13];
+        std::uint8_t forwardOffsets[13];
+        const std::uint32_t m = g.forwardCells(c, forward, forwardOffsets, wantedOf(c));
+        for (std::uint32_t k = 0; k < m; ++k) expectedPairs.insert(expectedPairs.end(), {c, forward[k], forwardOffsets[k]});
+    }
+    ASSERT_EQ(pairs, expectedPairs);
+    // The per-slot cell and per-point slot against the runs and sortedIndex; each cell's
+    // occupied octants against its points' halves.
+    std::vector<unsigned> sides(g.cellCount(), 0u);
+    for (std::uint32_t c = 0; c < g.cellCount(); ++c) {
+        for (std::uint32_t s = g.cellBegin(c); s < g.cellEnd(c); ++s) {
+            ASSERT_EQ(g.sortedCell()[s], c) << "slot " << s;
+            ASSERT_EQ(g.pointSlot()[g.sortedIndex()[s]], s) << "slot " << s;
+            ASSERT_EQ(g.cellOfPoint(g.sortedIndex()[s]), c) << "slot " << s;
+            sides[c] |= 1u << g.sortedSide()[s];
+        }
+        ASSERT_EQ(g.cellSides()[c], sides[c]) << "cell " << c;
     }
     for (std::uint32_t s = 0; s < g.size(); ++s) {
         const unsigned expected = (g.fractionInCell(g.sortedX()[s]) >= 0.5 ? 1u : 0u) |
