@@ -1,7 +1,10 @@
 #include "algorithms/clustering/grid_index.hpp"
 
+#include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <limits>
 
 #include "algorithms/clustering/distance_lanes.hpp"
 
@@ -13,38 +16,13 @@ constexpr double kBinMargin = 1.0 + 1.0 / 1024.0;
 // The k-th distance is certified when it is below the shell bound by this relative margin, which
 // dwarfs float rounding of a squared distance (a few 2^-24).
 constexpr double kCertifyMargin = 1.0 - 1e-5;
-constexpr std::uint32_t kCoordinateOffset = 1u << 20;
-constexpr std::uint64_t kSlotHash = 0x9E3779B97F4A7C15ull;  // Fibonacci hashing of cell keys
+using grid_keys::kBlockKeyOffsets;
+using grid_keys::kSlotHash;
+using grid_keys::packKey;
 // The sorted arrays are readable this far past the last point (distance_lanes.hpp).
 constexpr std::size_t kLanePadding = lanes::kLanes - 1;
 
-std::uint64_t packKey(std::int32_t cx, std::int32_t cy, std::int32_t cz) noexcept {
-    const auto ux = static_cast<std::uint64_t>(static_cast<std::uint32_t>(cx) + kCoordinateOffset);
-    const auto uy = static_cast<std::uint64_t>(static_cast<std::uint32_t>(cy) + kCoordinateOffset);
-    const auto uz = static_cast<std::uint64_t>(static_cast<std::uint32_t>(cz) + kCoordinateOffset);
-    return (ux << 42) | (uy << 21) | uz;
-}
-
-// packKey(cx + dx, cy + dy, cz + dz) - packKey(cx, cy, cz) for the block offsets in (dz, dy, dx)
-// order, modulo 2^64.
-constexpr std::array<std::uint64_t, 27> makeBlockKeyOffsets() noexcept {
-    std::array<std::uint64_t, 27> offsets{};
-    std::size_t k = 0;
-    for (std::int64_t dz = -1; dz <= 1; ++dz) {
-        for (std::int64_t dy = -1; dy <= 1; ++dy) {
-            for (std::int64_t dx = -1; dx <= 1; ++dx) {
-                offsets[k++] = static_cast<std::uint64_t>(dx * (std::int64_t{1} << 42) +
-                                                          dy * (std::int64_t{1} << 21) + dz);
-            }
-        }
-    }
-    return offsets;
-}
-constexpr std::array<std::uint64_t, 27> kBlockKeyOffsets = makeBlockKeyOffsets();
-
-bool inCoordinateRange(std::int32_t c) noexcept {
-    return c >= -GridIndex::kMaxCellCoordinate && c <= GridIndex::kMaxCellCoordinate;
-}
+bool inCoordinateRange(std::int32_t c) noexcept { return grid_keys::inCoordinateRange(c); }
 
 std::int32_t absInt(std::int32_t v) noexcept { return v < 0 ? -v : v; }
 
@@ -108,6 +86,15 @@ Status GridIndex::configure(std::size_t maxPoints, Arena& arena) noexcept {
     if (!pointSide) return std::unexpected(pointSide.error());
     auto sortedSide = arena.allocate<std::uint8_t>(maxPoints, "grid.sortedSide");
     if (!sortedSide) return std::unexpected(sortedSide.error());
+    auto sortedCell = arena.allocate<std::uint32_t>(maxPoints, "grid.sortedCell");
+    if (!sortedCell) return std::unexpected(sortedCell.error());
+    auto pointSlot = arena.allocate<std::uint32_t>(maxPoints, "grid.pointSlot");
+    if (!pointSlot) return std::unexpected(pointSlot.error());
+    auto cellSides = arena.allocate<std::uint8_t>(maxPoints, "grid.cellSides");
+    if (!cellSides) return std::unexpected(cellSides.error());
+    sortedCell_ = *sortedCell;
+    pointSlot_ = *pointSlot;
+    cellSides_ = *cellSides;
     pointX_ = *pointX;
     pointY_ = *pointY;
     pointZ_ = *pointZ;
@@ -168,16 +155,16 @@ std::uint32_t GridIndex::findCell(std::int32_t cx, std::int32_t cy, std::int32_t
 
 std::uint32_t GridIndex::blockCells(std::uint32_t cell, std::uint32_t* out,
                                     std::uint8_t* offsets) const noexcept {
-    return blockRange(cell, 0, kBlockKeyOffsets.size(), out, offsets);
+    return blockRange(cell, kAllOffsets, out, offsets);
 }
 
-std::uint32_t GridIndex::forwardCells(std::uint32_t cell, std::uint32_t* out,
-                                      std::uint8_t* offsets) const noexcept {
-    return blockRange(cell, kBlockKeyOffsets.size() / 2 + 1, kBlockKeyOffsets.size(), out, offsets);
+std::uint32_t GridIndex::forwardCells(std::uint32_t cell, std::uint32_t* out, std::uint8_t* offsets,
+                                      std::uint32_t wanted) const noexcept {
+    return blockRange(cell, wanted & kForwardOffsets, out, offsets);
 }
 
-std::uint32_t GridIndex::blockRange(std::uint32_t cell, std::size_t first, std::size_t last,
-                                    std::uint32_t* out, std::uint8_t* offsets) const noexcept {
+std::uint32_t GridIndex::blockRange(std::uint32_t cell, std::uint32_t offsetBits, std::uint32_t* out,
+                                    std::uint8_t* offsets) const noexcept {
     const std::int32_t cx = cellX_[cell];
     const std::int32_t cy = cellY_[cell];
     const std::int32_t cz = cellZ_[cell];
@@ -191,21 +178,29 @@ std::uint32_t GridIndex::blockRange(std::uint32_t cell, std::size_t first, std::
         const std::uint64_t* slotKey = slotKey_.data();
         const unsigned shift = 64u - tableBits_;
         const std::size_t mask = (std::size_t{1} << tableBits_) - 1;
-        for (std::size_t b = first; b < last; ++b) {
+        const auto probe = [&](std::size_t b) noexcept {
             const std::uint64_t k = key + kBlockKeyOffsets[b];
             for (std::size_t s = static_cast<std::size_t>((k * kSlotHash) >> shift);; s = (s + 1) & mask) {
                 const std::uint32_t c = slotCell[s];
-                if (c == kNone) break;
+                if (c == kNone) return;
                 if (slotKey[s] == k) {
                     if (offsets != nullptr) offsets[n] = static_cast<std::uint8_t>(b);
                     out[n++] = c;
-                    break;
+                    return;
                 }
+            }
+        };
+        if (offsetBits == kAllOffsets) {
+            for (std::size_t b = 0; b < kBlockKeyOffsets.size(); ++b) probe(b);
+        } else {
+            for (std::uint32_t left = offsetBits; left != 0; left &= left - 1) {
+                probe(static_cast<std::size_t>(std::countr_zero(left)));
             }
         }
         return n;
     }
-    for (std::size_t b = first; b < last; ++b) {
+    for (std::uint32_t left = offsetBits; left != 0; left &= left - 1) {
+        const auto b = static_cast<std::size_t>(std::countr_zero(left));
         const auto dx = static_cast<std::int32_t>(b % 3) - 1;
         const auto dy = static_cast<std::int32_t>(b / 3 % 3) - 1;
         const auto dz = static_cast<std::int32_t>(b / 9) - 1;
@@ -243,6 +238,7 @@ std::uint32_t GridIndex::findOrInsertCell(std::uint64_t key) noexcept {
             slotCell_[s] = created;
             slotKey_[s] = key;
             cellStart_[created + 1] = 0;
+            cellSides_[created] = 0;
             return created;
         }
         if (slotKey_[s] == key) return cell;
@@ -304,50 +300,77 @@ Status GridIndex::build(const float* x, const float* y, const float* z, std::siz
     }
     if (bad != 0) return firstBadPoint(x, y, z, count, cellSize_mm);
     // Consecutive points often share a cell (a scan of a twig or a surface): the previous key
-    // answers those without the table.
-    std::uint64_t lastKey = ~std::uint64_t{0};  // no packed key has the top bit set
+    // answers those without the table, and the run's length is added to the cell's count once.
+    std::uint32_t* pointCell = pointCell_.data();
+    std::uint32_t* cellStart = cellStart_.data();
+    // The previous point's cell coordinates, none at first (coordinates are within +-2^20).
+    std::int32_t lastX = std::numeric_limits<std::int32_t>::min();
+    std::int32_t lastY = 0;
+    std::int32_t lastZ = 0;
     std::uint32_t lastCell = kNone;
+    std::uint32_t run = 0;
     for (std::size_t i = 0; i < count; ++i) {
-        const std::uint64_t key = packKey(px[i], py[i], pz[i]);
-        if (key != lastKey) {
+        if (px[i] != lastX || py[i] != lastY || pz[i] != lastZ) {
+            if (run != 0) cellStart[lastCell + 1] += run;
+            run = 0;
+            lastX = px[i];
+            lastY = py[i];
+            lastZ = pz[i];
             const std::size_t before = cellCount_;
-            lastCell = findOrInsertCell(key);
-            lastKey = key;
+            lastCell = findOrInsertCell(packKey(lastX, lastY, lastZ));
             if (cellCount_ != before) {
                 cellX_[lastCell] = px[i];
                 cellY_[lastCell] = py[i];
                 cellZ_[lastCell] = pz[i];
             }
         }
-        pointCell_[i] = lastCell;
-        ++cellStart_[lastCell + 1];
+        pointCell[i] = lastCell;
+        ++run;
     }
+    if (run != 0) cellStart[lastCell + 1] += run;
+    std::uint32_t* fill = cellFill_.data();
     for (std::size_t c = 0; c < cellCount_; ++c) {
-        cellStart_[c + 1] += cellStart_[c];
-        cellFill_[c] = cellStart_[c];
+        cellStart[c + 1] += cellStart[c];
+        fill[c] = cellStart[c];
     }
+    // Plain pointers: the stores cannot alias the members then, which stay in registers.
+    float* sx = sx_.data();
+    float* sy = sy_.data();
+    float* sz = sz_.data();
+    std::uint32_t* sortedIndex = sortedIndex_.data();
+    std::uint32_t* sortedCell = sortedCell_.data();
+    std::uint32_t* pointSlot = pointSlot_.data();
+    std::uint8_t* sortedSide = sortedSide_.data();
+    std::uint8_t* cellSides = cellSides_.data();
     for (std::size_t i = 0; i < count; ++i) {
-        const std::uint32_t s = cellFill_[pointCell_[i]]++;
-        sx_[s] = x[i];
-        sy_[s] = y[i];
-        sz_[s] = z[i];
-        sortedIndex_[s] = static_cast<std::uint32_t>(i);
-        sortedSide_[s] = side[i];
+        const std::uint32_t c = pointCell[i];
+        const std::uint32_t s = fill[c]++;
+        sx[s] = x[i];
+        sy[s] = y[i];
+        sz[s] = z[i];
+        sortedIndex[s] = static_cast<std::uint32_t>(i);
+        sortedCell[s] = c;
+        pointSlot[i] = s;
+        sortedSide[s] = side[i];
+        cellSides[c] = static_cast<std::uint8_t>(cellSides[c] | (1u << side[i]));
     }
     for (int a = 0; a < 3; ++a) {
         minCell_[a] = 0;
         maxCell_[a] = 0;
     }
     if (cellCount_ > 0) {
-        minCell_[0] = maxCell_[0] = cellX_[0];
-        minCell_[1] = maxCell_[1] = cellY_[0];
-        minCell_[2] = maxCell_[2] = cellZ_[0];
-        for (std::size_t c = 1; c < cellCount_; ++c) {
-            const std::int32_t v[3] = {cellX_[c], cellY_[c], cellZ_[c]};
-            for (int a = 0; a < 3; ++a) {
-                if (v[a] < minCell_[a]) minCell_[a] = v[a];
-                if (v[a] > maxCell_[a]) maxCell_[a] = v[a];
+        // One axis a loop: plain min/max reductions, which the compiler runs four lanes wide.
+        const std::int32_t* axes[3] = {cellX_.data(), cellY_.data(), cellZ_.data()};
+        for (int a = 0; a < 3; ++a) {
+            const std::int32_t* v = axes[a];
+            std::int32_t lo = v[0];
+            std::int32_t hi = v[0];
+            for (std::size_t c = 1; c < cellCount_; ++c) {
+                lo = std::min(lo, v[c]);
+                hi = std::max(hi, v[c]);
             }
+            minCell_[a] = lo;
+            maxCell_[a] = hi;
         }
     }
     count_ = count;

@@ -15,6 +15,8 @@
 // Reused by the litchi adaptive DBSCAN, and by Euclidean clustering and density peaks.
 #pragma once
 
+#include <array>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -27,11 +29,48 @@
 
 namespace pickline::clustering {
 
+// Cell keys: the three cell coordinates in 21 bits each, offset to be non-negative.
+namespace grid_keys {
+
+inline constexpr std::int32_t kMaxCellCoordinate = (1 << 20) - 1;
+inline constexpr std::uint32_t kCoordinateOffset = 1u << 20;
+inline constexpr std::uint64_t kSlotHash = 0x9E3779B97F4A7C15ull;  // Fibonacci hashing of keys
+
+inline std::uint64_t packKey(std::int32_t cx, std::int32_t cy, std::int32_t cz) noexcept {
+    const auto ux = static_cast<std::uint64_t>(static_cast<std::uint32_t>(cx) + kCoordinateOffset);
+    const auto uy = static_cast<std::uint64_t>(static_cast<std::uint32_t>(cy) + kCoordinateOffset);
+    const auto uz = static_cast<std::uint64_t>(static_cast<std::uint32_t>(cz) + kCoordinateOffset);
+    return (ux << 42) | (uy << 21) | uz;
+}
+
+inline bool inCoordinateRange(std::int32_t c) noexcept {
+    return c >= -kMaxCellCoordinate && c <= kMaxCellCoordinate;
+}
+
+// packKey(cx + dx, cy + dy, cz + dz) - packKey(cx, cy, cz) for the block offsets in (dz, dy, dx)
+// order, modulo 2^64 (exact while every coordinate involved is in range).
+constexpr std::array<std::uint64_t, 27> makeBlockKeyOffsets() noexcept {
+    std::array<std::uint64_t, 27> offsets{};
+    std::size_t k = 0;
+    for (std::int64_t dz = -1; dz <= 1; ++dz) {
+        for (std::int64_t dy = -1; dy <= 1; ++dy) {
+            for (std::int64_t dx = -1; dx <= 1; ++dx) {
+                offsets[k++] = static_cast<std::uint64_t>(dx * (std::int64_t{1} << 42) +
+                                                          dy * (std::int64_t{1} << 21) + dz);
+            }
+        }
+    }
+    return offsets;
+}
+inline constexpr std::array<std::uint64_t, 27> kBlockKeyOffsets = makeBlockKeyOffsets();
+
+}  // namespace grid_keys
+
 class GridIndex {
 public:
     static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
     // Cell coordinates are packed in 21 bits each: |coordinate / cell| must stay below 2^20.
-    static constexpr std::int32_t kMaxCellCoordinate = (1 << 20) - 1;
+    static constexpr std::int32_t kMaxCellCoordinate = grid_keys::kMaxCellCoordinate;
     static constexpr float kMinCellSize_mm = 1e-3f;
 
     // Carves room for up to `maxPoints` points and as many cells, with a hash table of at least
@@ -98,9 +137,56 @@ public:
                              std::uint8_t* offsets = nullptr) const noexcept;
     // The occupied cells among the 13 of the block that come after `cell` in (dz, dy, dx) order
     // (each neighbouring pair of cells is met once from its earlier side), with their block
-    // offsets 14..26 into `offsets`; returns how many.
-    std::uint32_t forwardCells(std::uint32_t cell, std::uint32_t* out,
-                               std::uint8_t* offsets) const noexcept;
+    // offsets 14..26 into `offsets`; returns how many. Only the offsets whose bit is set in
+    // `wanted` (bit b for block offset b) are looked up.
+    std::uint32_t forwardCells(std::uint32_t cell, std::uint32_t* out, std::uint8_t* offsets,
+                               std::uint32_t wanted = kAllOffsets) const noexcept;
+    static constexpr std::uint32_t kAllOffsets = (1u << 27) - 1;
+    static constexpr std::uint32_t kForwardOffsets = kAllOffsets & ~((1u << 14) - 1);  // 14..26
+    // forwardCells for every cell at once: fn(c, d, offset) for each occupied cell d at a forward
+    // block offset (14..26) of cell c whose bit is set in wanted(c), cells c in order, each c's
+    // offsets in increasing order.
+    template <typename Wanted, typename Fn>
+    void forEachForwardPair(Wanted&& wanted, Fn&& fn) const noexcept {
+        const std::uint32_t* slotCell = slotCell_.data();
+        const std::uint64_t* slotKey = slotKey_.data();
+        const unsigned shift = 64u - tableBits_;
+        const std::size_t mask = (std::size_t{1} << tableBits_) - 1;
+        // Every cell's neighbours in coordinate range (all but clouds at the range's ends): each
+        // neighbour's key is its cell's plus a constant offset.
+        const bool interior = grid_keys::inCoordinateRange(minCell_[0] - 1) &&
+                              grid_keys::inCoordinateRange(maxCell_[0] + 1) &&
+                              grid_keys::inCoordinateRange(minCell_[1] - 1) &&
+                              grid_keys::inCoordinateRange(maxCell_[1] + 1) &&
+                              grid_keys::inCoordinateRange(minCell_[2] - 1) &&
+                              grid_keys::inCoordinateRange(maxCell_[2] + 1);
+        const auto cells = static_cast<std::uint32_t>(cellCount_);
+        for (std::uint32_t c = 0; c < cells; ++c) {
+            const std::uint32_t bits = wanted(c) & kForwardOffsets;
+            if (bits == 0) continue;
+            if (!interior) {
+                std::uint32_t found[13];
+                std::uint8_t offsets[13];
+                const std::uint32_t m = blockRange(c, bits, found, offsets);
+                for (std::uint32_t k = 0; k < m; ++k) fn(c, found[k], offsets[k]);
+                continue;
+            }
+            const std::uint64_t key = grid_keys::packKey(cellX_[c], cellY_[c], cellZ_[c]);
+            for (std::uint32_t left = bits; left != 0; left &= left - 1) {
+                const auto b = static_cast<unsigned>(std::countr_zero(left));
+                const std::uint64_t k = key + grid_keys::kBlockKeyOffsets[b];
+                for (std::size_t s = static_cast<std::size_t>((k * grid_keys::kSlotHash) >> shift);;
+                     s = (s + 1) & mask) {
+                    const std::uint32_t d = slotCell[s];
+                    if (d == kNone) break;
+                    if (slotKey[s] == k) {
+                        fn(c, d, static_cast<std::uint8_t>(b));
+                        break;
+                    }
+                }
+            }
+        }
+    }
     // cellBegin(c) = cellStarts()[c], cellEnd(c) = cellStarts()[c + 1].
     const std::uint32_t* cellStarts() const noexcept { return cellStart_.data(); }
     const float* sortedX() const noexcept { return sx_.data(); }
@@ -110,6 +196,13 @@ public:
     // Per sorted point, the halves of its cell it lies in: bit 0 set when fractionInCell(x) >=
     // 0.5, bit 1 for y, bit 2 for z (the side whose neighbouring cells are nearer).
     const std::uint8_t* sortedSide() const noexcept { return sortedSide_.data(); }
+    // Per sorted point, its cell (cellOfPoint in sorted order); per original point, its sorted
+    // slot (the inverse of sortedIndex).
+    const std::uint32_t* sortedCell() const noexcept { return sortedCell_.data(); }
+    const std::uint32_t* pointSlot() const noexcept { return pointSlot_.data(); }
+    // Per cell, the halves its points lie in: bit (sortedSide of the point) set for each of its
+    // points, so bit o for octant o (bit 0 of o: upper half in x, bit 1: in y, bit 2: in z).
+    const std::uint8_t* cellSides() const noexcept { return cellSides_.data(); }
 
     // The k nearest points to point i other than i itself: squared distances ascending into
     // d2[0..), their indices into index[0..) (ties in the order met). Returns how many were
@@ -138,8 +231,10 @@ private:
     struct TopK;
     std::uint32_t findCell(std::int32_t cx, std::int32_t cy, std::int32_t cz) const noexcept;
     std::uint32_t findOrInsertCell(std::uint64_t key) noexcept;
-    std::uint32_t blockRange(std::uint32_t cell, std::size_t first, std::size_t last,
-                             std::uint32_t* out, std::uint8_t* offsets) const noexcept;
+    // The occupied cells at the block offsets whose bits are set in `offsetBits` (0..26), in
+    // increasing offset order.
+    std::uint32_t blockRange(std::uint32_t cell, std::uint32_t offsetBits, std::uint32_t* out,
+                             std::uint8_t* offsets) const noexcept;
     Status firstBadPoint(const float* x, const float* y, const float* z, std::size_t count,
                          float cellSize_mm) const noexcept;
     std::size_t slotOf(std::uint64_t key) const noexcept;
@@ -168,6 +263,9 @@ private:
     std::span<std::int32_t> pointX_, pointY_, pointZ_;  // cell coordinates per point (scratch)
     std::span<std::uint8_t> pointSide_;        // cell halves per point (scratch)
     std::span<std::uint8_t> sortedSide_;       // cell halves in sorted order
+    std::span<std::uint32_t> sortedCell_;      // cell of each sorted point
+    std::span<std::uint32_t> pointSlot_;       // sorted slot of each original point
+    std::span<std::uint8_t> cellSides_;        // per cell, the octants its points occupy
     std::span<std::uint32_t> cellStart_;       // cellCount_ + 1 offsets into the sorted arrays
     std::span<std::uint32_t> cellFill_;        // build scratch
     std::span<std::int32_t> cellX_, cellY_, cellZ_;
