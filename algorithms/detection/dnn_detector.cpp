@@ -31,22 +31,11 @@ bool DnnDetector::outputHasCardShape(const cv::Mat& m) const noexcept {
            m.size[2] == 5 + card_.classCount() && m.type() == CV_32F;
 }
 
-// Two passes on a zero input of the card's size: the shape check, and dnn's own buffers made
-// before the first frame.
+// The output of two passes on a zero input (segmentation::forwardZeroInput) against the card.
 Status DnnDetector::checkOutputShape(const char* modelPath) {
-    const ModelCard::Input& in = card_.input;
-    const int inputShape[4] = {1, 3, in.height, in.width};
-    const cv::Mat zero(4, inputShape, CV_32F, cv::Scalar(0.0));
-    cv::Mat result;
-    try {
-        for (int pass = 0; pass < 2; ++pass) {
-            net_.setInput(zero);
-            result = net_.forward();
-        }
-    } catch (const cv::Exception& e) {
-        return PICKLINE_FAIL(ErrorCode::kFormat, "%s: the forward pass on the card's input [1, 3, %d, %d] failed: %s",
-                             modelPath, in.height, in.width, e.err.c_str());
-    }
+    auto forward = segmentation::forwardZeroInput(net_, card_.input, modelPath);
+    if (!forward) return std::unexpected(forward.error());
+    const cv::Mat& result = *forward;
     if (!outputHasCardShape(result)) {
         return PICKLINE_FAIL(ErrorCode::kFormat,
                              "%s: output %s%s does not match its card (%s: output.rows %d, output.classes names %d: "

@@ -33,23 +33,12 @@ Expected<DnnSegmenter> DnnSegmenter::load(const std::string& modelPath) noexcept
     }
 }
 
-// Two passes on a zero input of the card's size: the shape check, and dnn's own buffers made
-// before the first frame (the second pass runs on the blobs the first allocated).
+// The output of two passes on a zero input (forwardZeroInput) against the card.
 Status DnnSegmenter::checkOutputShape(const char* modelPath) {
-    const ModelCard::Input& in = card_.input;
     const ModelCard::Output& out = card_.output;
-    const int inputShape[4] = {1, 3, in.height, in.width};
-    const cv::Mat zero(4, inputShape, CV_32F, cv::Scalar(0.0));
-    cv::Mat result;
-    try {
-        for (int pass = 0; pass < 2; ++pass) {
-            net_.setInput(zero);
-            result = net_.forward();
-        }
-    } catch (const cv::Exception& e) {
-        return PICKLINE_FAIL(ErrorCode::kFormat, "%s: the forward pass on the card's input [1, 3, %d, %d] failed: %s",
-                             modelPath, in.height, in.width, e.err.c_str());
-    }
+    auto forward = forwardZeroInput(net_, card_.input, modelPath);
+    if (!forward) return std::unexpected(forward.error());
+    const cv::Mat& result = *forward;
     const bool ok = result.dims == 4 && result.size[0] == 1 && result.size[1] == card_.classCount() &&
                     result.size[2] == out.height && result.size[3] == out.width && result.type() == CV_32F;
     if (!ok) {

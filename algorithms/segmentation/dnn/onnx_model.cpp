@@ -79,6 +79,22 @@ Expected<OnnxModel> loadOnnxModel(const std::string& modelPath, ModelKind kind) 
     }
 }
 
+Expected<cv::Mat> forwardZeroInput(cv::dnn::Net& net, const ModelCard::Input& in, const char* modelPath) {
+    try {
+        const int inputShape[4] = {1, 3, in.height, in.width};
+        const cv::Mat zero(4, inputShape, CV_32F, cv::Scalar(0.0));
+        cv::Mat result;
+        for (int pass = 0; pass < 2; ++pass) {
+            net.setInput(zero);
+            result = net.forward();
+        }
+        return result;
+    } catch (const cv::Exception& e) {
+        return PICKLINE_FAIL(ErrorCode::kFormat, "%s: the forward pass on the card's input [1, 3, %d, %d] failed: %s",
+                             modelPath, in.height, in.width, e.err.c_str());
+    }
+}
+
 std::string shapeText(const cv::Mat& m) {
     std::string out = "[";
     for (int d = 0; d < m.dims; ++d) out += (d == 0 ? "" : ", ") + std::to_string(m.size[d]);

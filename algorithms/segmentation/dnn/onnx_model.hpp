@@ -21,6 +21,12 @@ struct OnnxModel {
 
 Expected<OnnxModel> loadOnnxModel(const std::string& modelPath, ModelKind kind) noexcept;
 
+// Two forward passes on a zero input of the card's input size [1, 3, height, width]: the output
+// for the caller's shape check, and dnn's own buffers made before the first frame (the second pass
+// runs on the blobs the first allocated). A failing pass (an OpenCV exception) is an error naming
+// the model; other exceptions (out of memory) reach the caller's load().
+Expected<cv::Mat> forwardZeroInput(cv::dnn::Net& net, const ModelCard::Input& input, const char* modelPath);
+
 // "[1, 3, 24, 32]": a blob's shape for messages.
 std::string shapeText(const cv::Mat& m);
 
