@@ -204,11 +204,9 @@ Expected<ColourGridStats> ColourGridRegistration::process(ConstLabelView colourL
     return stats;
 }
 
-Expected<ColourGridStats> ColourGridRegistration::process(ConstLabelView colourLabels,
-                                                          const XyzPlanes& xyz,
-                                                          std::span<const std::uint32_t> colourPixels,
-                                                          std::span<const float> colourZ) noexcept {
-    PICKLINE_TRY(checkSize(colourLabels, colourWidth_, colourHeight_, "colour label map"));
+// The XYZ planes at the depth size, and a projection (colour pixel and depth) for every depth pixel.
+Status ColourGridRegistration::checkProjected(const XyzPlanes& xyz, std::span<const std::uint32_t> colourPixels,
+                                              std::span<const float> colourZ) const noexcept {
     PICKLINE_TRY(checkSize(xyz.z_mm, depthWidth_, depthHeight_, "colour grid: XYZ planes"));
     const auto depthPixels = static_cast<std::size_t>(depthWidth_) * static_cast<std::size_t>(depthHeight_);
     if (colourPixels.size() < depthPixels || colourZ.size() < depthPixels) {
@@ -216,6 +214,15 @@ Expected<ColourGridStats> ColourGridRegistration::process(ConstLabelView colourL
                              "colour grid: %zu projections for %zu depth pixels", colourPixels.size(),
                              depthPixels);
     }
+    return {};
+}
+
+Expected<ColourGridStats> ColourGridRegistration::process(ConstLabelView colourLabels,
+                                                          const XyzPlanes& xyz,
+                                                          std::span<const std::uint32_t> colourPixels,
+                                                          std::span<const float> colourZ) noexcept {
+    PICKLINE_TRY(checkSize(colourLabels, colourWidth_, colourHeight_, "colour label map"));
+    PICKLINE_TRY(checkProjected(xyz, colourPixels, colourZ));
     reduce(colourLabels);
     ColourGridStats stats;
     splatProjected(xyz, colourPixels, colourZ, stats);
@@ -225,13 +232,7 @@ Expected<ColourGridStats> ColourGridRegistration::process(ConstLabelView colourL
 Expected<ColourGridStats> ColourGridRegistration::processDepth(const XyzPlanes& xyz,
                                                                std::span<const std::uint32_t> colourPixels,
                                                                std::span<const float> colourZ) noexcept {
-    PICKLINE_TRY(checkSize(xyz.z_mm, depthWidth_, depthHeight_, "colour grid: XYZ planes"));
-    const auto depthPixels = static_cast<std::size_t>(depthWidth_) * static_cast<std::size_t>(depthHeight_);
-    if (colourPixels.size() < depthPixels || colourZ.size() < depthPixels) {
-        return PICKLINE_FAIL(ErrorCode::kInvalidArgument,
-                             "colour grid: %zu projections for %zu depth pixels", colourPixels.size(),
-                             depthPixels);
-    }
+    PICKLINE_TRY(checkProjected(xyz, colourPixels, colourZ));
     for (int y = 0; y < gridHeight_; ++y) {
         std::memset(labels_.row(y), kLabelBackground, static_cast<std::size_t>(gridWidth_));
     }

@@ -111,6 +111,8 @@ private:
     void splatProjected(const XyzPlanes& xyz, std::span<const std::uint32_t> colourPixels,
                         std::span<const float> colourZ, ColourGridStats& stats) noexcept;
     void reduce(ConstLabelView colourLabels) noexcept;
+    Status checkProjected(const XyzPlanes& xyz, std::span<const std::uint32_t> colourPixels,
+                          std::span<const float> colourZ) const noexcept;
 
     ColourGridParams params_{};
     int colourWidth_ = 0, colourHeight_ = 0;

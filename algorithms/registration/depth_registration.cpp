@@ -114,12 +114,7 @@ Status DepthRegistration::configure(const RegistrationParams& params, const Came
 void DepthRegistration::registerPixels(const std::uint16_t* depthRow, int v, int u0,
                                        ConstLabelView colourLabels, RegistrationStats& stats) noexcept {
     const std::size_t base = static_cast<std::size_t>(v) * static_cast<std::size_t>(width_);
-    float* xRow = x_.row(v);
-    float* yRow = y_.row(v);
-    float* zRow = z_.row(v);
-    std::uint8_t* labelRow = labels_.row(v);
-    std::uint32_t* colourPixel = colourPixel_.data() + base;
-    float* colourZ = colourZ_.data() + base;
+    const auto [xRow, yRow, zRow, labelRow, colourPixel, colourZ] = rowOutputs(v);
     for (int u = u0; u < width_; ++u) {
         const std::size_t i = base + static_cast<std::size_t>(u);
         const std::uint16_t count = depthRow[u];
@@ -186,12 +181,7 @@ inline Int4 select(Int4 mask, Int4 a, Int4 b) noexcept { return (mask & a) | (~m
 void DepthRegistration::registerRowLanes(const std::uint16_t* depthRow, int v,
                                          ConstLabelView colourLabels, RegistrationStats& stats) noexcept {
     const std::size_t base = static_cast<std::size_t>(v) * static_cast<std::size_t>(width_);
-    float* xRow = x_.row(v);
-    float* yRow = y_.row(v);
-    float* zRow = z_.row(v);
-    std::uint8_t* labelRow = labels_.row(v);
-    std::uint32_t* colourPixel = colourPixel_.data() + base;
-    float* colourZ = colourZ_.data() + base;
+    const auto [xRow, yRow, zRow, labelRow, colourPixel, colourZ] = rowOutputs(v);
     const float* rayX = rayX_.data() + base;
     const float* rayY = rayY_.data() + base;
     const float* rotX = rotX_.data() + base;

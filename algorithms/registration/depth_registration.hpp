@@ -83,6 +83,19 @@ public:
     int height() const noexcept { return height_; }
 
 private:
+    // Row v of every output plane: what both kernels write.
+    struct RowOutputs {
+        float* x;
+        float* y;
+        float* z;
+        std::uint8_t* labels;
+        std::uint32_t* colourPixel;
+        float* colourZ;
+    };
+    RowOutputs rowOutputs(int v) noexcept {
+        const std::size_t base = static_cast<std::size_t>(v) * static_cast<std::size_t>(width_);
+        return {x_.row(v), y_.row(v), z_.row(v), labels_.row(v), colourPixel_.data() + base, colourZ_.data() + base};
+    }
     void registerRow(const std::uint16_t* depthRow, int v, ConstLabelView colourLabels,
                      RegistrationStats& stats) noexcept {
         registerPixels(depthRow, v, 0, colourLabels, stats);
