@@ -40,17 +40,6 @@ Status DepthRegistration::configure(const RegistrationParams& params, const Came
     gatherLabels_ = params.gatherLabels;
     kernel_ = params.kernel;
     projection_.configure(colour.intrinsics);
-    const Intrinsics& ci = colour.intrinsics;
-    fx_ = static_cast<float>(ci.fx);
-    fy_ = static_cast<float>(ci.fy);
-    cx_ = static_cast<float>(ci.cx);
-    cy_ = static_cast<float>(ci.cy);
-    k1_ = static_cast<float>(ci.distortion[0]);
-    k2_ = static_cast<float>(ci.distortion[1]);
-    p1_ = static_cast<float>(ci.distortion[2]);
-    p2_ = static_cast<float>(ci.distortion[3]);
-    k3_ = static_cast<float>(ci.distortion[4]);
-    distorted_ = ci.hasDistortion();
     tx_ = static_cast<float>(colourFromDepth.translation_mm.x());
     ty_ = static_cast<float>(colourFromDepth.translation_mm.y());
     tz_ = static_cast<float>(colourFromDepth.translation_mm.z());
@@ -190,8 +179,9 @@ void DepthRegistration::registerRowLanes(const std::uint16_t* depthRow, int v,
     const Float4 zero = splat(0.0f), one = splat(1.0f), two = splat(2.0f), half = splat(0.5f);
     const Float4 unit = splat(depthUnit_mm_), lo = splat(minDepth_mm_), hi = splat(maxDepth_mm_);
     const Float4 tx = splat(tx_), ty = splat(ty_), tz = splat(tz_);
-    const Float4 fx = splat(fx_), fy = splat(fy_), cx = splat(cx_), cy = splat(cy_);
-    const Float4 k1 = splat(k1_), k2 = splat(k2_), k3 = splat(k3_), p1 = splat(p1_), p2 = splat(p2_);
+    const ColourProjection::Coefficients& c = projection_.coefficients();
+    const Float4 fx = splat(c.fx), fy = splat(c.fy), cx = splat(c.cx), cy = splat(c.cy);
+    const Float4 k1 = splat(c.k1), k2 = splat(c.k2), k3 = splat(c.k3), p1 = splat(c.p1), p2 = splat(c.p2);
     const Float4 colourW = splat(static_cast<float>(colourWidth_));
     const Float4 colourH = splat(static_cast<float>(colourHeight_));
     const Int4 cw = splat(static_cast<std::int32_t>(colourWidth_));
@@ -215,7 +205,7 @@ void DepthRegistration::registerRowLanes(const std::uint16_t* depthRow, int v,
         const Float4 pcz = z * loadFloat4(rotZ + u) + tz;
         Float4 nx = pcx / pcz;
         Float4 ny = pcy / pcz;
-        if (distorted_) {
+        if (c.distorted) {
             const Float4 r2 = nx * nx + ny * ny;
             const Float4 radial = one + r2 * (k1 + r2 * (k2 + r2 * k3));
             const Float4 xd = nx * radial + two * p1 * nx * ny + p2 * (r2 + two * nx * nx);

@@ -116,10 +116,7 @@ private:
     float maxDepth_mm_ = 0.0f;
     bool gatherLabels_ = true;
     Kernel kernel_ = Kernel::kVector;
-    // Colour camera, float copies (the projection's, for the lanes).
-    float fx_ = 0.0f, fy_ = 0.0f, cx_ = 0.0f, cy_ = 0.0f;
-    float k1_ = 0.0f, k2_ = 0.0f, p1_ = 0.0f, p2_ = 0.0f, k3_ = 0.0f;
-    bool distorted_ = false;
+    // Colour camera (its float coefficients also feed the lanes).
     ColourProjection projection_;
     float tx_ = 0.0f, ty_ = 0.0f, tz_ = 0.0f;
     // Per depth pixel: the unit-z ray in the depth frame (x, y; z = 1) and the same ray rotated
