@@ -39,7 +39,8 @@ struct DefaultScene {
     const char* sensor;
 };
 constexpr DefaultScene kDefaultScenes[] = {
-    {"litchi", "kinect-v2"}, {"litchi", "d435i"}, {"guava", "d435i"}, {"citrus", "d435i"}};
+    {"litchi", "kinect-v2"}, {"litchi", "d435i"}, {"guava", "kinect-v2"},
+    {"guava", "d435i"},      {"citrus", "kinect-v2"}, {"citrus", "d435i"}};
 constexpr int kDefaultFrames = 8;
 constexpr std::uint64_t kDefaultSeed = 31337;  // not a seed the tests or the scored scenes use
 
