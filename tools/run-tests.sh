@@ -5,9 +5,10 @@
 # replays the fuzz corpora (tests/fuzz) as tests. The fuzz stage runs every libFuzzer target for
 # about a minute in all (tools/fuzz/run-fuzzers.sh --total 60; a crash fails the run; skipped with
 # a message where libFuzzer is not installed); its build is the `fuzz` build preset, which builds
-# only the fuzzer executables (target pickline-fuzzers) and the libraries they link, instrumented.
-# Cold, that build took 657 s of CPU (-j1, ccache off; README "Fuzzing"), about 6 min on two
-# cores, so the stage adds about 7 min to the other three stages' ~30 min on a cold 2-core machine.
+# only the fuzzer executables (target pickline-fuzzers) and the libraries they link, instrumented
+# (-O1 -g1). The sanitize build compiles the code under test at -O2 -g1 and the test sources at
+# -O1 -g1, which keeps the four stages inside CI's budget on two cores (README "The two commands"
+# has the measured times).
 #   tools/run-tests.sh [host] [sanitize] [aarch64] [fuzz]     (default: all four)
 set -euo pipefail
 cd "$(dirname "$0")/.."
