@@ -67,14 +67,7 @@ Status DnnDetector::configure(int colourWidth, int colourHeight, std::uint32_t m
 Status DnnDetector::preprocess(ConstColourView colour) noexcept { return input_.run(colour); }
 
 Status DnnDetector::runNet() noexcept {
-    try {
-        net_.setInput(input_.blob());
-        net_.forward(output_);
-    } catch (const cv::Exception& e) {
-        return PICKLINE_FAIL(ErrorCode::kInternal, "dnn detector: forward pass failed: %s", e.what());
-    } catch (const std::exception& e) {
-        return PICKLINE_FAIL(ErrorCode::kInternal, "dnn detector: forward pass failed: %s", e.what());
-    }
+    PICKLINE_TRY(segmentation::forwardPass(net_, input_.blob(), output_, "dnn detector"));
     if (!outputHasCardShape(output_) || !output_.isContinuous()) {
         return PICKLINE_FAIL(ErrorCode::kInternal,
                              "dnn detector: forward pass gave an output of another shape than at load");

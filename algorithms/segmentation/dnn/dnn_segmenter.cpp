@@ -33,15 +33,19 @@ Expected<DnnSegmenter> DnnSegmenter::load(const std::string& modelPath) noexcept
     }
 }
 
+bool DnnSegmenter::outputHasCardShape(const cv::Mat& m) const noexcept {
+    const ModelCard::Output& out = card_.output;
+    return m.dims == 4 && m.size[0] == 1 && m.size[1] == card_.classCount() && m.size[2] == out.height &&
+           m.size[3] == out.width && m.type() == CV_32F;
+}
+
 // The output of two passes on a zero input (forwardZeroInput) against the card.
 Status DnnSegmenter::checkOutputShape(const char* modelPath) {
     const ModelCard::Output& out = card_.output;
     auto forward = forwardZeroInput(net_, card_.input, modelPath);
     if (!forward) return std::unexpected(forward.error());
     const cv::Mat& result = *forward;
-    const bool ok = result.dims == 4 && result.size[0] == 1 && result.size[1] == card_.classCount() &&
-                    result.size[2] == out.height && result.size[3] == out.width && result.type() == CV_32F;
-    if (!ok) {
+    if (!outputHasCardShape(result)) {
         return PICKLINE_FAIL(ErrorCode::kFormat,
                              "%s: output %s%s does not match its card (%s: output.classes names %d, output.height "
                              "%d, output.width %d: expected [1, %d, %d, %d] float32)",
@@ -76,19 +80,8 @@ Status DnnSegmenter::preprocess(ConstColourView colour) noexcept {
 }
 
 Status DnnSegmenter::runNet() noexcept {
-    try {
-        net_.setInput(input_.blob());
-        net_.forward(output_);
-    } catch (const cv::Exception& e) {
-        return PICKLINE_FAIL(ErrorCode::kInternal, "dnn: forward pass failed: %s", e.what());
-    } catch (const std::exception& e) {
-        return PICKLINE_FAIL(ErrorCode::kInternal, "dnn: forward pass failed: %s", e.what());
-    }
-    const ModelCard::Output& out = card_.output;
-    const bool ok = output_.dims == 4 && output_.size[0] == 1 && output_.size[1] == card_.classCount() &&
-                    output_.size[2] == out.height && output_.size[3] == out.width && output_.type() == CV_32F &&
-                    output_.isContinuous();
-    if (!ok) {
+    PICKLINE_TRY(forwardPass(net_, input_.blob(), output_, "dnn"));
+    if (!outputHasCardShape(output_) || !output_.isContinuous()) {
         return PICKLINE_FAIL(ErrorCode::kInternal, "dnn: forward pass gave an output of another shape than at load");
     }
     return {};

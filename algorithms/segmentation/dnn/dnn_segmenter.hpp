@@ -75,6 +75,7 @@ public:
 private:
     DnnSegmenter(ModelCard card, cv::dnn::Net net, std::string modelPath);
     Status checkOutputShape(const char* modelPath);
+    bool outputHasCardShape(const cv::Mat& m) const noexcept;
     void labelsAtOutputSize() noexcept;
     void labelsByThreshold() noexcept;
 

@@ -95,6 +95,16 @@ Expected<cv::Mat> forwardZeroInput(cv::dnn::Net& net, const ModelCard::Input& in
     }
 }
 
+Status forwardPass(cv::dnn::Net& net, const cv::Mat& blob, cv::Mat& output, const char* who) noexcept {
+    try {
+        net.setInput(blob);
+        net.forward(output);
+    } catch (const std::exception& e) {  // cv::Exception among them
+        return PICKLINE_FAIL(ErrorCode::kInternal, "%s: forward pass failed: %s", who, e.what());
+    }
+    return {};
+}
+
 std::string shapeText(const cv::Mat& m) {
     std::string out = "[";
     for (int d = 0; d < m.dims; ++d) out += (d == 0 ? "" : ", ") + std::to_string(m.size[d]);

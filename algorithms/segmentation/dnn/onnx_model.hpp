@@ -27,6 +27,10 @@ Expected<OnnxModel> loadOnnxModel(const std::string& modelPath, ModelKind kind) 
 // the model; other exceptions (out of memory) reach the caller's load().
 Expected<cv::Mat> forwardZeroInput(cv::dnn::Net& net, const ModelCard::Input& input, const char* modelPath);
 
+// The per-frame forward pass: `blob` in, the net's output into `output` (its buffer reused from
+// frame to frame). An exception from OpenCV is an error "WHO: forward pass failed: ...".
+Status forwardPass(cv::dnn::Net& net, const cv::Mat& blob, cv::Mat& output, const char* who) noexcept;
+
 // "[1, 3, 24, 32]": a blob's shape for messages.
 std::string shapeText(const cv::Mat& m);
 
