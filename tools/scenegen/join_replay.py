@@ -48,12 +48,14 @@ def main(argv):
     first = None
     calibration = None
     frames = []
+    sources = []
     for folder in inputs:
         try:
             with open(os.path.join(folder, "manifest.json")) as f:
                 manifest = json.load(f)
         except (OSError, ValueError) as e:
             fail("%s: cannot read manifest.json (%s)" % (folder, e))
+        sources.append("%s (%s)" % (os.path.basename(os.path.normpath(folder)), manifest.get("generator", "?")))
         with open(os.path.join(folder, manifest["calibration"]), "rb") as f:
             cal = f.read()
         if first is None:
@@ -86,9 +88,7 @@ def main(argv):
                 joined[key] = name
             frames.append(joined)
     manifest = dict(first)
-    manifest["generator"] = "joined: " + ", ".join(
-        "%s (%s)" % (os.path.basename(os.path.normpath(d)), json.load(open(os.path.join(d, "manifest.json"))).get("generator", "?"))
-        for d in inputs)
+    manifest["generator"] = "joined: " + ", ".join(sources)
     manifest["frames"] = frames
     with open(os.path.join(out, "manifest.json"), "w") as f:
         json.dump(manifest, f, indent=2)
