@@ -35,8 +35,7 @@ Status BunchSurveyProfile::configure(const Config& config, const Calibration& ca
     PICKLINE_TRY(detector_->configure(colour.width, colour.height, settings_.maxDetections, arena));
     auto storage = arena.allocate<detection::Detection>(settings_.maxDetections, "bunch_survey.detections");
     if (!storage) return std::unexpected(storage.error());
-    detectionStorage_ = *storage;
-    detections_ = FixedVector<detection::Detection>(detectionStorage_);
+    detections_ = FixedVector<detection::Detection>(*storage);
     return pipeline_.configure(params, calibration.depth, calibration.colour, calibration.colourFromDepth, arena);
 }
 

@@ -41,7 +41,6 @@ private:
     BunchSurveySettings settings_;
     std::unique_ptr<detection::DnnDetector> detector_;
     pipelines::BunchSurveyPipeline pipeline_;
-    std::span<detection::Detection> detectionStorage_;
     FixedVector<detection::Detection> detections_;
     pipelines::BunchSurveyReport report_;
     detection::YoloDecodeStats detectStats_;
