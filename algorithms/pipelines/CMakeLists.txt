@@ -1,5 +1,6 @@
 # One library per crop pipeline, each assembled from the reusable stages.
-add_library(pickline_litchi_branch STATIC litchi_branch/litchi_branch_pipeline.cpp)
+add_library(pickline_litchi_branch STATIC litchi_branch/litchi_branch_pipeline.cpp
+  litchi_branch/line_acceptance.cpp)
 add_library(pickline::litchi_branch ALIAS pickline_litchi_branch)
 pickline_target_defaults(pickline_litchi_branch)
 target_link_libraries(pickline_litchi_branch PUBLIC pickline::registration pickline::morphology

@@ -110,6 +110,13 @@ Status LitchiBranchPipeline::configure(const LitchiBranchParams& params,
     clusterLabels_ = *labels;
     PICKLINE_TRY(clustering_.configure(params.clustering, arena));
     PICKLINE_TRY(lines_.configure(params.lines, arena));
+    if (geometry_ == LitchiBranchGeometry::kColourGrid) {
+        PICKLINE_TRY(acceptance_.configure(params.acceptance, colourCamera.intrinsics, colourFromDepth,
+                                           params.grid.scale));
+    } else {
+        PICKLINE_TRY(acceptance_.configure(params.acceptance, depthCamera.intrinsics,
+                                           RigidTransform::identity(), 1));
+    }
     return {};
 }
 
@@ -205,6 +212,17 @@ Expected<LitchiBranchReport> LitchiBranchPipeline::process(ConstDepthView depth,
         auto l = lines_.process(cloud_, clusterLabels_, report.clustering.clusterCount, lines);
         if (!l) return std::unexpected(l.error());
         report.lines = *l;
+    }
+    {
+        HookedStage stage(hooks, "acceptance");
+        const FruitSamples fruit =
+            geometry_ == LitchiBranchGeometry::kColourGrid
+                ? FruitSamples{grid_.labels(), &grid_, registration_.xyz()}
+                : FruitSamples{registration_.alignedLabels(), nullptr, registration_.xyz()};
+        auto a = acceptance_.process(lines, report.lines.fitted, fruit);
+        if (!a) return std::unexpected(a.error());
+        report.acceptance = *a;
+        report.lines.fitted = a->accepted;
     }
     report.partial = report.points.overflow > 0 || report.lines.overflow > 0;
     return report;

@@ -10,6 +10,8 @@
 //   points            3D points of the pruned skeleton (eq. 3)
 //   clustering        revised DBSCAN with adaptive Eps / MinPts (Sec. II-B-3)
 //   lines             one PCA line per cluster (Sec. II-B-4)
+//   acceptance        lines that do not look like one fruit-bearing branch dropped
+//                     (line_acceptance.hpp: contribution ratio, 3D length, fruit at the lower end)
 //
 // Two geometries for the image stages (LitchiBranchParams::geometry):
 //
@@ -48,6 +50,7 @@
 #include "algorithms/morphology/fruitless_twig_filter.hpp"
 #include "algorithms/morphology/hole_fill.hpp"
 #include "algorithms/morphology/thick_branch_removal.hpp"
+#include "algorithms/pipelines/litchi_branch/line_acceptance.hpp"
 #include "algorithms/pipelines/stage_hooks.hpp"
 #include "algorithms/registration/colour_grid_registration.hpp"
 #include "algorithms/registration/depth_registration.hpp"
@@ -92,6 +95,8 @@ struct LitchiBranchParams {
     skeleton::BranchPruningParams pruning;
     clustering::AdaptiveDbscanParams clustering;  // its maxPoints is the skeleton point capacity
     fitting::PcaLineParams lines;
+    // Defaults measured on generated tuning scenes (seeds 9101, 9102; README of this folder).
+    LineAcceptanceParams acceptance{.fruitRadius_mm = 35.0f};
 };
 
 // What the frame went through, for the console line, the profiler and tuning.
@@ -106,7 +111,8 @@ struct LitchiBranchReport {
     registration::MaskPointsStats points;
     registration::SkeletonPointsStats skeletonPoints;  // kColourGrid with pointsAlongTwig
     clustering::AdaptiveDbscanResult clustering;
-    fitting::PcaLineStats lines;
+    fitting::PcaLineStats lines;          // lines.fitted: the lines handed on, after acceptance
+    LineAcceptanceStats acceptance;       // the PCA lines acceptance dropped, by reason
     bool partial = false;                 // a capacity was reached: some points or lines dropped
 };
 
@@ -155,6 +161,7 @@ private:
     skeleton::BranchPruning pruning_;
     clustering::AdaptiveDbscan clustering_;
     fitting::PcaLineFitter lines_;
+    LineAcceptance acceptance_;
     LabelView filled_;
     LabelView mask_;
     PointCloud cloud_;

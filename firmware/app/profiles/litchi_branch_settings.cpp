@@ -80,6 +80,21 @@ constexpr KeySpec kKeys[] = {
     numberKey<&S::pickingOffset_mm>("picking_offset_mm", 0, 500, "mm",
                                     "picking point: this far from the upper end toward the bunch",
                                     "litchi paper: the cut goes at the upper end"),
+    numberKey<&S::minLineContribution>("min_line_contribution", 0, 1, "",
+                                       "lines whose first PCA component explains less of the variance are dropped (0 keeps all)",
+                                       "litchi paper Sec. II-B-4: 78.66 % on average; a straight twig is near 1"),
+    numberKey<&S::minLineLength_mm>("min_line_length_mm", 0, 1000, "mm",
+                                    "lines shorter than this in 3D are dropped (0 keeps all)",
+                                    "pipeline choice: short lines are stalk pieces"),
+    numberKey<&S::maxLineLength_mm>("max_line_length_mm", 0, 5000, "mm",
+                                    "lines longer than this in 3D are dropped (0: no limit)",
+                                    "pipeline choice: a cluster that spans two branches is long"),
+    numberKey<&S::fruitAtLowerEnd_mm>("fruit_at_lower_end_mm", 0, 500, "mm",
+                                      "a line is kept only with a fruit depth sample this near its lower end in 3D (0: no check)",
+                                      "measured on generated scenes: the bunch hangs at the lower end; a line with wrong depth has none"),
+    numberKey<&S::minFruitSamples>("min_fruit_samples", 1, 10000, "samples",
+                                   "fruit_at_lower_end_mm: fruit depth samples needed within that distance",
+                                   "measured on generated scenes: a fruit's rim can hold a sample of what lies behind it"),
     enumKey<&S::pruningOrder>("pruning_order", kScanOrders, "order in which branch points are pruned",
                               "litchi paper Sec. II-B-2: by row, then by column (MATLAB order)"),
 };
@@ -117,6 +132,11 @@ pipelines::LitchiBranchParams litchiBranchParams(const Config& config, const Lit
     p.clustering.maxPoints = s.maxSkeletonPoints;
     p.lines.minSupport = s.minLineSupport;
     p.lines.pickingOffset_mm = static_cast<float>(s.pickingOffset_mm);
+    p.acceptance.minContribution = static_cast<float>(s.minLineContribution);
+    p.acceptance.minLength_mm = static_cast<float>(s.minLineLength_mm);
+    p.acceptance.maxLength_mm = static_cast<float>(s.maxLineLength_mm);
+    p.acceptance.fruitRadius_mm = static_cast<float>(s.fruitAtLowerEnd_mm);
+    p.acceptance.minFruitSamples = s.minFruitSamples;
     p.lines.maxClusters = static_cast<std::size_t>(config.limits.maxClusters) > 0
                               ? static_cast<std::size_t>(config.limits.maxClusters)
                               : 64;

@@ -1,4 +1,5 @@
-pickline_test(pickline_pipelines_tests SOURCES litchi_branch_pipeline_test.cpp LIBS pickline::litchi_branch)
+pickline_test(pickline_pipelines_tests SOURCES litchi_branch_pipeline_test.cpp line_acceptance_test.cpp
+              LIBS pickline::litchi_branch)
 pickline_test(pickline_guava_pose_tests SOURCES guava_pose_pipeline_test.cpp LIBS pickline::guava_pose)
 pickline_test(pickline_citrus_fruit_tests SOURCES citrus_fruit_pipeline_test.cpp citrus_features_test.cpp
               LIBS pickline::citrus_fruit)

@@ -9,6 +9,8 @@
 //                                 [--diagnose] [--nearest-points] [--spacing-mm F] [--outlier-mm F]
 //                                 [--min-path-mm F] [--max-k N] [--min-support N]
 //                                 [--cpu-time] [--plain-kernels] [--fruit-radius N]
+//                                 [--min-contribution F] [--min-length-mm F] [--max-length-mm F]
+//                                 [--fruit-end-mm F] [--fruit-samples N]
 //
 // --diagnose follows every visible fruit-bearing branch of the truth (instances.png, truth.json)
 // through the stages on the intermediate maps: twig cells in the grid labels, after thick-branch
@@ -261,7 +263,8 @@ int usage() {
                  "[--frames N] [--dump-dir DIR] [--repeat N] [--geometry grid|depth] [--scale N]\n"
                  "       [--point-radius N] [--no-thick] [--core-mm F] [--diagnose] [--nearest-points]\n"
                  "       [--spacing-mm F] [--outlier-mm F] [--min-path-mm F] [--max-k N] [--min-support N]\n"
-                 "       [--fruit-radius N]\n"
+                 "       [--fruit-radius N] [--min-contribution F] [--min-length-mm F]\n"
+                 "       [--max-length-mm F] [--fruit-end-mm F] [--fruit-samples N]\n"
                  "       [--cpu-time] [--plain-kernels]\n");
     return 2;
 }
@@ -303,6 +306,11 @@ int main(int argc, char** argv) {
         else if (a == "--max-k") params.clustering.maxK = static_cast<std::uint32_t>(std::atoi(argv[++i]));
         else if (a == "--min-support") params.lines.minSupport = static_cast<std::uint32_t>(std::atoi(argv[++i]));
         else if (a == "--outlier-mm") params.skeletonPoints.outlier_mm = std::strtof(argv[++i], nullptr);
+        else if (a == "--min-contribution") params.acceptance.minContribution = std::strtof(argv[++i], nullptr);
+        else if (a == "--min-length-mm") params.acceptance.minLength_mm = std::strtof(argv[++i], nullptr);
+        else if (a == "--max-length-mm") params.acceptance.maxLength_mm = std::strtof(argv[++i], nullptr);
+        else if (a == "--fruit-samples") params.acceptance.minFruitSamples = std::atoi(argv[++i]);
+        else if (a == "--fruit-end-mm") params.acceptance.fruitRadius_mm = std::strtof(argv[++i], nullptr);
         else if (a == "--core-mm") params.thickBranches.coreHalfWidth_mm = std::strtof(argv[++i], nullptr);
         else return usage();
     }

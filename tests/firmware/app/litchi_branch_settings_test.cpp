@@ -30,6 +30,36 @@ TEST(LitchiBranchSettings, DefaultsAreThePipelineDefaults) {
     EXPECT_EQ(p.skeletonPoints.outlier_mm, reference.skeletonPoints.outlier_mm);
     EXPECT_EQ(p.skeletonPoints.minPathLength_mm, reference.skeletonPoints.minPathLength_mm);
     EXPECT_EQ(p.skeletonPoints.fruitRadius, reference.skeletonPoints.fruitRadius);
+    EXPECT_EQ(p.acceptance.minContribution, reference.acceptance.minContribution);
+    EXPECT_EQ(p.acceptance.minLength_mm, reference.acceptance.minLength_mm);
+    EXPECT_EQ(p.acceptance.maxLength_mm, reference.acceptance.maxLength_mm);
+    EXPECT_EQ(p.acceptance.fruitRadius_mm, reference.acceptance.fruitRadius_mm);
+    EXPECT_EQ(p.acceptance.minFruitSamples, reference.acceptance.minFruitSamples);
+}
+
+TEST(LitchiBranchSettings, EveryLineAcceptanceKeyReachesTheParameters) {
+    LitchiBranchSettings settings;
+    const auto config = parseLitchi(
+        "[litchi_branch]\n"
+        "min_line_contribution = 0.8\n"
+        "min_line_length_mm = 25\n"
+        "max_line_length_mm = 300\n"
+        "fruit_at_lower_end_mm = 0\n"
+        "min_fruit_samples = 4\n",
+        settings);
+    ASSERT_TRUE(config.has_value()) << config.error().message();
+    const pipelines::LitchiBranchParams p = litchiBranchParams(*config, settings);
+    EXPECT_FLOAT_EQ(p.acceptance.minContribution, 0.8f);
+    EXPECT_FLOAT_EQ(p.acceptance.minLength_mm, 25.0f);
+    EXPECT_FLOAT_EQ(p.acceptance.maxLength_mm, 300.0f);
+    EXPECT_EQ(p.acceptance.fruitRadius_mm, 0.0f);
+    EXPECT_EQ(p.acceptance.minFruitSamples, 4);
+    const auto ratio = parseLitchi("[litchi_branch]\nmin_line_contribution = 1.5\n", settings);
+    ASSERT_FALSE(ratio.has_value());
+    EXPECT_THAT(ratio.error().message(), HasSubstr("litchi_branch.min_line_contribution = 1.5"));
+    const auto radius = parseLitchi("[litchi_branch]\nfruit_at_lower_end_mm = -5\n", settings);
+    ASSERT_FALSE(radius.has_value());
+    EXPECT_THAT(radius.error().message(), HasSubstr("litchi_branch.fruit_at_lower_end_mm = -5"));
 }
 
 TEST(LitchiBranchSettings, EveryColourGridKeyReachesTheParameters) {
