@@ -95,8 +95,15 @@ struct LitchiBranchParams {
     skeleton::BranchPruningParams pruning;
     clustering::AdaptiveDbscanParams clustering;  // its maxPoints is the skeleton point capacity
     fitting::PcaLineParams lines;
-    // Defaults measured on generated tuning scenes (seeds 9101, 9102; README of this folder).
-    LineAcceptanceParams acceptance{.fruitRadius_mm = 35.0f};
+    // Defaults chosen on generated tuning scenes (seeds 9101, 9102; README of this folder): a
+    // fruit-bearing branch ends at its bunch (10 fruit depth samples within 40 mm of the lower
+    // end); generated fruit-bearing branches are 30-200 mm long; 0.8 is about the paper's average
+    // contribution ratio (78.66 %).
+    LineAcceptanceParams acceptance{.minContribution = 0.8f,
+                                    .minLength_mm = 30.0f,
+                                    .maxLength_mm = 250.0f,
+                                    .fruitRadius_mm = 40.0f,
+                                    .minFruitSamples = 10};
 };
 
 // What the frame went through, for the console line, the profiler and tuning.

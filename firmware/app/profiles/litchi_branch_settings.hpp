@@ -33,11 +33,11 @@ struct LitchiBranchSettings {
     std::uint32_t minLineSupport = 10;
     double pickingOffset_mm = 0.0;        // from the upper end toward the bunch
     // Line acceptance after PCA (line_acceptance.hpp); defaults measured on tuning scenes.
-    double minLineContribution = 0.0;     // first component's share; the paper averages 0.7866
-    double minLineLength_mm = 0.0;
-    double maxLineLength_mm = 0.0;        // 0: no limit
-    double fruitAtLowerEnd_mm = 35.0;     // 0: no fruit check at the lower end
-    int minFruitSamples = 1;              // fruit depth samples needed within that distance
+    double minLineContribution = 0.8;     // first component's share; the paper averages 0.7866
+    double minLineLength_mm = 30.0;
+    double maxLineLength_mm = 250.0;      // 0: no limit
+    double fruitAtLowerEnd_mm = 40.0;     // 0: no fruit check at the lower end
+    int minFruitSamples = 10;             // fruit depth samples needed within that distance
     skeleton::PruningScanOrder pruningOrder = skeleton::PruningScanOrder::kColumnMajor;
 };
 

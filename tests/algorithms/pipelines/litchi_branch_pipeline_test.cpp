@@ -109,11 +109,24 @@ TEST(LitchiBranchPipeline, FindsOneLinePerFruitBearingTwig) {
             s.depth[static_cast<std::size_t>(y * kW + x)] = 900;
         }
     }
+    // The twigs are 340-400 mm long, more than the acceptance's default bound (250 mm, the
+    // generated scenes' fruit-bearing branches): with it the three lines are dropped as too long.
+    {
+        Fixture bounded;
+        ASSERT_TRUE(bounded.configure());
+        auto r = bounded.pipeline.process(ConstDepthView::packed(s.depth.data(), kW, kH),
+                                          ConstLabelView::packed(s.labels.data(), kW, kH), bounded.lines);
+        ASSERT_TRUE(r) << r.error().message();
+        EXPECT_EQ(r->lines.fitted, 0u);
+        EXPECT_EQ(r->acceptance.tooLong, 3u);
+    }
     Fixture f;
+    f.params.acceptance.maxLength_mm = 0.0f;
     ASSERT_TRUE(f.configure());
     auto report = f.pipeline.process(ConstDepthView::packed(s.depth.data(), kW, kH),
                                      ConstLabelView::packed(s.labels.data(), kW, kH), f.lines);
     ASSERT_TRUE(report) << report.error().message();
+    EXPECT_EQ(report->acceptance.accepted, 3u) << "fruit at each twig's lower end";
     EXPECT_EQ(report->twigRegions, 4u);
     EXPECT_EQ(report->twigRegionsKept, 3u);
     ASSERT_EQ(report->lines.fitted, 3u) << "clusters " << report->clustering.clusterCount;
@@ -167,11 +180,17 @@ class LitchiBranchSteadyState : public ::testing::TestWithParam<LitchiBranchGeom
 TEST_P(LitchiBranchSteadyState, AllocatesNothingAndRepeatsExactly) {
     const Scene s = render({{100, 60, 800, 120, 200, 820}, {260, 50, 900, 250, 210, 880}});
     Fixture f;
+    f.params.acceptance.maxLength_mm = 0.0f;  // twigs of about 300 mm; see above
     ASSERT_TRUE(f.configure(GetParam()));
     auto depth = ConstDepthView::packed(s.depth.data(), kW, kH);
     auto labels = ConstLabelView::packed(s.labels.data(), kW, kH);
     auto first = f.pipeline.process(depth, labels, f.lines);
     ASSERT_TRUE(first);
+    // The depth-resolution scene gives the paper's geometry lines (the colour-grid one, drawn at
+    // depth resolution, gives none, as before the acceptance step).
+    if (GetParam() == LitchiBranchGeometry::kDepthAligned) {
+        ASSERT_GT(first->lines.fitted, 0u);
+    }
     const PickingLine reference = f.lines[0];
     test::AllocationGuard guard;
     for (int i = 0; i < 20; ++i) {
