@@ -62,31 +62,35 @@ Status AdaptiveDbscan::configure(const AdaptiveDbscanParams& params, Arena& aren
     return {};
 }
 
-Status AdaptiveDbscan::computeNeighbourLists(const PointCloud& cloud) noexcept {
+// Each point's `length` nearest (ascending; the k nearest are the same distances whatever the
+// length) and the sums of eq. 4 for K = 1 .. length, in point order.
+Status AdaptiveDbscan::computeNeighbourLists(const PointCloud& cloud, std::uint32_t length) noexcept {
     PICKLINE_TRY(grid_.build(cloud, params_.knnCellSize_mm));
-    for (std::uint32_t k = 0; k < kEff_; ++k) epsSum_[k] = 0.0;
+    for (std::uint32_t k = 0; k < length; ++k) epsSum_[k] = 0.0;
     const std::size_t stride = params_.maxK;
     for (std::size_t i = 0; i < n_; ++i) {
         float* d2 = knnD2_.data() + i * stride;
         const std::size_t found =
-            grid_.nearest(static_cast<std::uint32_t>(i), kEff_, d2, knnIndex_.data() + i * stride);
-        if (found != kEff_) {
+            grid_.nearest(static_cast<std::uint32_t>(i), length, d2, knnIndex_.data() + i * stride);
+        if (found != length) {
             return PICKLINE_FAIL(ErrorCode::kInternal, "adaptive dbscan: point %zu has %zu of %u neighbours",
-                                 i, found, kEff_);
+                                 i, found, length);
         }
-        for (std::uint32_t k = 0; k < kEff_; ++k) {
+        for (std::uint32_t k = 0; k < length; ++k) {
             epsSum_[k] += static_cast<double>(std::sqrt(d2[k]));
         }
     }
+    listLength_ = length;
     return {};
 }
 
 bool AdaptiveDbscan::listComplete(std::size_t i, float eps2) const noexcept {
-    return kEff_ + 1 == n_ || knnD2_[i * params_.maxK + kEff_ - 1] > eps2;
+    return listLength_ + 1 == n_ || knnD2_[i * params_.maxK + listLength_ - 1] > eps2;
 }
 
 Expected<AdaptiveKEntry> AdaptiveDbscan::evaluateK(const PointCloud& cloud, std::uint32_t k,
                                                    std::int32_t* labels) noexcept {
+    if (k > listLength_) PICKLINE_TRY(computeNeighbourLists(cloud, kEff_));
     AdaptiveKEntry entry;
     entry.eps_mm = epsSum_[k - 1] / static_cast<double>(n_);
     const auto eps = static_cast<float>(entry.eps_mm);
@@ -101,7 +105,7 @@ Expected<AdaptiveKEntry> AdaptiveDbscan::evaluateK(const PointCloud& cloud, std:
         std::uint32_t count = 1;  // the point itself
         if (listComplete(i, eps2)) {
             const float* d2 = knnD2_.data() + i * stride;
-            while (count - 1 < kEff_ && d2[count - 1] <= eps2) ++count;
+            while (count - 1 < listLength_ && d2[count - 1] <= eps2) ++count;
         } else {
             if (!gridReady) {
                 PICKLINE_TRY(grid_.build(cloud, eps > GridIndex::kMinCellSize_mm
@@ -126,7 +130,7 @@ Expected<AdaptiveKEntry> AdaptiveDbscan::evaluateK(const PointCloud& cloud, std:
         if (listComplete(p, eps2)) {
             const float* d2 = knnD2_.data() + p * stride;
             const std::uint32_t* index = knnIndex_.data() + p * stride;
-            for (std::uint32_t j = 0; j < kEff_ && d2[j] <= eps2; ++j) visit(index[j]);
+            for (std::uint32_t j = 0; j < listLength_ && d2[j] <= eps2; ++j) visit(index[j]);
         } else {
             grid_.forEachWithin(x[p], y[p], z[p], eps2,
                                 [&](std::uint32_t q, float) noexcept { visit(q); });
@@ -158,7 +162,8 @@ Expected<AdaptiveDbscanResult> AdaptiveDbscan::process(const PointCloud& cloud,
         return result;
     }
     kEff_ = static_cast<std::uint32_t>(n_ - 1 < params_.maxK ? n_ - 1 : params_.maxK);
-    PICKLINE_TRY(computeNeighbourLists(cloud));
+    const std::uint32_t first = params_.firstListLength;
+    PICKLINE_TRY(computeNeighbourLists(cloud, first == 0 || first > kEff_ ? kEff_ : first));
 
     std::uint32_t runStart = 1, runLength = 0, previous = 0;
     std::uint32_t bestStart = 0, bestEnd = 0, bestLength = 0;

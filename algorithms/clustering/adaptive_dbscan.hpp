@@ -11,10 +11,12 @@
 // `minStableClusters`) is the stable run; the chosen K is the largest K of that run (the run goes
 // on while the count stays the same), as the paper picks K = 52 from N = 8 over K = 33..52.
 //
-// Neighbour counts and DBSCAN expansion reuse each point's sorted list of its maxK nearest
-// distances: when the list's last distance exceeds Eps_K the list holds the whole neighbourhood.
-// Only the other points need a radius query, through a grid rebuilt with cell = Eps_K (built once
-// per K and only when some point needs it). Results equal a brute-force evaluation bit for bit.
+// Neighbour counts and DBSCAN expansion reuse each point's sorted list of its nearest distances:
+// when the list's last distance exceeds Eps_K the list holds the whole neighbourhood. Only the
+// other points need a radius query, through a grid rebuilt with cell = Eps_K (built once per K and
+// only when some point needs it). The lists are first made `firstListLength` long, which covers
+// the K that most clouds stop at; the first K beyond it has them made again maxK long (the same
+// distances, so the same Eps and counts). Results equal a brute-force evaluation bit for bit.
 //
 // No stable run: status kNoStableRun, and the fallback is the longest run of equal counts of at
 // least minStableClusters (the earliest of equally long runs), at its largest K. No K gives a
@@ -43,6 +45,10 @@ struct AdaptiveDbscanParams {
     // Cell of the k-NN grid: speed only, results do not depend on it. About the K-th neighbour
     // distance at mid K for skeletons of 0.5-1.2 m at Kinect v2 resolution.
     float knnCellSize_mm = 40.0f;
+    // Length of the first neighbour lists (speed only, results do not depend on it): the k-NN
+    // search costs about its length, and the adaptive loop rarely gets past K 48 on litchi
+    // skeletons of Kinect v2 frames. 0: the lists are maxK long from the start.
+    std::uint32_t firstListLength = 48;
     // Evaluate every K up to maxK for the table instead of stopping when the stable run ends.
     bool evaluateAllK = false;
     std::size_t maxPoints = 8192;  // capacity: largest cloud
@@ -92,7 +98,7 @@ public:
     const AdaptiveDbscanParams& params() const noexcept { return params_; }
 
 private:
-    Status computeNeighbourLists(const PointCloud& cloud) noexcept;
+    Status computeNeighbourLists(const PointCloud& cloud, std::uint32_t length) noexcept;
     Expected<AdaptiveKEntry> evaluateK(const PointCloud& cloud, std::uint32_t k,
                                        std::int32_t* labels) noexcept;
     bool listComplete(std::size_t i, float eps2) const noexcept;
@@ -101,7 +107,8 @@ private:
     GridIndex grid_;
     std::size_t n_ = 0;
     std::uint32_t kEff_ = 0;
-    std::span<float> knnD2_;               // n x kEff_, row i ascending
+    std::uint32_t listLength_ = 0;         // entries of each list made so far, <= kEff_
+    std::span<float> knnD2_;               // n x maxK (listLength_ used), row i ascending
     std::span<std::uint32_t> knnIndex_;    // matching indices
     std::span<double> epsSum_;             // per K
     std::span<std::uint32_t> counts_;

@@ -118,6 +118,40 @@ TEST(AdaptiveDbscan, StoppingAfterTheRunGivesTheSameChoice) {
     EXPECT_GE(e->runLastK - e->runFirstK + 1, params.stableRunLength);
 }
 
+// Short first lists, made again maxK long when the loop passes them, give the table, choice and
+// labels of lists maxK long from the start, whether the loop stops inside the first lists or not.
+TEST(AdaptiveDbscan, ShortFirstListsGiveTheResultOfFullLists) {
+    for (const bool all : {false, true}) {
+        for (std::uint64_t seed : {41u, 42u, 43u}) {
+            AdaptiveDbscanParams params;
+            params.maxPoints = 1000;
+            params.evaluateAllK = all;
+            params.firstListLength = 0;
+            Fixture full(params);
+            params.firstListLength = 12;
+            Fixture staged(params);
+            test::makeSkeletonCloud({.points = 500, .branches = 4, .seed = seed}, full.cloud);
+            test::makeSkeletonCloud({.points = 500, .branches = 4, .seed = seed}, staged.cloud);
+            auto f = full.adaptive.process(full.cloud, full.labels);
+            auto s = staged.adaptive.process(staged.cloud, staged.labels);
+            ASSERT_TRUE(f && s);
+            if (all) {
+                ASSERT_GT(s->evaluatedK, params.firstListLength);  // the lists were made again
+            }
+            ASSERT_EQ(f->evaluatedK, s->evaluatedK);
+            for (std::uint32_t k = 0; k < f->evaluatedK; ++k) {
+                ASSERT_EQ(f->table[k].eps_mm, s->table[k].eps_mm) << "K " << k + 1;
+                ASSERT_EQ(f->table[k].meanNeighbours, s->table[k].meanNeighbours) << "K " << k + 1;
+                ASSERT_EQ(f->table[k].clusterCount, s->table[k].clusterCount) << "K " << k + 1;
+                ASSERT_EQ(f->table[k].corePoints, s->table[k].corePoints) << "K " << k + 1;
+            }
+            EXPECT_EQ(f->status, s->status);
+            EXPECT_EQ(f->chosenK, s->chosenK);
+            EXPECT_EQ(full.labels, staged.labels);
+        }
+    }
+}
+
 TEST(AdaptiveDbscan, SeparatedBranchesGiveOneClusterEach) {
     AdaptiveDbscanParams params;
     params.maxPoints = 2000;
