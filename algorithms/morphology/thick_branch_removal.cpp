@@ -49,6 +49,17 @@ inline bool lowQuad(const std::uint16_t* p) noexcept {
     return (v & 0xFFFCFFFCFFFCFFFCull) == 0;
 }
 
+// Eight consecutive values all below t (t >= 1): no core candidate among them (uint16 lanes).
+using U16x8 = std::uint16_t __attribute__((vector_size(16)));
+inline bool allBelow(const std::uint16_t* p, U16x8 t) noexcept {
+    U16x8 v;
+    std::memcpy(&v, p, sizeof v);
+    const auto m = v >= t;
+    std::uint64_t half[2];
+    std::memcpy(half, &m, sizeof half);
+    return (half[0] | half[1]) == 0;
+}
+
 inline std::uint16_t maxMinus(std::uint16_t a, std::uint16_t b, std::uint16_t w) noexcept {
     return b > w && b - w > a ? static_cast<std::uint16_t>(b - w) : a;
 }
@@ -203,6 +214,11 @@ void ThickBranchRemoval::coresOfRow(int y, const DepthLookup& depth) noexcept {
     // d / 3 pixels * z / focal >= half-width  <=>  d * z >= 3 * half-width * focal.
     const float need = static_cast<float>(kStraight) * params_.coreHalfWidth_mm * focal_px_;
     const float farNeed = need / params_.farDepth_mm;  // smallest d that can be a core
+    // The same bound as an integer: for integer d, float(d) < farNeed exactly when d < ceil(farNeed).
+    const float bound = std::ceil(farNeed);
+    const std::uint32_t dMin = bound < 1.0f ? 1u : bound > 65535.0f ? 65536u : static_cast<std::uint32_t>(bound);
+    const auto lanesMin = static_cast<std::uint16_t>(std::min<std::uint32_t>(dMin, 0xFFFFu));
+    const U16x8 threshold = {lanesMin, lanesMin, lanesMin, lanesMin, lanesMin, lanesMin, lanesMin, lanesMin};
     // A pixel wide enough at the nearest depth a lookup can give is a core whatever its depth.
     const float nearDepth = std::min(params_.nearDepth_mm, params_.fallbackDepth_mm);
     const auto margin = static_cast<std::uint32_t>(params_.marginPx) * kStraight;
@@ -211,12 +227,12 @@ void ThickBranchRemoval::coresOfRow(int y, const DepthLookup& depth) noexcept {
     int lo = width_, hi = -1;
     const int end = twigHi_[static_cast<std::size_t>(y)] + 1;
     for (int x = twigLo_[static_cast<std::size_t>(y)]; x < end; ++x) {
-        if (x + 4 <= end && zeroQuad(d + x)) {
-            x += 3;
+        if (dMin <= 0xFFFFu && x + 8 <= end && allBelow(d + x, threshold)) {  // most twig is thin
+            x += 7;
             continue;
         }
+        if (d[x] < dMin) continue;  // background (0) or too thin at any depth of the range
         const float dx = static_cast<float>(d[x]);
-        if (d[x] == 0 || dx < farNeed) continue;
         if (!(nearDepth > 0.0f && dx * nearDepth >= need)) {
             float z = 0.0f;
             if (depth.depthAt != nullptr) {
@@ -235,8 +251,29 @@ void ThickBranchRemoval::coresOfRow(int y, const DepthLookup& depth) noexcept {
     rowHi_[static_cast<std::size_t>(y)] = hi;
 }
 
+// The plain form's cores, pixel by pixel as step 2 states it (every twig pixel wide enough at the
+// far end looked up): the reference for coresOfRow's skips.
 void ThickBranchRemoval::findCores(const DepthLookup& depth) noexcept {
-    for (int y = 0; y < height_; ++y) coresOfRow(y, depth);
+    const float need = static_cast<float>(kStraight) * params_.coreHalfWidth_mm * focal_px_;
+    const float farNeed = need / params_.farDepth_mm;
+    const auto margin = static_cast<std::uint32_t>(params_.marginPx) * kStraight;
+    for (int y = 0; y < height_; ++y) {
+        const std::uint16_t* d = dist_.data() + index(0, y);
+        std::uint16_t* r = reach_.data() + index(0, y);
+        for (int x = 0; x < width_; ++x) {
+            const float dx = static_cast<float>(d[x]);
+            if (d[x] == 0 || dx < farNeed) continue;
+            float z = 0.0f;
+            if (depth.depthAt != nullptr) {
+                z = depth.depthAt(depth.context, x, y);
+                ++stats_.lookups;
+            }
+            if (!(z > 0.0f)) z = params_.fallbackDepth_mm;
+            if (dx * z < need) continue;
+            ++stats_.corePixels;
+            r[x] = static_cast<std::uint16_t>(std::min<std::uint32_t>(d[x] + margin, 0xFFFEu));
+        }
+    }
 }
 
 void ThickBranchRemoval::reconstruct() noexcept {
