@@ -74,6 +74,9 @@ Status ColourGridRegistration::configure(const ColourGridParams& params, const C
                                                 "colour_grid.offsets_within");
     if (!within) return std::unexpected(within.error());
     offsetsWithin_ = *within;
+    auto steps = arena.allocate<std::int32_t>(side * side, "colour_grid.offset_cells");
+    if (!steps) return std::unexpected(steps.error());
+    offsetCells_ = *steps;
     if (arena.isSizing()) return {};
     for (int v = 0; v < colourHeight_; ++v) {
         rowCell_[static_cast<std::size_t>(v)] = static_cast<std::uint32_t>((v / params.scale) * gridWidth_);
@@ -91,6 +94,9 @@ Status ColourGridRegistration::configure(const ColourGridParams& params, const C
     // Stable: equal distances keep row-then-column order.
     std::stable_sort(offsets_.begin(), offsets_.end(),
                      [](const Offset& a, const Offset& b) { return a.r2 < b.r2; });
+    for (std::size_t i = 0; i < offsets_.size(); ++i) {
+        offsetCells_[i] = offsets_[i].dy * gridWidth_ + offsets_[i].dx;
+    }
     for (int radius = 0; radius <= r; ++radius) {
         std::uint32_t count = 0;
         while (count < offsets_.size() && offsets_[count].r2 <= radius * radius) ++count;
@@ -282,6 +288,20 @@ std::uint32_t ColourGridRegistration::lookupCell(int x, int y, int radius,
                                                  int requireLabel) const noexcept {
     const int r = std::clamp(radius, 0, params_.maxLookupRadius);
     const std::uint32_t count = offsetsWithin_[static_cast<std::size_t>(r)];
+    if (x >= r && y >= r && x < gridWidth_ - r && y < gridHeight_ - r) {
+        // The whole window inside the grid: the same offsets in the same order as cell steps.
+        const std::size_t base = static_cast<std::size_t>(y) * static_cast<std::size_t>(gridWidth_) +
+                                 static_cast<std::size_t>(x);
+        const std::uint32_t* sample = cellSample_.data();
+        const std::uint8_t* label = labels_.data();
+        for (std::uint32_t i = 0; i < count; ++i) {
+            const std::size_t cell = base + static_cast<std::size_t>(static_cast<std::ptrdiff_t>(offsetCells_[i]));
+            if (sample[cell] == kNoSample) continue;
+            if (requireLabel >= 0 && label[cell] != requireLabel) continue;
+            return static_cast<std::uint32_t>(cell);
+        }
+        return kNoSample;
+    }
     for (std::uint32_t i = 0; i < count; ++i) {
         const int cx = x + offsets_[i].dx;
         const int cy = y + offsets_[i].dy;

@@ -127,6 +127,7 @@ private:
     std::span<float> cellZ_;               // colour-frame z of that sample
     std::span<Offset> offsets_;            // window offsets by increasing distance
     std::span<std::uint32_t> offsetsWithin_;  // offsets_ entries with r2 <= radius^2, per radius
+    std::span<std::int32_t> offsetCells_;     // offsets_ as cell index steps (dy * width + dx)
     static constexpr unsigned kDivisorShift = 40;
     std::uint64_t rowDivisor_ = 1;          // colour index -> row by multiply and shift
     std::span<std::uint32_t> rowCell_;      // per colour row: first cell of its grid row

@@ -124,6 +124,40 @@ TEST(ColourGridRegistration, LookupCanRequireTheCellsLabel) {
     EXPECT_EQ(f.grid.lookup(21, 10, 99, kLabelTwig), f.index(25, 10)) << "radius clamps to 6";
 }
 
+// Every cell and radius, inside the grid and at its edges, with and without a label: the nearest
+// occupied cell by (r2, dy, dx), found by trying every cell of the window.
+TEST(ColourGridRegistration, LookupEqualsTheNearestCellEverywhere) {
+    Fixture f;
+    ASSERT_TRUE(f.configure(2));
+    Random random(5);
+    for (auto& d : f.depth) d = random.below(3) == 0 ? std::uint16_t{800} : std::uint16_t{0};  // sparse
+    for (auto& l : f.labels) l = random.below(4) == 0 ? kLabelTwig : kLabelBackground;
+    ASSERT_TRUE(f.run());
+    const int w = f.grid.width(), h = f.grid.height();
+    for (int label : {-1, static_cast<int>(kLabelTwig)}) {
+        for (int r = 0; r <= 6; ++r) {
+            for (int y = 0; y < h; ++y) {
+                for (int x = 0; x < w; ++x) {
+                    std::uint32_t want = ColourGridRegistration::kNoSample;
+                    int best = r * r + 1;
+                    for (int dy = -r; dy <= r; ++dy) {
+                        for (int dx = -r; dx <= r; ++dx) {
+                            const int cx = x + dx, cy = y + dy, r2 = dx * dx + dy * dy;
+                            if (r2 >= best || cx < 0 || cy < 0 || cx >= w || cy >= h) continue;
+                            const auto cell = static_cast<std::uint32_t>(cy * w + cx);
+                            if (f.grid.sampleInCell(cell) == ColourGridRegistration::kNoSample) continue;
+                            if (label >= 0 && f.grid.labels().at(cx, cy) != label) continue;
+                            best = r2;
+                            want = f.grid.sampleInCell(cell);
+                        }
+                    }
+                    ASSERT_EQ(f.grid.lookup(x, y, r, label), want) << x << "," << y << " r " << r;
+                }
+            }
+        }
+    }
+}
+
 TEST(ColourGridRegistration, BaselineShiftsSamplesByTheirDisparity) {
     // 52 mm baseline, colour fx 120: at 800 mm a sample moves 7.8 colour pixels left-to-right.
     Fixture f;
