@@ -197,7 +197,6 @@ void ColourGridRegistration::reduce(ConstLabelView colourLabels) noexcept {
     } else {
         reduceLabels(colourLabels);
     }
-    std::fill(cellSample_.begin(), cellSample_.end(), kNoSample);
 }
 
 Expected<ColourGridStats> ColourGridRegistration::process(ConstLabelView colourLabels,
@@ -205,6 +204,7 @@ Expected<ColourGridStats> ColourGridRegistration::process(ConstLabelView colourL
     PICKLINE_TRY(checkSize(colourLabels, colourWidth_, colourHeight_, "colour label map"));
     PICKLINE_TRY(checkSize(xyz.z_mm, depthWidth_, depthHeight_, "colour grid: XYZ planes"));
     reduce(colourLabels);
+    std::fill(cellSample_.begin(), cellSample_.end(), kNoSample);
     ColourGridStats stats;
     splat(xyz, stats);
     return stats;
@@ -242,7 +242,6 @@ Expected<ColourGridStats> ColourGridRegistration::processDepth(const XyzPlanes& 
     for (int y = 0; y < gridHeight_; ++y) {
         std::memset(labels_.row(y), kLabelBackground, static_cast<std::size_t>(gridWidth_));
     }
-    std::fill(cellSample_.begin(), cellSample_.end(), kNoSample);
     ColourGridStats stats;
     splatProjected(xyz, colourPixels, colourZ, stats);
     return stats;
@@ -257,6 +256,14 @@ void ColourGridRegistration::splatProjected(const XyzPlanes& xyz,
     const std::uint32_t* rowCell = rowCell_.data();
     const std::uint32_t* columnCell = columnCell_.data();
     const std::size_t n = static_cast<std::size_t>(depthWidth_) * static_cast<std::size_t>(depthHeight_);
+    const auto gw = static_cast<std::size_t>(gridWidth_);
+    std::uint32_t* sample = cellSample_.data();
+    float* sampleZ = cellZ_.data();
+    // The last frame's samples are cleared a grid row at a time just before a sample first lands
+    // at or below that row (depth rows land on colour rows in about their order), so each row is
+    // cleared while it is about to be used instead of in a pass of its own: cells [0, cleared)
+    // hold no sample of an earlier frame.
+    std::size_t cleared = 0;
     for (std::size_t i = 0; i < n; ++i) {
         if (!hasDepth(zs[i])) continue;
         const std::uint32_t pixel = colourPixels[i];
@@ -267,15 +274,21 @@ void ColourGridRegistration::splatProjected(const XyzPlanes& xyz,
         // pixel / cw by a multiply and shift (exact: see configure()), then the cell of that
         // row and column from the tables.
         const auto row = static_cast<std::uint32_t>((static_cast<std::uint64_t>(pixel) * rowDivisor_) >> kDivisorShift);
+        const std::size_t rowEnd = static_cast<std::size_t>(rowCell[row]) + gw;
+        if (rowEnd > cleared) {
+            std::fill(sample + cleared, sample + rowEnd, kNoSample);
+            cleared = rowEnd;
+        }
         const std::size_t cell = static_cast<std::size_t>(rowCell[row]) + columnCell[pixel - row * cw];
         const float cz = colourZ[i];
         ++stats.samples;
-        if (cellSample_[cell] == kNoSample || cz < cellZ_[cell]) {
-            if (cellSample_[cell] == kNoSample) ++stats.occupiedCells;
-            cellSample_[cell] = static_cast<std::uint32_t>(i);
-            cellZ_[cell] = cz;
+        if (sample[cell] == kNoSample || cz < sampleZ[cell]) {
+            if (sample[cell] == kNoSample) ++stats.occupiedCells;
+            sample[cell] = static_cast<std::uint32_t>(i);
+            sampleZ[cell] = cz;
         }
     }
+    std::fill(sample + cleared, sample + gw * static_cast<std::size_t>(gridHeight_), kNoSample);
 }
 
 std::uint32_t ColourGridRegistration::lookup(int x, int y, int radius,

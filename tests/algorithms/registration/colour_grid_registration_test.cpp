@@ -1,5 +1,6 @@
 #include "algorithms/registration/colour_grid_registration.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -226,6 +227,51 @@ TEST(ColourGridRegistration, FastScale2ReductionEqualsThePlainLoop) {
         }
         EXPECT_EQ(grids[0], grids[1]) << w << "x" << h;
         EXPECT_EQ(grids[0].size(), static_cast<std::size_t>(((w + 1) / 2) * ((h + 1) / 2)));
+    }
+}
+
+// The projected splat clears the last frame's samples row by row as it goes: after a dense frame,
+// a sparse one (whole rows and the bottom without depth) leaves exactly the cells that a fresh
+// grid fills from it (its cells start at 0, a sample index, not kNoSample), on the plain pair and on one
+// whose rotation tilts the rows.
+TEST(ColourGridRegistration, ProjectedSplatForgetsTheLastFrame) {
+    for (const double roll_deg : {0.0, 8.0}) {
+        RigidTransform colourFromDepth = RigidTransform::identity();
+        const double a = roll_deg * 3.14159265358979 / 180.0;
+        colourFromDepth.rotation << std::cos(a), -std::sin(a), 0.0, std::sin(a), std::cos(a), 0.0, 0.0, 0.0, 1.0;
+        std::vector<std::uint32_t> cells[2];
+        std::uint32_t occupied[2] = {0, 0};
+        for (int fresh = 0; fresh < 2; ++fresh) {
+            Random random(17);  // the same sparse frame both times
+            Arena arena = std::move(*Arena::create(8u << 20));
+            DepthRegistration depthReg;
+            ColourGridRegistration grid;
+            ASSERT_TRUE(depthReg.configure({}, depthCamera(), colourCamera(), colourFromDepth, arena));
+            ASSERT_TRUE(grid.configure({}, depthCamera(), colourCamera(), colourFromDepth, arena));
+            std::vector<std::uint8_t> labels(kCw * kCh, kLabelTwig);
+            const auto l = ConstLabelView::packed(labels.data(), kCw, kCh);
+            std::vector<std::uint16_t> depth(kDw * kDh, 700);
+            if (fresh == 0) {  // the dense frame first
+                ASSERT_TRUE(depthReg.process(ConstDepthView::packed(depth.data(), kDw, kDh), l));
+                ASSERT_TRUE(grid.process(l, depthReg.xyz(), depthReg.colourPixels(), depthReg.colourZ()));
+            }
+            for (int v = 0; v < kDh; ++v) {
+                for (int u = 0; u < kDw; ++u) {
+                    const bool hole = v % 7 == 3 || v >= kDh - 6 || random.below(3) == 0;
+                    depth[static_cast<std::size_t>(v * kDw + u)] = hole ? std::uint16_t{0} : std::uint16_t{900};
+                }
+            }
+            ASSERT_TRUE(depthReg.process(ConstDepthView::packed(depth.data(), kDw, kDh), l));
+            auto s = grid.process(l, depthReg.xyz(), depthReg.colourPixels(), depthReg.colourZ());
+            ASSERT_TRUE(s);
+            occupied[fresh] = s->occupiedCells;
+            for (std::uint32_t c = 0; c < static_cast<std::uint32_t>(grid.width() * grid.height()); ++c) {
+                cells[fresh].push_back(grid.sampleInCell(c));
+            }
+        }
+        EXPECT_EQ(cells[0], cells[1]) << "roll " << roll_deg;
+        EXPECT_EQ(occupied[0], occupied[1]);
+        EXPECT_GT(occupied[1], 0u);
     }
 }
 
