@@ -214,18 +214,22 @@ Status FruitlessTwigFilter::process(ConstLabelView labels, LabelView twigMask) n
     const auto w = static_cast<std::size_t>(width_);
     const std::uint64_t twigBytes = 0x0101010101010101ull * params_.twigLabel;
     stats_.keptX0 = width_;
-    for (int y = 0; y < height_; ++y) {
+    // Sizes and tables in locals: the byte stores to the mask may alias the members.
+    const int width = width_, height = height_;
+    const std::uint32_t* parent = parent_.data();
+    const std::uint8_t* fruitful = fruitful_.data();
+    for (int y = 0; y < height; ++y) {
         const std::uint32_t* row = labels_.data() + static_cast<std::size_t>(y) * w;
         std::uint8_t* out = twigMask.row(y);
         const std::uint8_t* in = labels.row(y);
-        int lo = width_, hi = -1;
-        for (int x = 0; x < width_; ++x) {
-            if (x + 8 <= width_ && !hasByte(in + x, twigBytes)) {
+        int lo = width, hi = -1;
+        for (int x = 0; x < width; ++x) {
+            if (x + 8 <= width && !hasByte(in + x, twigBytes)) {
                 std::memset(out + x, 0, 8);
                 x += 7;
                 continue;
             }
-            const bool kept = row[x] != 0 && fruitful_[parent_[row[x]]] != 0;
+            const bool kept = row[x] != 0 && fruitful[parent[row[x]]] != 0;
             out[x] = kept ? 1 : 0;
             if (kept) {
                 lo = std::min(lo, x);

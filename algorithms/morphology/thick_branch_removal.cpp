@@ -379,11 +379,15 @@ void ThickBranchRemoval::outputRow(ConstLabelView labels, LabelView out, int y) 
     if (o != in) std::memcpy(o, in, static_cast<std::size_t>(width_));
     const std::uint16_t* r = reach_.data() + index(0, y);
     const int hi = rowHi_[static_cast<std::size_t>(y)];
+    // Labels and the count in locals: the byte stores may alias the members.
+    const std::uint8_t twig = params_.twigLabel, replace = params_.replaceLabel;
+    std::uint32_t removedPixels = 0;
     for (int x = rowLo_[static_cast<std::size_t>(y)]; x <= hi; ++x) {
-        const bool removed = o[x] == params_.twigLabel && r[x] > 0;
-        stats_.removedPixels += removed ? 1u : 0u;
-        o[x] = removed ? params_.replaceLabel : o[x];
+        const bool removed = o[x] == twig && r[x] > 0;
+        removedPixels += removed ? 1u : 0u;
+        o[x] = removed ? replace : o[x];
     }
+    stats_.removedPixels += removedPixels;
 }
 
 void ThickBranchRemoval::clearReachRow(int y) noexcept {

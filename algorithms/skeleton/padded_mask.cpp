@@ -47,22 +47,26 @@ Status PaddedMask::load(ConstLabelView mask, const char* what) noexcept {
     std::memset(base, 0, static_cast<std::size_t>(stride_));
     std::memset(base + static_cast<std::size_t>(stride_) * static_cast<std::size_t>(height_ + 1), 0,
                 static_cast<std::size_t>(stride_));
-    for (int y = 0; y < height_; ++y) {
+    // Sizes in locals: byte stores may alias the members, which the loops would re-read on every
+    // pixel (and not vectorise).
+    const int w = width_, h = height_;
+    for (int y = 0; y < h; ++y) {
         const std::uint8_t* in = mask.row(y);
         std::uint8_t* out = row(y);
         out[-1] = 0;
-        out[width_] = 0;
-        for (int x = 0; x < width_; ++x) out[x] = in[x] != 0 ? 1 : 0;
+        out[w] = 0;
+        for (int x = 0; x < w; ++x) out[x] = in[x] != 0 ? 1 : 0;
     }
     return {};
 }
 
 Status PaddedMask::store(LabelView out, const char* what) const noexcept {
     PICKLINE_TRY(checkSize(out, width_, height_, what));
-    for (int y = 0; y < height_; ++y) {
+    const int w = width_, h = height_;  // locals, as in load()
+    for (int y = 0; y < h; ++y) {
         const std::uint8_t* in = bytes_.data() + index(0, y);
         std::uint8_t* dst = out.row(y);
-        for (int x = 0; x < width_; ++x) dst[x] = in[x] & 1u;
+        for (int x = 0; x < w; ++x) dst[x] = in[x] & 1u;
     }
     return {};
 }
