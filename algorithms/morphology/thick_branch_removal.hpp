@@ -60,8 +60,9 @@ struct ThickBranchParams {
     std::uint8_t twigLabel = kLabelTwig;
     std::uint8_t replaceLabel = kLabelBackground;
     // Each raster pass split per row into the terms from the previous row (independent across the
-    // row: vectorised) and the one along the row (a short scalar scan). false: the plain passes,
-    // which tests hold the split ones to. Same output either way.
+    // row: vectorised) and the one along the row (a short scalar scan), and the core search
+    // skipping eight pixels at a time below the far-end width. false: the plain passes and the
+    // per-pixel core test, which tests hold the split form to. Same output either way.
     bool splitPasses = true;
 };
 
