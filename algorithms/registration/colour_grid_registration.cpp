@@ -264,13 +264,11 @@ void ColourGridRegistration::splatProjected(const XyzPlanes& xyz,
     // cleared while it is about to be used instead of in a pass of its own: cells [0, cleared)
     // hold no sample of an earlier frame.
     std::size_t cleared = 0;
-    // Counts in locals: the sample stores may alias the caller's stats.
-    std::uint32_t outside = 0, samples = 0, occupied = 0;
     for (std::size_t i = 0; i < n; ++i) {
         if (!hasDepth(zs[i])) continue;
         const std::uint32_t pixel = colourPixels[i];
         if (pixel == 0xFFFFFFFFu) {
-            ++outside;
+            ++stats.outside;
             continue;
         }
         // pixel / cw by a multiply and shift (exact: see configure()), then the cell of that
@@ -283,17 +281,14 @@ void ColourGridRegistration::splatProjected(const XyzPlanes& xyz,
         }
         const std::size_t cell = static_cast<std::size_t>(rowCell[row]) + columnCell[pixel - row * cw];
         const float cz = colourZ[i];
-        ++samples;
+        ++stats.samples;
         if (sample[cell] == kNoSample || cz < sampleZ[cell]) {
-            if (sample[cell] == kNoSample) ++occupied;
+            if (sample[cell] == kNoSample) ++stats.occupiedCells;
             sample[cell] = static_cast<std::uint32_t>(i);
             sampleZ[cell] = cz;
         }
     }
     std::fill(sample + cleared, sample + gw * static_cast<std::size_t>(gridHeight_), kNoSample);
-    stats.outside += outside;
-    stats.samples += samples;
-    stats.occupiedCells += occupied;
 }
 
 std::uint32_t ColourGridRegistration::lookup(int x, int y, int radius,
