@@ -74,6 +74,9 @@ Status ColourGridRegistration::configure(const ColourGridParams& params, const C
                                                 "colour_grid.offsets_within");
     if (!within) return std::unexpected(within.error());
     offsetsWithin_ = *within;
+    auto steps = arena.allocate<std::int32_t>(side * side, "colour_grid.offset_cells");
+    if (!steps) return std::unexpected(steps.error());
+    offsetCells_ = *steps;
     if (arena.isSizing()) return {};
     for (int v = 0; v < colourHeight_; ++v) {
         rowCell_[static_cast<std::size_t>(v)] = static_cast<std::uint32_t>((v / params.scale) * gridWidth_);
@@ -91,6 +94,9 @@ Status ColourGridRegistration::configure(const ColourGridParams& params, const C
     // Stable: equal distances keep row-then-column order.
     std::stable_sort(offsets_.begin(), offsets_.end(),
                      [](const Offset& a, const Offset& b) { return a.r2 < b.r2; });
+    for (std::size_t i = 0; i < offsets_.size(); ++i) {
+        offsetCells_[i] = offsets_[i].dy * gridWidth_ + offsets_[i].dx;
+    }
     for (int radius = 0; radius <= r; ++radius) {
         std::uint32_t count = 0;
         while (count < offsets_.size() && offsets_[count].r2 <= radius * radius) ++count;
@@ -191,7 +197,6 @@ void ColourGridRegistration::reduce(ConstLabelView colourLabels) noexcept {
     } else {
         reduceLabels(colourLabels);
     }
-    std::fill(cellSample_.begin(), cellSample_.end(), kNoSample);
 }
 
 Expected<ColourGridStats> ColourGridRegistration::process(ConstLabelView colourLabels,
@@ -199,6 +204,7 @@ Expected<ColourGridStats> ColourGridRegistration::process(ConstLabelView colourL
     PICKLINE_TRY(checkSize(colourLabels, colourWidth_, colourHeight_, "colour label map"));
     PICKLINE_TRY(checkSize(xyz.z_mm, depthWidth_, depthHeight_, "colour grid: XYZ planes"));
     reduce(colourLabels);
+    std::fill(cellSample_.begin(), cellSample_.end(), kNoSample);
     ColourGridStats stats;
     splat(xyz, stats);
     return stats;
@@ -236,7 +242,6 @@ Expected<ColourGridStats> ColourGridRegistration::processDepth(const XyzPlanes& 
     for (int y = 0; y < gridHeight_; ++y) {
         std::memset(labels_.row(y), kLabelBackground, static_cast<std::size_t>(gridWidth_));
     }
-    std::fill(cellSample_.begin(), cellSample_.end(), kNoSample);
     ColourGridStats stats;
     splatProjected(xyz, colourPixels, colourZ, stats);
     return stats;
@@ -251,6 +256,14 @@ void ColourGridRegistration::splatProjected(const XyzPlanes& xyz,
     const std::uint32_t* rowCell = rowCell_.data();
     const std::uint32_t* columnCell = columnCell_.data();
     const std::size_t n = static_cast<std::size_t>(depthWidth_) * static_cast<std::size_t>(depthHeight_);
+    const auto gw = static_cast<std::size_t>(gridWidth_);
+    std::uint32_t* sample = cellSample_.data();
+    float* sampleZ = cellZ_.data();
+    // The last frame's samples are cleared a grid row at a time just before a sample first lands
+    // at or below that row (depth rows land on colour rows in about their order), so each row is
+    // cleared while it is about to be used instead of in a pass of its own: cells [0, cleared)
+    // hold no sample of an earlier frame.
+    std::size_t cleared = 0;
     for (std::size_t i = 0; i < n; ++i) {
         if (!hasDepth(zs[i])) continue;
         const std::uint32_t pixel = colourPixels[i];
@@ -261,15 +274,21 @@ void ColourGridRegistration::splatProjected(const XyzPlanes& xyz,
         // pixel / cw by a multiply and shift (exact: see configure()), then the cell of that
         // row and column from the tables.
         const auto row = static_cast<std::uint32_t>((static_cast<std::uint64_t>(pixel) * rowDivisor_) >> kDivisorShift);
+        const std::size_t rowEnd = static_cast<std::size_t>(rowCell[row]) + gw;
+        if (rowEnd > cleared) {
+            std::fill(sample + cleared, sample + rowEnd, kNoSample);
+            cleared = rowEnd;
+        }
         const std::size_t cell = static_cast<std::size_t>(rowCell[row]) + columnCell[pixel - row * cw];
         const float cz = colourZ[i];
         ++stats.samples;
-        if (cellSample_[cell] == kNoSample || cz < cellZ_[cell]) {
-            if (cellSample_[cell] == kNoSample) ++stats.occupiedCells;
-            cellSample_[cell] = static_cast<std::uint32_t>(i);
-            cellZ_[cell] = cz;
+        if (sample[cell] == kNoSample || cz < sampleZ[cell]) {
+            if (sample[cell] == kNoSample) ++stats.occupiedCells;
+            sample[cell] = static_cast<std::uint32_t>(i);
+            sampleZ[cell] = cz;
         }
     }
+    std::fill(sample + cleared, sample + gw * static_cast<std::size_t>(gridHeight_), kNoSample);
 }
 
 std::uint32_t ColourGridRegistration::lookup(int x, int y, int radius,
@@ -282,6 +301,20 @@ std::uint32_t ColourGridRegistration::lookupCell(int x, int y, int radius,
                                                  int requireLabel) const noexcept {
     const int r = std::clamp(radius, 0, params_.maxLookupRadius);
     const std::uint32_t count = offsetsWithin_[static_cast<std::size_t>(r)];
+    if (x >= r && y >= r && x < gridWidth_ - r && y < gridHeight_ - r) {
+        // The whole window inside the grid: the same offsets in the same order as cell steps.
+        const std::size_t base = static_cast<std::size_t>(y) * static_cast<std::size_t>(gridWidth_) +
+                                 static_cast<std::size_t>(x);
+        const std::uint32_t* sample = cellSample_.data();
+        const std::uint8_t* label = labels_.data();
+        for (std::uint32_t i = 0; i < count; ++i) {
+            const std::size_t cell = base + static_cast<std::size_t>(static_cast<std::ptrdiff_t>(offsetCells_[i]));
+            if (sample[cell] == kNoSample) continue;
+            if (requireLabel >= 0 && label[cell] != requireLabel) continue;
+            return static_cast<std::uint32_t>(cell);
+        }
+        return kNoSample;
+    }
     for (std::uint32_t i = 0; i < count; ++i) {
         const int cx = x + offsets_[i].dx;
         const int cy = y + offsets_[i].dy;
