@@ -50,6 +50,7 @@ function(pickline_fuzz_target name)
     set(exe pickline_fuzz_${name}_corpus)
     add_executable(${exe} ${F_SOURCES} corpus_replay_main.cpp)
     add_test(NAME Fuzz.${name}.Corpus COMMAND ${exe} ${corpus} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    pickline_test_compile(${exe})
   endif()
   pickline_target_defaults(${exe})
   set_target_properties(${exe} PROPERTIES LINKER_LANGUAGE CXX)
@@ -75,9 +76,9 @@ if(PICKLINE_FUZZ)
   file(WRITE ${CMAKE_BINARY_DIR}/fuzz-targets.txt "${names}\n")
 endif()
 
-# The seed writer (make_seeds.cpp): built on request only, in builds without libFuzzer.
+# The seed writer (make_seeds.cpp), in builds without libFuzzer (built there so that it keeps compiling).
 if(NOT PICKLINE_FUZZ)
-  add_executable(pickline_fuzz_seeds EXCLUDE_FROM_ALL make_seeds.cpp)
+  add_executable(pickline_fuzz_seeds make_seeds.cpp)
   pickline_target_defaults(pickline_fuzz_seeds)
   target_link_libraries(pickline_fuzz_seeds PRIVATE pickline::protocol pickline::link pickline::image_io
                         pickline::replay)

@@ -13,12 +13,12 @@
 namespace pickline::clustering {
 namespace {
 
-struct Fixture {
+struct AdaptiveFixture {
     Arena arena = std::move(*Arena::create(64u << 20));
     PointCloud cloud;
     AdaptiveDbscan adaptive;
     std::vector<std::int32_t> labels;
-    explicit Fixture(AdaptiveDbscanParams params) : labels(params.maxPoints) {
+    explicit AdaptiveFixture(AdaptiveDbscanParams params) : labels(params.maxPoints) {
         cloud = *PointCloud::create(arena, params.maxPoints, "cloud");
         EXPECT_TRUE(adaptive.configure(params, arena));
     }
@@ -74,7 +74,7 @@ TEST(AdaptiveDbscan, TableAndChoiceEqualTheBruteForcePaperSteps) {
         params.maxPoints = 1000;
         params.maxK = 70;
         params.evaluateAllK = true;
-        Fixture f(params);
+        AdaptiveFixture f(params);
         test::makeSkeletonCloud({.points = 600, .branches = 5, .seed = seed}, f.cloud);
         auto r = f.adaptive.process(f.cloud, f.labels);
         ASSERT_TRUE(r) << r.error().message();
@@ -101,9 +101,9 @@ TEST(AdaptiveDbscan, StoppingAfterTheRunGivesTheSameChoice) {
     AdaptiveDbscanParams params;
     params.maxPoints = 1000;
     params.evaluateAllK = true;
-    Fixture all(params);
+    AdaptiveFixture all(params);
     params.evaluateAllK = false;
-    Fixture early(params);
+    AdaptiveFixture early(params);
     test::makeSkeletonCloud({.points = 800, .seed = 31}, all.cloud);
     test::makeSkeletonCloud({.points = 800, .seed = 31}, early.cloud);
     auto a = all.adaptive.process(all.cloud, all.labels);
@@ -155,7 +155,7 @@ TEST(AdaptiveDbscan, ShortFirstListsGiveTheResultOfFullLists) {
 TEST(AdaptiveDbscan, SeparatedBranchesGiveOneClusterEach) {
     AdaptiveDbscanParams params;
     params.maxPoints = 2000;
-    Fixture f(params);
+    AdaptiveFixture f(params);
     Random rng(7);
     for (int b = 0; b < 4; ++b) {
         for (int i = 0; i < 200; ++i) {
@@ -178,7 +178,7 @@ TEST(AdaptiveDbscan, TooFewPointsAndNoStableRunAreReported) {
     AdaptiveDbscanParams params;
     params.maxPoints = 64;
     params.stableRunLength = 50;  // longer than the K range can give
-    Fixture f(params);
+    AdaptiveFixture f(params);
     f.cloud.push(0, 0, 900, 0);
     auto one = f.adaptive.process(f.cloud, f.labels);
     ASSERT_TRUE(one);
@@ -214,7 +214,7 @@ TEST(AdaptiveDbscan, RejectsBadConfiguration) {
 TEST(AdaptiveDbscan, ProcessDoesNotAllocate) {
     AdaptiveDbscanParams params;
     params.maxPoints = 1000;
-    Fixture f(params);
+    AdaptiveFixture f(params);
     test::makeSkeletonCloud({.points = 800, .seed = 41}, f.cloud);
     ASSERT_TRUE(f.adaptive.process(f.cloud, f.labels));
     test::AllocationGuard guard;
@@ -242,7 +242,7 @@ std::uint64_t bitsOf(double v) {
 TEST(AdaptiveDbscan, GoldenResultIsTheSameOnEveryMachine) {
     AdaptiveDbscanParams params;
     params.maxPoints = 1000;
-    Fixture f(params);
+    AdaptiveFixture f(params);
     test::makeSkeletonCloud({.points = 800, .seed = 2024}, f.cloud);
     auto r = f.adaptive.process(f.cloud, f.labels);
     ASSERT_TRUE(r);

@@ -11,19 +11,19 @@
 namespace pickline::clustering {
 namespace {
 
-struct Fixture {
+struct DbscanFixture {
     Arena arena = std::move(*Arena::create(16u << 20));
     PointCloud cloud;
     Dbscan dbscan;
     std::vector<std::int32_t> labels;
-    explicit Fixture(std::size_t capacity) : labels(capacity) {
+    explicit DbscanFixture(std::size_t capacity) : labels(capacity) {
         cloud = *PointCloud::create(arena, capacity, "cloud");
         EXPECT_TRUE(dbscan.configure(capacity, arena));
     }
 };
 
 TEST(Dbscan, PartitionsEqualBruteForceReference) {
-    Fixture f(3000);
+    DbscanFixture f(3000);
     const CoreDefinition rules[] = {{CoreRule::kGreaterThan, true}, {CoreRule::kAtLeast, true},
                                     {CoreRule::kGreaterThan, false}};
     for (std::uint64_t seed : {1u, 2u, 3u}) {
@@ -49,7 +49,7 @@ TEST(Dbscan, PartitionsEqualBruteForceReference) {
 // Five points 1 mm apart on a line, eps 1 mm: the inner points have |N| = 3 (self included),
 // the ends 2. The three conventions differ exactly here.
 TEST(Dbscan, CoreRuleConventions) {
-    Fixture f(8);
+    DbscanFixture f(8);
     for (int i = 0; i < 5; ++i) f.cloud.push(static_cast<float>(i), 0.0f, 900.0f, 0);
     auto paper = f.dbscan.process(f.cloud, {1.0f, 3, {CoreRule::kGreaterThan, true}}, f.labels);
     ASSERT_TRUE(paper);
@@ -71,7 +71,7 @@ TEST(Dbscan, CoreRuleConventions) {
 }
 
 TEST(Dbscan, BorderPointGoesToTheLowerSeedCluster) {
-    Fixture f(16);
+    DbscanFixture f(16);
     // Two groups 0..2 and 4..6 mm (x); the point at 3 mm has |N| = 3 (not core at 4) but lies within
     // eps of the cores at 2 and 4 mm. All values exact in binary.
     const float xs[] = {0.0f, 0.5f, 1.0f, 1.5f, 2.0f, 3.0f, 4.0f, 4.5f, 5.0f, 5.5f, 6.0f};
@@ -85,7 +85,7 @@ TEST(Dbscan, BorderPointGoesToTheLowerSeedCluster) {
 }
 
 TEST(Dbscan, RejectsBadParameters) {
-    Fixture f(4);
+    DbscanFixture f(4);
     f.cloud.push(0, 0, 900, 0);
     EXPECT_FALSE(f.dbscan.process(f.cloud, {0.0f, 2, {}}, f.labels));
     std::vector<std::int32_t> few;
@@ -93,7 +93,7 @@ TEST(Dbscan, RejectsBadParameters) {
 }
 
 TEST(Dbscan, ProcessDoesNotAllocate) {
-    Fixture f(6000);
+    DbscanFixture f(6000);
     test::makeSkeletonCloud({.points = 5000, .seed = 4}, f.cloud);
     ASSERT_TRUE(f.dbscan.process(f.cloud, {8.0f, 5, {}}, f.labels));
     test::AllocationGuard guard;
@@ -120,7 +120,7 @@ DbscanParams withKernel(float eps, std::uint32_t minPts, CoreDefinition core, Ke
 }
 
 // Both kernels on one cloud: the same labels (cluster ids included) and counts.
-void expectKernelsAgree(Fixture& f, float eps, std::uint32_t minPts, CoreDefinition core,
+void expectKernelsAgree(DbscanFixture& f, float eps, std::uint32_t minPts, CoreDefinition core,
                         const char* what) {
     auto v = f.dbscan.process(f.cloud, withKernel(eps, minPts, core, Kernel::kVector), f.labels);
     ASSERT_TRUE(v);
@@ -138,7 +138,7 @@ void expectKernelsAgree(Fixture& f, float eps, std::uint32_t minPts, CoreDefinit
 }
 
 TEST(DbscanKernels, VectorEqualsScalarOnSkeletonAndBoxClouds) {
-    Fixture f(6000);
+    DbscanFixture f(6000);
     const CoreDefinition rules[] = {{CoreRule::kGreaterThan, true}, {CoreRule::kAtLeast, true},
                                     {CoreRule::kGreaterThan, false}};
     int clustered = 0;
@@ -170,7 +170,7 @@ TEST(DbscanKernels, VectorEqualsScalarOnSkeletonAndBoxClouds) {
 TEST(DbscanKernels, VectorEqualsBruteForceOnBorderTies) {
     // Border points within eps of cores of two clusters: the lower seed's cluster takes them,
     // whatever order the vector kernel reaches them in.
-    Fixture f(400);
+    DbscanFixture f(400);
     for (std::uint64_t seed : {21u, 22u, 23u, 24u}) {
         test::makeBoxCloud(300, 60.0, 1.5, seed, f.cloud);
         for (std::uint32_t minPts : {3u, 5u, 8u}) {
@@ -190,7 +190,7 @@ TEST(DbscanKernels, VectorEqualsScalarOnCloudsSmallerThanTheLastOne) {
     // and past the last point, where the grid's arrays still hold the previous, larger cloud's
     // points (here the same points: within eps of the new ones). Prefixes of one cloud, every
     // size modulo 4, each after the whole cloud.
-    Fixture f(3000);
+    DbscanFixture f(3000);
     test::makeSkeletonCloud({.points = 2500, .branches = 6, .seed = 12}, f.cloud);
     std::vector<float> x(f.cloud.x(), f.cloud.x() + f.cloud.size());
     std::vector<float> y(f.cloud.y(), f.cloud.y() + f.cloud.size());
@@ -212,7 +212,7 @@ TEST(DbscanKernels, VectorIgnoresTheLastCloudsPointsPastTheEnd) {
     // points between them (within eps of both): the grid's arrays keep them just past the new
     // cloud's last slot, where the five points' lanes read. Taken as neighbours, they would
     // pull r into the cluster.
-    Fixture f(16);
+    DbscanFixture f(16);
     const auto fill = [&](bool between) {
         f.cloud.clear();
         for (int k = 0; k < 5; ++k) f.cloud.push(10.5f + 0.5f * static_cast<float>(k), 0.5f, 0.5f, 0);
@@ -236,7 +236,7 @@ TEST(DbscanKernels, VectorIgnoresTheLastCloudsPointsPastTheEnd) {
 }
 
 TEST(DbscanKernels, VectorProcessDoesNotAllocate) {
-    Fixture f(6000);
+    DbscanFixture f(6000);
     test::makeSkeletonCloud({.points = 5000, .seed = 4}, f.cloud);
     const auto params = withKernel(8.0f, 5, {}, Kernel::kVector);
     ASSERT_TRUE(f.dbscan.process(f.cloud, params, f.labels));

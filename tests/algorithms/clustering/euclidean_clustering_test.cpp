@@ -11,12 +11,12 @@
 namespace pickline::clustering {
 namespace {
 
-struct Fixture {
+struct EuclideanFixture {
     Arena arena = std::move(*Arena::create(16u << 20));
     PointCloud cloud;
     EuclideanClustering clustering;
     std::vector<std::int32_t> labels;
-    explicit Fixture(std::size_t capacity) : labels(capacity) {
+    explicit EuclideanFixture(std::size_t capacity) : labels(capacity) {
         cloud = *PointCloud::create(arena, capacity, "cloud");
         EXPECT_TRUE(clustering.configure(capacity, arena));
     }
@@ -55,7 +55,7 @@ std::vector<std::int32_t> bruteClusters(const PointCloud& c, float tol, std::uin
 }
 
 TEST(EuclideanClustering, EqualsBruteForceReference) {
-    Fixture f(20000);
+    EuclideanFixture f(20000);
     for (std::uint64_t seed : {1u, 2u, 3u}) {
         test::makeFruitCloud({.fruits = 6, .seed = seed}, f.cloud);
         for (float tol : {2.5f, 4.0f, 9.0f}) {
@@ -75,7 +75,7 @@ TEST(EuclideanClustering, EqualsBruteForceReference) {
 }
 
 TEST(EuclideanClustering, VectorKernelEqualsScalarKernel) {
-    Fixture f(20000);
+    EuclideanFixture f(20000);
     int split = 0;
     for (std::uint64_t seed : {4u, 5u, 6u}) {
         test::makeFruitCloud({.fruits = 10, .seed = seed}, f.cloud);
@@ -105,7 +105,7 @@ TEST(EuclideanClustering, VectorKernelEqualsScalarKernel) {
 
 // Points exactly the tolerance apart are not neighbours (PCL's strict rule); just below, they are.
 TEST(EuclideanClustering, ToleranceIsStrict) {
-    Fixture f(8);
+    EuclideanFixture f(8);
     f.cloud.push(0.0f, 0.0f, 800.0f, 0);
     f.cloud.push(4.0f, 0.0f, 800.0f, 0);
     f.cloud.push(7.99f, 0.0f, 800.0f, 0);
@@ -117,7 +117,7 @@ TEST(EuclideanClustering, ToleranceIsStrict) {
 }
 
 TEST(EuclideanClustering, SmallAndLargeComponentsAreNoise) {
-    Fixture f(64);
+    EuclideanFixture f(64);
     for (int i = 0; i < 10; ++i) f.cloud.push(static_cast<float>(i), 0.0f, 800.0f, 0);      // 10 points
     for (int i = 0; i < 3; ++i) f.cloud.push(100.0f + static_cast<float>(i), 0.0f, 800.0f, 0);  // 3
     for (int i = 0; i < 30; ++i) f.cloud.push(static_cast<float>(i), 50.0f, 800.0f, 0);     // 30
@@ -134,7 +134,7 @@ TEST(EuclideanClustering, SmallAndLargeComponentsAreNoise) {
 }
 
 TEST(EuclideanClustering, RejectsBadInput) {
-    Fixture f(4);
+    EuclideanFixture f(4);
     f.cloud.push(0.0f, 0.0f, 800.0f, 0);
     EXPECT_FALSE(f.clustering.process(f.cloud, {0.0f, 1, 10}, f.labels));
     EXPECT_FALSE(f.clustering.process(f.cloud, {4.0f, 11, 10}, f.labels));
@@ -146,7 +146,7 @@ TEST(EuclideanClustering, RejectsBadInput) {
 }
 
 TEST(EuclideanClustering, NoAllocationPerCall) {
-    Fixture f(20000);
+    EuclideanFixture f(20000);
     test::makeFruitCloud({.fruits = 8, .seed = 9}, f.cloud);
     ASSERT_TRUE(f.clustering.process(f.cloud, {4.0f, 50, 0xFFFFFFFFu}, f.labels));
     test::AllocationGuard guard;

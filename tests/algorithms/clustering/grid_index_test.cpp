@@ -14,11 +14,11 @@
 namespace pickline::clustering {
 namespace {
 
-struct Fixture {
+struct GridFixture {
     Arena arena = std::move(*Arena::create(32u << 20));
     PointCloud cloud;
     GridIndex grid;
-    explicit Fixture(std::size_t capacity) {
+    explicit GridFixture(std::size_t capacity) {
         cloud = *PointCloud::create(arena, capacity, "cloud");
         EXPECT_TRUE(grid.configure(capacity, arena));
     }
@@ -32,7 +32,7 @@ std::vector<std::uint32_t> gridWithin(const GridIndex& g, float qx, float qy, fl
 }
 
 TEST(GridIndex, RadiusQueriesEqualBruteForceIncludingLatticeTies) {
-    Fixture f(3000);
+    GridFixture f(3000);
     struct Case { double grid; float cell; float radius; std::uint64_t seed; };
     // Lattice clouds put points exactly on cell boundaries and exactly at the radius.
     for (const Case c : {Case{0.0, 10.0f, 10.0f, 1}, Case{0.0, 25.0f, 7.5f, 2},
@@ -49,7 +49,7 @@ TEST(GridIndex, RadiusQueriesEqualBruteForceIncludingLatticeTies) {
 }
 
 TEST(GridIndex, KnnDistancesAreBitIdenticalToBruteForce) {
-    Fixture f(3000);
+    GridFixture f(3000);
     for (std::uint64_t seed : {11u, 12u}) {
         for (double lattice : {0.0, 3.0}) {
             test::makeBoxCloud(1200, 150.0, lattice, seed, f.cloud);
@@ -73,7 +73,7 @@ TEST(GridIndex, KnnDistancesAreBitIdenticalToBruteForce) {
 }
 
 TEST(GridIndex, KnnOnSkeletonCloudAndSmallClouds) {
-    Fixture f(2000);
+    GridFixture f(2000);
     test::makeSkeletonCloud({.points = 800, .seed = 5}, f.cloud);
     const auto rows = test::bruteSortedDistances(f.cloud);
     ASSERT_TRUE(f.grid.build(f.cloud, 40.0f));
@@ -98,7 +98,7 @@ TEST(GridIndex, KnnOnSkeletonCloudAndSmallClouds) {
 }
 
 TEST(GridIndex, RejectsBadInputWithClearErrors) {
-    Fixture f(4);
+    GridFixture f(4);
     f.cloud.push(0, 0, 900, 0);
     EXPECT_FALSE(f.grid.build(f.cloud, 0.0f));
     f.cloud.push(std::numeric_limits<float>::quiet_NaN(), 0, 900, 1);
@@ -199,7 +199,7 @@ void expectBlocksAndSidesConsistent(const GridIndex& g) {
 }
 
 TEST(GridIndex, BlocksForwardCellsAndSidesAgreeWithTheirDefinitions) {
-    Fixture f(3000);
+    GridFixture f(3000);
     for (const double lattice : {0.0, 2.5}) {
         test::makeBoxCloud(2000, 100.0, lattice, 31, f.cloud);
         for (const float cell : {5.0f, 12.0f}) {
@@ -226,7 +226,7 @@ TEST(GridIndex, BlocksForwardCellsAndSidesAgreeWithTheirDefinitions) {
 }
 
 TEST(GridIndex, BuildAndQueriesDoNotAllocate) {
-    Fixture f(6000);
+    GridFixture f(6000);
     test::makeSkeletonCloud({.points = 5000, .seed = 9}, f.cloud);
     std::vector<float> d2(64);
     std::vector<std::uint32_t> idx(64);

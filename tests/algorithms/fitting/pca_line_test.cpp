@@ -13,13 +13,13 @@
 namespace pickline::fitting {
 namespace {
 
-struct Fixture {
+struct PcaLineFixture {
     Arena arena = std::move(*Arena::create(4u << 20));
     PointCloud cloud;
     PcaLineFitter fitter;
     std::vector<std::int32_t> labels;
     std::vector<PickingLine> lines = std::vector<PickingLine>(16);
-    explicit Fixture(PcaLineParams params = {}) : labels(20000, -1) {
+    explicit PcaLineFixture(PcaLineParams params = {}) : labels(20000, -1) {
         cloud = *PointCloud::create(arena, 20000, "cloud");
         EXPECT_TRUE(fitter.configure(params, arena));
     }
@@ -35,7 +35,7 @@ struct Fixture {
 };
 
 TEST(PcaLine, NoisyLineGivesItsDirectionEndpointsAndHighRatio) {
-    Fixture f;
+    PcaLineFixture f;
     Random rng(5);
     const Eigen::Vector3d start(10.0, 50.0, 900.0);                 // lower end (larger y)
     const Eigen::Vector3d dir = Eigen::Vector3d(0.3, -1.0, 0.2).normalized();  // pointing up
@@ -59,7 +59,7 @@ TEST(PcaLine, NoisyLineGivesItsDirectionEndpointsAndHighRatio) {
 }
 
 TEST(PcaLine, IsotropicBlobHasRatioNearOneThird) {
-    Fixture f;
+    PcaLineFixture f;
     Random rng(6);
     for (int i = 0; i < 15000; ++i) {
         f.add(test::draw3([&] { return rng.normalish(); }) + Eigen::Vector3d(0.0, 0.0, 900.0), 0);
@@ -71,7 +71,7 @@ TEST(PcaLine, IsotropicBlobHasRatioNearOneThird) {
 }
 
 TEST(PcaLine, SignConventionPointsUpOrTowardPlusX) {
-    Fixture f;
+    PcaLineFixture f;
     // Cluster 0 written top to bottom (decreasing height), cluster 1 horizontal along -x.
     for (int i = 0; i < 20; ++i) f.add(Eigen::Vector3d(0.0, -100.0 + i, 900.0), 0);
     for (int i = 0; i < 20; ++i) f.add(Eigen::Vector3d(50.0 - i, 0.0, 900.0), 1);
@@ -91,7 +91,7 @@ TEST(PcaLine, OffsetSmallClustersNoiseAndOverflow) {
     PcaLineParams params;
     params.pickingOffset_mm = 5.0f;
     params.minSupport = 10;
-    Fixture f(params);
+    PcaLineFixture f(params);
     for (int i = 0; i < 30; ++i) f.add(Eigen::Vector3d(0.0, -i, 900.0), 0);  // 29 mm long
     for (int i = 0; i < 5; ++i) f.add(Eigen::Vector3d(100.0, -i, 900.0), 1);  // too small
     for (int i = 0; i < 12; ++i) f.add(Eigen::Vector3d(200.0, 0.0, 900.0), 2);  // no spread
@@ -107,12 +107,12 @@ TEST(PcaLine, OffsetSmallClustersNoiseAndOverflow) {
     EXPECT_FLOAT_EQ(f.lines[0].pickingPoint_mm.y(), -24.0f);  // 5 mm below the top at -29
     // Offset longer than the segment stops at the lower end.
     params.pickingOffset_mm = 100.0f;
-    Fixture g(params);
+    PcaLineFixture g(params);
     for (int i = 0; i < 30; ++i) g.add(Eigen::Vector3d(0.0, -i, 900.0), 0);
     ASSERT_TRUE(g.fit(1));
     EXPECT_EQ(g.lines[0].pickingPoint_mm, g.lines[0].p0_mm);
     // A full output counts the lines it refused.
-    Fixture h;
+    PcaLineFixture h;
     h.lines.resize(1);
     for (int c = 0; c < 3; ++c) {
         for (int i = 0; i < 20; ++i) h.add(Eigen::Vector3d(100.0 * c, -i, 900.0), c);
@@ -133,7 +133,7 @@ std::uint32_t bitsOf(float v) {
 }
 
 TEST(PcaLine, ProcessDoesNotAllocateAndGoldenBitsHold) {
-    Fixture f;
+    PcaLineFixture f;
     Random rng(99);
     for (int c = 0; c < 6; ++c) {
         const double bx = rng.uniform(-300, 300);

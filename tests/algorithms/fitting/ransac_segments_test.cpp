@@ -54,7 +54,7 @@ const Segment3* closest(const std::vector<Segment3>& found, std::uint32_t count,
     return best;
 }
 
-struct Fixture {
+struct SegmentsFixture {
     Arena arena = std::move(*Arena::create(4u << 20));
     PointCloud cloud = *PointCloud::create(arena, 8192, "cloud");
     RansacSegments ransac;
@@ -74,7 +74,7 @@ const std::vector<TrueSegment> kBranches = {
 };
 
 TEST(RansacSegments, FindsKnownSegmentsAmongOutliers) {
-    Fixture f;
+    SegmentsFixture f;
     ASSERT_TRUE(f.configure({.maxGap_mm = 40.0f}));  // a stray inlier far along must not stretch it
     makeScene(kBranches, 2.0, 1.5, 150, 7, f.cloud);
     Random random(1);
@@ -103,7 +103,7 @@ TEST(RansacSegments, FindsKnownSegmentsAmongOutliers) {
 // 4000 for every segment and for the round that finds none.
 TEST(RansacSegments, EarlyStopFindsTheSameBranches) {
     for (double confidence : {0.0, 0.999}) {
-        Fixture f;
+        SegmentsFixture f;
         ASSERT_TRUE(f.configure({.confidence = confidence}));
         makeScene(kBranches, 2.0, 1.0, 100, 11, f.cloud);
         Random random(5);
@@ -130,7 +130,7 @@ TEST(RansacSegments, EarlyStopFindsTheSameBranches) {
 TEST(RansacSegments, GapsSplitCollinearPieces) {
     const std::vector<TrueSegment> pieces = {{{-200.0, 0.0, 800.0}, {-20.0, 0.0, 800.0}},
                                              {{100.0, 0.0, 800.0}, {260.0, 0.0, 800.0}}};
-    Fixture f;
+    SegmentsFixture f;
     ASSERT_TRUE(f.configure({.maxGap_mm = 40.0f}));
     makeScene(pieces, 2.0, 1.0, 0, 4, f.cloud);
     Random random(2);
@@ -143,7 +143,7 @@ TEST(RansacSegments, GapsSplitCollinearPieces) {
                                      (s->p0_mm - t.b).norm() + (s->p1_mm - t.a).norm());
         EXPECT_LT(ends, 10.0);
     }
-    Fixture whole;
+    SegmentsFixture whole;
     ASSERT_TRUE(whole.configure({.maxGap_mm = 0.0f}));
     makeScene(pieces, 2.0, 1.0, 0, 4, whole.cloud);
     Random again(2);
@@ -154,7 +154,7 @@ TEST(RansacSegments, GapsSplitCollinearPieces) {
 }
 
 TEST(RansacSegments, StopsBelowMinInliers) {
-    Fixture f;
+    SegmentsFixture f;
     ASSERT_TRUE(f.configure());
     // 30 points on a line: at most 30 inliers, not more than 40.
     makeScene({{{0.0, 0.0, 800.0}, {58.0, 0.0, 800.0}}}, 2.0, 0.0, 0, 1, f.cloud);
@@ -166,7 +166,7 @@ TEST(RansacSegments, StopsBelowMinInliers) {
 }
 
 TEST(RansacSegments, PaperCandidatesWithoutRefit) {
-    Fixture f;
+    SegmentsFixture f;
     ASSERT_TRUE(f.configure({.refit = false}));
     makeScene(kBranches, 2.0, 0.5, 50, 3, f.cloud);
     Random random(9);
@@ -181,7 +181,7 @@ TEST(RansacSegments, PaperCandidatesWithoutRefit) {
 }
 
 TEST(RansacSegments, SameSeedSameSegmentsAndNoAllocation) {
-    Fixture f;
+    SegmentsFixture f;
     ASSERT_TRUE(f.configure());
     makeScene(kBranches, 2.0, 1.0, 100, 5, f.cloud);
     Random a(77);
@@ -203,7 +203,7 @@ TEST(RansacSegments, SameSeedSameSegmentsAndNoAllocation) {
 
 // Four branches into room for two: two segments, the third counted as overflow, its points left.
 TEST(RansacSegments, FullOutputIsCounted) {
-    Fixture f;
+    SegmentsFixture f;
     ASSERT_TRUE(f.configure());
     makeScene(kBranches, 2.0, 1.0, 0, 5, f.cloud);
     std::vector<Segment3> two(2);
@@ -216,7 +216,7 @@ TEST(RansacSegments, FullOutputIsCounted) {
 }
 
 TEST(RansacSegments, RejectsBadParametersAndCapacity) {
-    Fixture f;
+    SegmentsFixture f;
     EXPECT_FALSE(f.ransac.configure({.inlierThreshold_mm = 0.0f}, f.arena));
     EXPECT_FALSE(f.ransac.configure({.iterations = 0}, f.arena));
     EXPECT_FALSE(f.ransac.configure({.maxGap_mm = -1.0f}, f.arena));

@@ -20,7 +20,7 @@ namespace {
 // (u, v) lands on colour pixel (2u + 1, 2v + 1) (centres at integers: 2u + 0.5 rounds up).
 using namespace twin;  // NOLINT(google-build-using-namespace): the tests' camera pair
 
-struct Fixture {
+struct ColourGridFixture {
     Arena arena = std::move(*Arena::create(8u << 20));
     DepthRegistration depthReg;
     ColourGridRegistration grid;
@@ -43,7 +43,7 @@ struct Fixture {
 };
 
 TEST(ColourGridRegistration, ReducesLabelsWithTwigFirstThenFruit) {
-    Fixture f;
+    ColourGridFixture f;
     ASSERT_TRUE(f.configure(2));
     EXPECT_EQ(f.grid.width(), 64);
     EXPECT_EQ(f.grid.height(), 48);
@@ -61,7 +61,7 @@ TEST(ColourGridRegistration, ReducesLabelsWithTwigFirstThenFruit) {
 // Without a label map (the far survey): the same cells and samples as process(), labels all
 // background, and each cell's sample z readable; the depth registration takes no label map then.
 TEST(ColourGridRegistration, DepthOnlyGivesTheSameCellsWithoutLabels) {
-    Fixture f;
+    ColourGridFixture f;
     ASSERT_TRUE(f.configure(1));
     f.depth[f.index(10, 12)] = 650;
     f.depth[f.index(11, 12)] = 0;
@@ -89,7 +89,7 @@ TEST(ColourGridRegistration, DepthOnlyGivesTheSameCellsWithoutLabels) {
 }
 
 TEST(ColourGridRegistration, EachDepthSampleLandsInItsCell) {
-    Fixture f;
+    ColourGridFixture f;
     ASSERT_TRUE(f.configure(2));
     f.depth[f.index(7, 9)] = 0;     // no depth
     f.depth[f.index(8, 9)] = 3000;  // out of range
@@ -104,7 +104,7 @@ TEST(ColourGridRegistration, EachDepthSampleLandsInItsCell) {
 }
 
 TEST(ColourGridRegistration, ZBufferKeepsTheNearestSampleOfACell) {
-    Fixture f;
+    ColourGridFixture f;
     ASSERT_TRUE(f.configure(4));  // cell (a, b) holds depth pixels (2a..2a+1, 2b..2b+1)
     f.depth[f.index(6, 4)] = 900;
     f.depth[f.index(7, 4)] = 700;
@@ -115,7 +115,7 @@ TEST(ColourGridRegistration, ZBufferKeepsTheNearestSampleOfACell) {
 }
 
 TEST(ColourGridRegistration, LookupCanRequireTheCellsLabel) {
-    Fixture f;
+    ColourGridFixture f;
     ASSERT_TRUE(f.configure(2));
     for (int y = 0; y < kCh; ++y) f.labels[static_cast<std::size_t>(y * kCw + 51)] = kLabelTwig;  // column 25
     ASSERT_TRUE(f.run());
@@ -161,7 +161,7 @@ TEST(ColourGridRegistration, LookupEqualsTheNearestCellEverywhere) {
 
 TEST(ColourGridRegistration, BaselineShiftsSamplesByTheirDisparity) {
     // 52 mm baseline, colour fx 120: at 800 mm a sample moves 7.8 colour pixels left-to-right.
-    Fixture f;
+    ColourGridFixture f;
     RigidTransform t;
     t.translation_mm = {52.0, 0.0, 0.0};
     ASSERT_TRUE(f.depthReg.configure({}, depthCamera(), colourCamera(), t, f.arena));
@@ -173,7 +173,7 @@ TEST(ColourGridRegistration, BaselineShiftsSamplesByTheirDisparity) {
 }
 
 TEST(ColourGridRegistration, WrongSizesAreErrorsAndProcessAllocatesNothing) {
-    Fixture f;
+    ColourGridFixture f;
     ASSERT_TRUE(f.configure(2));
     ASSERT_TRUE(f.run());
     std::vector<std::uint8_t> small(64 * 48);
@@ -279,7 +279,7 @@ TEST(ColourGridRegistration, ProjectedSplatForgetsTheLastFrame) {
 // self-projecting splat gives (no baseline here, so both compute the same floats).
 TEST(ColourGridRegistration, SplatFromRegistrationProjectionsEqualsItsOwn) {
     Random random(11);
-    Fixture f;
+    ColourGridFixture f;
     ASSERT_TRUE(f.configure(2));
     for (auto& d : f.depth) d = static_cast<std::uint16_t>(random.below(8) == 0 ? 0 : 500 + random.below(800));
     for (auto& l : f.labels) l = static_cast<std::uint8_t>(random.below(3));

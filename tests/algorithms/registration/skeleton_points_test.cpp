@@ -23,7 +23,7 @@ using namespace twin;  // NOLINT(google-build-using-namespace): the tests' camer
 double rayX(int x) { return (2.0 * x + 0.5 - 63.5) / 120.0; }
 double rayY(int y) { return (2.0 * y + 0.5 - 47.5) / 120.0; }
 
-struct Fixture {
+struct SkeletonPointsFixture {
     Arena arena = std::move(*Arena::create(16u << 20));
     DepthRegistration depthReg;
     ColourGridRegistration grid;
@@ -65,7 +65,7 @@ struct Fixture {
 // A straight twig along row 20 from x = 5 to 55 whose depth rises 4 mm per cell, measured at
 // three cells only: every cell gets its depth on the line through them.
 TEST(SkeletonPoints, CarriesDepthAlongTheTwigBetweenAndBeyondTheSamples) {
-    Fixture f;
+    SkeletonPointsFixture f;
     f.params.spacing_mm = 0.0f;  // one point per cell
     ASSERT_TRUE(f.configure());
     for (int x = 5; x <= 55; ++x) f.twig(x, 20);
@@ -89,7 +89,7 @@ TEST(SkeletonPoints, CarriesDepthAlongTheTwigBetweenAndBeyondTheSamples) {
 }
 
 TEST(SkeletonPoints, DropsASeedOnWhatLiesBehindTheTwig) {
-    Fixture f;
+    SkeletonPointsFixture f;
     f.params.spacing_mm = 0.0f;
     ASSERT_TRUE(f.configure());
     for (int x = 5; x <= 55; ++x) f.twig(x, 20);
@@ -103,7 +103,7 @@ TEST(SkeletonPoints, DropsASeedOnWhatLiesBehindTheTwig) {
 }
 
 TEST(SkeletonPoints, FewSeedsGiveAFlatDepthAndNoSeedNoPoints) {
-    Fixture f;
+    SkeletonPointsFixture f;
     f.params.spacing_mm = 0.0f;
     f.params.fruitRadius = 0;
     ASSERT_TRUE(f.configure());
@@ -124,7 +124,7 @@ TEST(SkeletonPoints, FewSeedsGiveAFlatDepthAndNoSeedNoPoints) {
 // A twig with no depth on it, ending on a fruit the camera measures: its depth comes from the
 // fruit samples near its cells, and only when the twig itself has none.
 TEST(SkeletonPoints, ATwigWithoutDepthTakesItFromTheFruitItBears) {
-    Fixture f;
+    SkeletonPointsFixture f;
     f.params.spacing_mm = 0.0f;
     ASSERT_TRUE(f.configure());
     for (int x = 5; x <= 25; ++x) f.twig(x, 20);
@@ -152,7 +152,7 @@ TEST(SkeletonPoints, ATwigWithoutDepthTakesItFromTheFruitItBears) {
 }
 
 TEST(SkeletonPoints, SpacingThinsThePointsEvenlyInMillimetres) {
-    Fixture f;
+    SkeletonPointsFixture f;
     f.params.spacing_mm = 20.0f;
     ASSERT_TRUE(f.configure());
     for (int x = 5; x <= 55; ++x) f.twig(x, 20);
@@ -174,7 +174,7 @@ TEST(SkeletonPoints, FollowsABentTwigAlongItsPath) {
     // from the end (40, 30), with 8-connectivity cutting the corner: 40 - x on row 30, and
     // 59 - y up column 10 (from (10, 29), a neighbour of (11, 30)). Depth is linear in them and
     // measured on both arms only: the cells between, at the corner and beyond take it too.
-    Fixture f;
+    SkeletonPointsFixture f;
     f.params.spacing_mm = 0.0f;
     ASSERT_TRUE(f.configure());
     for (int y = 5; y <= 30; ++y) f.twig(10, y);
@@ -194,7 +194,7 @@ TEST(SkeletonPoints, FollowsABentTwigAlongItsPath) {
 }
 
 TEST(SkeletonPoints, ARegionBeyondCapacityIsTakenInPieces) {
-    Fixture f;
+    SkeletonPointsFixture f;
     f.params.spacing_mm = 0.0f;
     f.params.maxRegionCells = 16;
     ASSERT_TRUE(f.configure());
@@ -212,7 +212,7 @@ TEST(SkeletonPoints, ARegionBeyondCapacityIsTakenInPieces) {
 // With a distorted colour camera each point still lies on the ray through its cell's centre: the
 // colour camera's own projection of the point lands there.
 TEST(SkeletonPoints, PointsLieOnTheDistortedColourRayOfTheirCell) {
-    Fixture f;
+    SkeletonPointsFixture f;
     f.params.spacing_mm = 0.0f;
     ASSERT_TRUE(f.configure());
     CameraModel colour = colourCamera();
@@ -237,7 +237,7 @@ TEST(SkeletonPoints, PointsLieOnTheDistortedColourRayOfTheirCell) {
 }
 
 TEST(SkeletonPoints, ProcessAllocatesNothing) {
-    Fixture f;
+    SkeletonPointsFixture f;
     ASSERT_TRUE(f.configure());
     for (int x = 5; x <= 55; ++x) f.twig(x, 20);
     for (int x : {20, 30, 40}) f.seed(x, 20, 700);
@@ -253,7 +253,7 @@ TEST(SkeletonPoints, ProcessAllocatesNothing) {
 }
 
 TEST(SkeletonPoints, RejectsASkeletonOfTheWrongSize) {
-    Fixture f;
+    SkeletonPointsFixture f;
     ASSERT_TRUE(f.configure());
     std::vector<std::uint8_t> small(10 * 10, 0);
     auto s = f.points.process(ConstLabelView::packed(small.data(), 10, 10), f.grid, f.depthReg.xyz(), f.cloud);

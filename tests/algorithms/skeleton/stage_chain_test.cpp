@@ -18,15 +18,7 @@ namespace pickline {
 namespace {
 
 using test::TestImage;
-
-std::uint64_t fnv1a(const TestImage& image) {
-    std::uint64_t h = 1469598103934665603ULL;
-    for (const std::uint8_t v : image.pixels) {
-        h ^= v;
-        h *= 1099511628211ULL;
-    }
-    return h;
-}
+using test::fnv1a;
 
 struct ChainHashes {
     std::uint64_t filled, twigs, skeleton, deburred, pruned;

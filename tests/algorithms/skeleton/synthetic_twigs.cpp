@@ -142,4 +142,13 @@ TestImage makeRandomMask(int width, int height, double density, int grow, std::u
     return image;
 }
 
+std::uint64_t fnv1a(const TestImage& image) {
+    std::uint64_t h = 1469598103934665603ULL;
+    for (const std::uint8_t v : image.pixels) {
+        h ^= v;
+        h *= 1099511628211ULL;
+    }
+    return h;
+}
+
 }  // namespace pickline::test

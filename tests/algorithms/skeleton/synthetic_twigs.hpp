@@ -27,4 +27,7 @@ TestImage makeTwigScene(const TwigSceneParams& params);
 // pixel becomes foreground if any 4-neighbour is (blobby shapes with holes).
 TestImage makeRandomMask(int width, int height, double density, int grow, std::uint64_t seed);
 
+// FNV-1a over the pixels: the hash the tests pin masks with.
+std::uint64_t fnv1a(const TestImage& image);
+
 }  // namespace pickline::test

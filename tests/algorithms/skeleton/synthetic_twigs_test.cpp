@@ -7,15 +7,6 @@
 namespace pickline::test {
 namespace {
 
-std::uint64_t fnv1a(const TestImage& image) {
-    std::uint64_t h = 1469598103934665603ULL;
-    for (const std::uint8_t v : image.pixels) {
-        h ^= v;
-        h *= 1099511628211ULL;
-    }
-    return h;
-}
-
 // The scenes feed every cross-machine comparison, so they must be bit-identical everywhere.
 TEST(TwigScene, IsTheSameOnEveryMachine) {
     const TestImage scene = makeTwigScene(TwigSceneParams{});

@@ -9,16 +9,14 @@
 
 #include "firmware/app/profile_registry.hpp"
 #include "firmware/app/profiles/bunch_survey_profile.hpp"
+#include "tests/support/files.hpp"
 
 namespace pickline {
 namespace {
 
 using ::testing::HasSubstr;
 
-std::string sourcePath(const char* relative) {
-    const char* root = std::getenv("PICKLINE_SOURCE_DIR");
-    return std::string(root != nullptr ? root : ".") + "/" + relative;
-}
+using ::pickline::test::sourcePath;
 
 Calibration calibration() {
     Calibration c;

@@ -17,14 +17,12 @@
 #include "firmware/app/frame_loop.hpp"
 #include "firmware/app/profiles/citrus_fruit_profile.hpp"
 #include "tests/support/alloc_guard.hpp"
+#include "tests/support/files.hpp"
 
 namespace pickline {
 namespace {
 
-std::string sourcePath(const char* relative) {
-    const char* root = std::getenv("PICKLINE_SOURCE_DIR");
-    return std::string(root != nullptr ? root : ".") + "/" + relative;
-}
+using ::pickline::test::sourcePath;
 
 TEST(CitrusFruitProfile, FrameLoopOnTheCitrusSceneAllocatesNothingOver300Frames) {
     std::ifstream in(sourcePath("models/gmm/citrus.gmm"), std::ios::binary);

@@ -93,20 +93,20 @@ TEST(CaptureSet, TruthRoundTrips) {
 
 constexpr const char* kCamera =
     "[ir_camera]\nwidth = 848\nheight = 480\nfx = 424\nfy = 424\ncx = 423.5\ncy = 239.5\n";
-constexpr const char* kPose =
+constexpr const char* kPoseText =
     "{ qw = 1.0, qx = 0.0, qy = 0.0, qz = 0.0, x_mm = 0.0, y_mm = 0.0, z_mm = 0.0 }";
 
 TEST(CaptureSet, BadFilesFailWithAReason) {
     const std::string board = "[board]\ncols = 11\nrows = 8\nsquare_mm = 20\n";
     const std::string view =
-        std::string("[[view]]\nir = \"ir/000.png\"\nbase_from_flange = ") + kPose + "\n";
+        std::string("[[view]]\nir = \"ir/000.png\"\nbase_from_flange = ") + kPoseText + "\n";
     const std::string cases[][2] = {
         {kCamera + view, "[board] missing"},
         {board + view, "[ir_camera]"},
         {board + kCamera, "no [[view]]"},
         {"[board]\ncols = 10\nrows = 8\nsquare_mm = 20\n" + std::string(kCamera) + view, "odd"},
-        {board + kCamera + "[[view]]\nbase_from_flange = " + kPose + "\n", "names no image"},
-        {board + kCamera + "[[view]]\nir = \"../x.png\"\nbase_from_flange = " + kPose + "\n",
+        {board + kCamera + "[[view]]\nbase_from_flange = " + kPoseText + "\n", "names no image"},
+        {board + kCamera + "[[view]]\nir = \"../x.png\"\nbase_from_flange = " + kPoseText + "\n",
          "inside the folder"},
         {board + kCamera +
              "[[view]]\nir = \"a.png\"\nbase_from_flange = { qw = 1.0, qx = 0.5, qy = 0.0, qz = "
@@ -116,7 +116,7 @@ TEST(CaptureSet, BadFilesFailWithAReason) {
         {board + kCamera + "[[view]]\nir = \"a.png\"\n", "pose table missing"},
         {board + kCamera +
              "[[view]]\ncolour = \"c.png\"\ndepth = \"d.png\"\nband_mm = 400\nbase_from_flange = " +
-             kPose + "\n",
+             kPoseText + "\n",
          "[colour_camera]"},
         {board + kCamera + "[[view\n", "views.toml:"},
     };

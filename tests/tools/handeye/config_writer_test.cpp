@@ -8,17 +8,13 @@
 #include <gtest/gtest.h>
 
 #include "firmware/config/config.hpp"
+#include "tests/support/files.hpp"
 #include "tests/tools/handeye/temp_dir.hpp"
 
 namespace pickline::handeye {
 namespace {
 
-std::string readFile(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using ::pickline::test::readFile;
 
 std::vector<std::string> linesOf(const std::string& text) {
     std::vector<std::string> lines;

@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "firmware/config/config.hpp"
+#include "tests/support/files.hpp"
 #include "tests/tools/handeye/temp_dir.hpp"
 #include "tools/handeye/board_detection.hpp"
 #include "tools/handeye/capture_set.hpp"
@@ -51,12 +52,7 @@ CliResult run(const std::vector<std::string>& args) {
     return r;
 }
 
-std::string readFile(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using ::pickline::test::readFile;
 
 // A rendered capture set for the suite: the paper's 15 calibration views, 3 check views at 400 and
 // at 1000 mm, the simulator's default noise. Tests that need no accuracy take a cheaper one.
