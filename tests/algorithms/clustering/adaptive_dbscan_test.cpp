@@ -127,9 +127,9 @@ TEST(AdaptiveDbscan, ShortFirstListsGiveTheResultOfFullLists) {
             params.maxPoints = 1000;
             params.evaluateAllK = all;
             params.firstListLength = 0;
-            Fixture full(params);
+            AdaptiveFixture full(params);
             params.firstListLength = 12;
-            Fixture staged(params);
+            AdaptiveFixture staged(params);
             test::makeSkeletonCloud({.points = 500, .branches = 4, .seed = seed}, full.cloud);
             test::makeSkeletonCloud({.points = 500, .branches = 4, .seed = seed}, staged.cloud);
             auto f = full.adaptive.process(full.cloud, full.labels);

@@ -21,7 +21,7 @@ constexpr float kZ_mm = 800.0f;  // a depth pixel is 800 / 60 = 13.3 mm across h
 
 // A flat wall at 800 mm with a fruit of depth pixels (30..33, 30..33); the colour labels are twice
 // as fine, so the colour grid at scale 2 has the depth image's cells.
-struct Scene {
+struct AcceptanceScene {
     Arena arena = std::move(*Arena::create(8u << 20));
     registration::DepthRegistration depthReg;
     registration::ColourGridRegistration grid;
@@ -29,7 +29,7 @@ struct Scene {
     std::vector<std::uint8_t> colourLabels = std::vector<std::uint8_t>(kCw * kCh, kLabelBackground);
     std::vector<std::uint8_t> depthLabels = std::vector<std::uint8_t>(kDw * kDh, kLabelBackground);
 
-    explicit Scene(std::uint16_t fruitDepth_mm = 800) {
+    explicit AcceptanceScene(std::uint16_t fruitDepth_mm = 800) {
         for (int v = 30; v <= 33; ++v) {
             for (int u = 30; u <= 33; ++u) {
                 depth[static_cast<std::size_t>(v * kDw + u)] = fruitDepth_mm;
@@ -86,7 +86,7 @@ LineAcceptance configured(const LineAcceptanceParams& p, bool grid = true) {
 }
 
 TEST(LineAcceptance, DefaultsAcceptEveryLine) {
-    Scene s;
+    AcceptanceScene s;
     ASSERT_TRUE(s.run());
     const LineAcceptance a = configured({});
     std::vector<PickingLine> lines = {line(at(5, 40), at(5, 5), 0.2f, 0), line(at(50, 10), at(50, 9), 1.0f, 1)};
@@ -98,7 +98,7 @@ TEST(LineAcceptance, DefaultsAcceptEveryLine) {
 }
 
 TEST(LineAcceptance, EachRuleDropsItsLineAndTheRestKeepTheirOrder) {
-    Scene s;
+    AcceptanceScene s;
     ASSERT_TRUE(s.run());
     LineAcceptanceParams p;
     p.minContribution = 0.8f;
@@ -132,7 +132,7 @@ TEST(LineAcceptance, FruitDistanceIsInThreeDimensionsNotInTheImage) {
     p.fruitRadius_mm = 30.0f;
     const Eigen::Vector3f lower = at(31, 28);
     {
-        Scene s;  // fruit at the wall's depth, 26.7 mm below the lower end
+        AcceptanceScene s;  // fruit at the wall's depth, 26.7 mm below the lower end
         ASSERT_TRUE(s.run());
         EXPECT_TRUE(configured(p).fruitNear(lower, s.onGrid()));
         p.fruitRadius_mm = 20.0f;
@@ -140,14 +140,14 @@ TEST(LineAcceptance, FruitDistanceIsInThreeDimensionsNotInTheImage) {
         p.fruitRadius_mm = 30.0f;
     }
     {
-        Scene s(950);  // the same image position, 150 mm behind: a line whose depth is wrong
+        AcceptanceScene s(950);  // the same image position, 150 mm behind: a line whose depth is wrong
         ASSERT_TRUE(s.run());
         EXPECT_FALSE(configured(p).fruitNear(lower, s.onGrid()));
         EXPECT_TRUE(configured(p).fruitNear(at(31, 29, 950.0f), s.onGrid()));  // 15.8 mm above it
     }
     {
         // Of the 16 fruit samples, 3 lie within 30 mm (26.7, 29.8, 29.8), 5 within 41 mm.
-        Scene s;
+        AcceptanceScene s;
         ASSERT_TRUE(s.run());
         p.minFruitSamples = 3;
         EXPECT_TRUE(configured(p).fruitNear(lower, s.onGrid()));
@@ -159,14 +159,14 @@ TEST(LineAcceptance, FruitDistanceIsInThreeDimensionsNotInTheImage) {
         p.minFruitSamples = 1;
     }
     {
-        Scene s(0);  // fruit pixels without depth give no sample
+        AcceptanceScene s(0);  // fruit pixels without depth give no sample
         ASSERT_TRUE(s.run());
         EXPECT_FALSE(configured(p).fruitNear(lower, s.onGrid()));
     }
 }
 
 TEST(LineAcceptance, DepthResolutionMapGivesTheSameAnswers) {
-    Scene s;
+    AcceptanceScene s;
     ASSERT_TRUE(s.run());
     LineAcceptanceParams p;
     p.fruitRadius_mm = 30.0f;
@@ -194,7 +194,7 @@ TEST(LineAcceptance, BadParametersAndInputsAreErrors) {
     EXPECT_FALSE(a.configure({.maxWindowCells = 0}, c, RigidTransform::identity(), 2));
     EXPECT_FALSE(a.configure({}, c, RigidTransform::identity(), 0));
     std::vector<PickingLine> lines(2);
-    Scene s;
+    AcceptanceScene s;
     ASSERT_TRUE(s.run());
     EXPECT_FALSE(a.process(lines, 1, s.onGrid())) << "process() before configure()";
     ASSERT_TRUE(a.configure({.fruitRadius_mm = 30.0f}, c, RigidTransform::identity(), 2));
@@ -206,7 +206,7 @@ TEST(LineAcceptance, BadParametersAndInputsAreErrors) {
 }
 
 TEST(LineAcceptance, ProcessAllocatesNothing) {
-    Scene s;
+    AcceptanceScene s;
     ASSERT_TRUE(s.run());
     const LineAcceptance a = configured({.minContribution = 0.5f, .fruitRadius_mm = 30.0f});
     std::vector<PickingLine> lines(32, line(at(31, 28), at(31, 20), 0.95f, 0));

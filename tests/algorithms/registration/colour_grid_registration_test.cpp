@@ -128,7 +128,7 @@ TEST(ColourGridRegistration, LookupCanRequireTheCellsLabel) {
 // Every cell and radius, inside the grid and at its edges, with and without a label: the nearest
 // occupied cell by (r2, dy, dx), found by trying every cell of the window.
 TEST(ColourGridRegistration, LookupEqualsTheNearestCellEverywhere) {
-    Fixture f;
+    ColourGridFixture f;
     ASSERT_TRUE(f.configure(2));
     Random random(5);
     for (auto& d : f.depth) d = random.below(3) == 0 ? std::uint16_t{800} : std::uint16_t{0};  // sparse
