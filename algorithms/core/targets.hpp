@@ -36,4 +36,20 @@ struct FruitPose {
     std::uint8_t flags = kFruitPoseNone;
 };
 
+// One fruit bunch of the long-range survey: its boxes and the order to visit it in. Camera
+// frame throughout, except approachRobot_mm (the [hand_eye] transform applied).
+struct BunchTarget {
+    std::int32_t id = -1;
+    Eigen::Vector3f boxMin_mm = Eigen::Vector3f::Zero();
+    Eigen::Vector3f boxMax_mm = Eigen::Vector3f::Zero();
+    std::uint32_t fruitCount = 0;
+    std::int32_t order = -1;                               // 0 = visit first
+    Eigen::Vector3f approach_mm = Eigen::Vector3f::Zero(); // where the arm goes to see it close
+    Eigen::Vector3f approachRobot_mm = Eigen::Vector3f::Zero();
+    bool hasRobotFrame = false;                            // false: no [hand_eye], approachRobot_mm unset
+    Eigen::Vector3f obbCentre_mm = Eigen::Vector3f::Zero();   // PCA-oriented box
+    Eigen::Matrix3f obbAxes = Eigen::Matrix3f::Identity();    // columns: unit axes, descending variance
+    Eigen::Vector3f obbHalfExtent_mm = Eigen::Vector3f::Zero();
+};
+
 }  // namespace pickline

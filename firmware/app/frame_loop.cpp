@@ -169,6 +169,15 @@ bool FrameLoop::processStep() noexcept {
         }
         --triggers_;
         triggerAt_ns_ = monotonicNs();  // a further trigger waits for a frame after this one
+        if ((surveyMask_ & 1u) != 0) {
+            lastSurveyId_ = static_cast<std::uint16_t>(lastSurveyId_ == 0xFFFF ? 1 : lastSurveyId_ + 1);
+            frameSurveyId_ = lastSurveyId_;
+        } else {
+            frameSurveyId_ = 0;
+        }
+        surveyMask_ = static_cast<std::uint8_t>(surveyMask_ >> 1);
+    } else {
+        frameSurveyId_ = 0;
     }
     Profile* const profile = profiles_[active_];
     setReady(false);
@@ -276,8 +285,10 @@ void FrameLoop::sendToController(const FrameSlot& slot, const char* error) noexc
     m.type = PL_MSG_FRAME;
     m.u.frame.frame_id = frameId;
     m.u.frame.status = error != nullptr ? PL_FRAME_ERROR
-                       : (targets_.lines.overflowCount() + targets_.fruits.overflowCount() > 0 ? PL_FRAME_PARTIAL
-                                                                                              : PL_FRAME_OK);
+                       : (targets_.lines.overflowCount() + targets_.fruits.overflowCount() +
+                                      targets_.bunches.overflowCount() > 0
+                                  ? PL_FRAME_PARTIAL
+                                  : PL_FRAME_OK);
     m.u.frame.profile = profileIds_[active_];
     m.u.frame.t_ms = static_cast<std::uint32_t>(slot.frame.colourTimestamp_us / 1000);
     m.u.frame.line_count = static_cast<std::uint8_t>(targets_.lines.size() > 255 ? 255 : targets_.lines.size());
@@ -285,6 +296,7 @@ void FrameLoop::sendToController(const FrameSlot& slot, const char* error) noexc
     m.u.frame.bunch_count = static_cast<std::uint8_t>(targets_.bunches.size() > 255 ? 255 : targets_.bunches.size());
     const std::int64_t total_us = timer_.count() > 0 ? timer_.us(timer_.count() - 1) : 0;
     m.u.frame.latency_ms = static_cast<std::uint8_t>(total_us / 1000 > 255 ? 255 : total_us / 1000);
+    m.u.frame.survey_id = frameSurveyId_;
     (void)sendToLink(m);
     if (error != nullptr) {
         pl_message f{};
@@ -305,6 +317,11 @@ void FrameLoop::sendToController(const FrameSlot& slot, const char* error) noexc
         for (std::size_t i = 0; i < targets_.fruits.size(); ++i) {
             (void)sendToLink(encodeFruit(targets_.fruits[i], frameId, static_cast<std::uint8_t>(i), t));
         }
+    }
+    // Bunches once, in picking order: each message carries the camera and the robot frame.
+    const std::size_t bunches = targets_.bunches.size() > 255 ? 255 : targets_.bunches.size();
+    for (std::size_t i = 0; i < bunches; ++i) {
+        (void)sendToLink(encodeBunch(targets_.bunches[i], frameId, static_cast<std::uint8_t>(i), frameSurveyId_));
     }
 }
 

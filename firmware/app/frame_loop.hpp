@@ -137,6 +137,9 @@ private:
     static void onCommand(void* self, const pl_command& command, std::uint8_t seq);
     void handleCommand(const pl_command& command) noexcept;
     void answer(const pl_command& command, std::uint8_t result) noexcept;
+    // TRIGGER's rules (command trigger mode, not paused, at most kMaxPendingTriggers): the ack
+    // result; on PL_ACK_OK one more frame is asked for, marked as a survey's when `survey`.
+    std::uint8_t queueTrigger(bool survey) noexcept;
     void raiseFault(std::uint16_t code, std::uint32_t frameId, std::uint16_t detail) noexcept;
     // Latches `code` without a FAULT message (the caller sends one); the console hears of it
     // when it was not latched yet.
@@ -193,6 +196,9 @@ private:
     bool paused_ = false;
     std::uint32_t triggers_ = 0;            // triggers not yet given a frame
     std::int64_t triggerAt_ns_ = 0;         // when the oldest of them came
+    std::uint8_t surveyMask_ = 0;           // bit k: pending trigger k (0 = oldest) is a SURVEY's
+    std::uint16_t lastSurveyId_ = 0;        // the last survey id given (1..65535, then 1 again)
+    std::uint16_t frameSurveyId_ = 0;       // the frame being processed answers this survey; 0 none
     bool ready_ = false;                    // last value set on the ready line
     bool faultLine_ = false;
     bool linesSet_ = false;                 // the lines were set at least once

@@ -15,16 +15,6 @@
 
 namespace pickline {
 
-// One fruit bunch of the long-range survey: its box and the order to visit it in.
-struct BunchTarget {
-    std::int32_t id = -1;
-    Eigen::Vector3f boxMin_mm = Eigen::Vector3f::Zero();
-    Eigen::Vector3f boxMax_mm = Eigen::Vector3f::Zero();
-    std::uint32_t fruitCount = 0;
-    std::int32_t order = -1;                               // 0 = visit first
-    Eigen::Vector3f approach_mm = Eigen::Vector3f::Zero(); // where the arm goes to see it close
-};
-
 // Which lists a profile fills: their keys appear in every targets line, the others never.
 enum TargetKind : unsigned {
     kTargetLines = 1u << 0,

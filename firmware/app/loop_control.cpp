@@ -51,6 +51,9 @@ std::uint32_t saturate32(std::uint64_t v) noexcept {
 void FrameLoop::resetControl() noexcept {
     paused_ = false;
     triggers_ = 0;
+    surveyMask_ = 0;
+    lastSurveyId_ = 0;
+    frameSurveyId_ = 0;
     triggerAt_ns_ = 0;
     ready_ = faultLine_ = linesSet_ = false;
     faultBits_ = 0;
@@ -185,6 +188,7 @@ void FrameLoop::serviceControl() noexcept {
     if (options_.trigger == TriggerKind::kGpio && options_.gpio != nullptr) {
         auto edge = options_.gpio->waitTrigger(0);
         if (edge && *edge == TriggerWait::kTriggered && !paused_ && triggers_ < kMaxPendingTriggers) {
+            // never a survey: SURVEY needs the command trigger mode
             if (triggers_++ == 0) triggerAt_ns_ = now;
         }
     }
@@ -207,17 +211,24 @@ void FrameLoop::handleCommand(const pl_command& c) noexcept {
     clearFault(PL_FAULT_BAD_COMMAND, 0);
     switch (c.command) {
         case PL_CMD_TRIGGER:
-            if (options_.trigger != TriggerKind::kCommand || paused_) {
-                answer(c, PL_ACK_REFUSED);  // free_run or gpio mode, or paused: not acted on
-                return;
-            }
-            if (triggers_ >= kMaxPendingTriggers) {
-                answer(c, PL_ACK_BUSY);
-                return;
-            }
-            if (triggers_++ == 0) triggerAt_ns_ = monotonicNs();
-            answer(c, PL_ACK_OK);
+            answer(c, queueTrigger(false));
             return;
+        case PL_CMD_SURVEY: {
+            // SELECT_PROFILE bunch_survey + TRIGGER, the frame marked as this survey's answer.
+            int survey = -1;
+            for (int i = 0; i < profileCount_; ++i) {
+                if (profileIds_[i] == PL_PROFILE_BUNCH_SURVEY) survey = i;
+            }
+            if (survey < 0) {
+                answer(c, PL_ACK_REFUSED);  // no bunch_survey profile configured
+                raiseFault(PL_FAULT_BAD_COMMAND, lastFrameId_, c.command);
+                return;
+            }
+            const std::uint8_t result = queueTrigger(true);
+            if (result == PL_ACK_OK) active_ = survey;
+            answer(c, result);
+            return;
+        }
         case PL_CMD_SELECT_PROFILE:
             for (int i = 0; i < profileCount_; ++i) {
                 if (profileIds_[i] == c.arg && c.arg != PL_PROFILE_NONE) {
@@ -232,6 +243,7 @@ void FrameLoop::handleCommand(const pl_command& c) noexcept {
         case PL_CMD_PAUSE:
             paused_ = true;
             triggers_ = 0;
+            surveyMask_ = 0;
             setReady(false);
             answer(c, PL_ACK_OK);
             return;
@@ -253,6 +265,16 @@ void FrameLoop::handleCommand(const pl_command& c) noexcept {
             raiseFault(PL_FAULT_BAD_COMMAND, lastFrameId_, c.command);
             return;
     }
+}
+
+std::uint8_t FrameLoop::queueTrigger(bool survey) noexcept {
+    if (options_.trigger != TriggerKind::kCommand || paused_) {
+        return PL_ACK_REFUSED;  // free_run or gpio mode, or paused: not acted on
+    }
+    if (triggers_ >= kMaxPendingTriggers) return PL_ACK_BUSY;
+    if (survey) surveyMask_ = static_cast<std::uint8_t>(surveyMask_ | (1u << triggers_));
+    if (triggers_++ == 0) triggerAt_ns_ = monotonicNs();
+    return PL_ACK_OK;
 }
 
 void FrameLoop::answer(const pl_command& c, std::uint8_t result) noexcept {

@@ -35,6 +35,7 @@ const char* commandName(std::uint8_t command) noexcept {
         case PL_CMD_RESUME: return "resume";
         case PL_CMD_CLEAR_FAULTS: return "clear_faults";
         case PL_CMD_PING: return "ping";
+        case PL_CMD_SURVEY: return "survey";
         default: return "unknown";
     }
 }
@@ -97,9 +98,9 @@ std::size_t describeMessage(const pl_message& m, char* out, std::size_t capacity
             const pl_frame& f = m.u.frame;
             static const char* const kStatus[] = {"ok", "error", "partial"};
             n = std::snprintf(out, capacity,
-                              "FRAME %u %s profile=%s t=%ums lines=%u fruits=%u bunches=%u latency=%ums",
+                              "FRAME %u %s profile=%s t=%ums lines=%u fruits=%u bunches=%u latency=%ums survey=%u",
                               f.frame_id, f.status < 3 ? kStatus[f.status] : "unknown", profileName(f.profile),
-                              f.t_ms, f.line_count, f.fruit_count, f.bunch_count, f.latency_ms);
+                              f.t_ms, f.line_count, f.fruit_count, f.bunch_count, f.latency_ms, f.survey_id);
             break;
         }
         case PL_MSG_LINE: {
@@ -128,12 +129,25 @@ std::size_t describeMessage(const pl_message& m, char* out, std::size_t capacity
         }
         case PL_MSG_BUNCH: {
             const pl_bunch& b = m.u.bunch;
+            char base[64];
+            if ((b.flags & PL_BUNCH_NO_BASE) != 0) {
+                std::snprintf(base, sizeof base, "none");
+            } else {
+                std::snprintf(base, sizeof base, "(%.1f,%.1f,%.1f)mm%s", mm(b.approach_base.x), mm(b.approach_base.y),
+                              mm(b.approach_base.z), (b.flags & PL_BUNCH_BASE_SATURATED) ? " saturated" : "");
+            }
             n = std::snprintf(out, capacity,
-                              "BUNCH frame=%u #%u %s box=(%.1f,%.1f,%.1f)..(%.1f,%.1f,%.1f)mm "
-                              "approach=(%.1f,%.1f,%.1f)mm fruits=%u order=%u",
-                              b.frame_id, b.index, refName(b.ref), mm(b.box_min.x), mm(b.box_min.y),
+                              "BUNCH survey=%u frame=%u #%u %s%s box=(%.1f,%.1f,%.1f)..(%.1f,%.1f,%.1f)mm "
+                              "approach=(%.1f,%.1f,%.1f)mm approach_base=%s fruits=%u order=%u "
+                              "obb centre=(%.1f,%.1f,%.1f)mm half=(%.1f,%.1f,%.1f)mm axis0=(%.4f,%.4f,%.4f) "
+                              "axis1=(%.4f,%.4f,%.4f)",
+                              b.survey_id, b.frame_id, b.index, refName(b.ref),
+                              (b.ref & PL_FLAG_SATURATED) ? " saturated" : "", mm(b.box_min.x), mm(b.box_min.y),
                               mm(b.box_min.z), mm(b.box_max.x), mm(b.box_max.y), mm(b.box_max.z),
-                              mm(b.approach.x), mm(b.approach.y), mm(b.approach.z), b.fruit_count, b.order);
+                              mm(b.approach.x), mm(b.approach.y), mm(b.approach.z), base, b.fruit_count, b.order,
+                              mm(b.obb_centre.x), mm(b.obb_centre.y), mm(b.obb_centre.z), mm(b.obb_half.x),
+                              mm(b.obb_half.y), mm(b.obb_half.z), unit(b.obb_axis0.x), unit(b.obb_axis0.y),
+                              unit(b.obb_axis0.z), unit(b.obb_axis1.x), unit(b.obb_axis1.y), unit(b.obb_axis1.z));
             break;
         }
         default:

@@ -1,4 +1,4 @@
-/* pickline wire protocol, version 1: encoder and decoder. See pickline_protocol.h. */
+/* pickline wire protocol, version 2: encoder and decoder. See pickline_protocol.h. */
 #include "pickline_protocol.h"
 
 /* ---- little-endian field access ---- */
@@ -31,14 +31,14 @@ static void zero(uint8_t* p, size_t n) {
 }
 
 /* Groups per type, indexed by pl_msg_type. */
-static const uint8_t kGroups[PL_MSG_TYPE_COUNT] = {2, 1, 1, 4, 3, 6, 4, 5};
+static const uint8_t kGroups[PL_MSG_TYPE_COUNT] = {2, 1, 1, 4, 3, 6, 4, 10};
 
 size_t pl_message_groups(uint8_t type) {
     return type < PL_MSG_TYPE_COUNT ? kGroups[type] : 0u;
 }
 
 /* Bytes used per type (the layouts below); the rest of the last group is reserved. */
-static const uint8_t kUsedBytes[PL_MSG_TYPE_COUNT] = {12, 4, 4, 24, 14, 34, 23, 26};
+static const uint8_t kUsedBytes[PL_MSG_TYPE_COUNT] = {12, 4, 4, 24, 16, 34, 23, 59};
 
 size_t pl_message_used_bytes(uint8_t type) {
     return type < PL_MSG_TYPE_COUNT ? kUsedBytes[type] : 0u;
@@ -55,6 +55,7 @@ pl_ack_result pl_command_check(const pl_command* c) {
         case PL_CMD_RESUME:
         case PL_CMD_CLEAR_FAULTS:
         case PL_CMD_PING:
+        case PL_CMD_SURVEY:
             return c->arg == 0u ? PL_ACK_OK : PL_ACK_BAD_ARGUMENT;
         default:
             return PL_ACK_UNKNOWN_COMMAND;
@@ -109,6 +110,7 @@ int pl_encode_payload(const pl_message* m, uint8_t* out, size_t capacity) {
             g[1][5] = m->u.frame.fruit_count;
             g[2][0] = m->u.frame.bunch_count;
             g[2][1] = m->u.frame.latency_ms;
+            put16(g[2] + 2, m->u.frame.survey_id);
             break;
         case PL_MSG_LINE:
             putVec(g[0], m->u.line.p0);
@@ -140,8 +142,15 @@ int pl_encode_payload(const pl_message* m, uint8_t* out, size_t capacity) {
             put32(g[3], m->u.bunch.frame_id);
             g[3][4] = m->u.bunch.index;
             g[3][5] = m->u.bunch.ref;
-            g[4][0] = m->u.bunch.fruit_count;
-            g[4][1] = m->u.bunch.order;
+            putVec(g[4], m->u.bunch.approach_base);
+            putVec(g[5], m->u.bunch.obb_centre);
+            putVec(g[6], m->u.bunch.obb_half);
+            putVec(g[7], m->u.bunch.obb_axis0);
+            putVec(g[8], m->u.bunch.obb_axis1);
+            g[9][0] = m->u.bunch.fruit_count;
+            g[9][1] = m->u.bunch.order;
+            put16(g[9] + 2, m->u.bunch.survey_id);
+            g[9][4] = m->u.bunch.flags;
             break;
         default:
             return PL_E_TYPE;
@@ -150,6 +159,8 @@ int pl_encode_payload(const pl_message* m, uint8_t* out, size_t capacity) {
 }
 
 static int refValid(uint8_t ref) { return (ref & (uint8_t)~PL_FLAG_SATURATED) <= PL_REF_BASE; }
+static int unitComponent(int16_t c) { return c >= -10000 && c <= 10000; }
+static int unitValid(pl_vec3 v) { return unitComponent(v.x) && unitComponent(v.y) && unitComponent(v.z); }
 
 int pl_decode_payload(uint8_t type, const uint8_t* in, size_t length, pl_message* m) {
     const size_t groups = pl_message_groups(type);
@@ -204,6 +215,7 @@ int pl_decode_payload(uint8_t type, const uint8_t* in, size_t length, pl_message
             m->u.frame.fruit_count = g[1][5];
             m->u.frame.bunch_count = g[2][0];
             m->u.frame.latency_ms = g[2][1];
+            m->u.frame.survey_id = get16(g[2] + 2);
             if (m->u.frame.status > PL_FRAME_PARTIAL) return PL_E_VALUE;
             break;
         case PL_MSG_LINE:
@@ -238,9 +250,21 @@ int pl_decode_payload(uint8_t type, const uint8_t* in, size_t length, pl_message
             m->u.bunch.frame_id = get32(g[3]);
             m->u.bunch.index = g[3][4];
             m->u.bunch.ref = g[3][5];
-            m->u.bunch.fruit_count = g[4][0];
-            m->u.bunch.order = g[4][1];
-            if (!refValid(m->u.bunch.ref)) return PL_E_VALUE;
+            m->u.bunch.approach_base = getVec(g[4]);
+            m->u.bunch.obb_centre = getVec(g[5]);
+            m->u.bunch.obb_half = getVec(g[6]);
+            m->u.bunch.obb_axis0 = getVec(g[7]);
+            m->u.bunch.obb_axis1 = getVec(g[8]);
+            m->u.bunch.fruit_count = g[9][0];
+            m->u.bunch.order = g[9][1];
+            m->u.bunch.survey_id = get16(g[9] + 2);
+            m->u.bunch.flags = g[9][4];
+            if (!refValid(m->u.bunch.ref) || (m->u.bunch.ref & (uint8_t)~PL_FLAG_SATURATED) != PL_REF_CAMERA ||
+                (m->u.bunch.flags & (uint8_t)~(PL_BUNCH_NO_BASE | PL_BUNCH_BASE_SATURATED)) != 0u ||
+                m->u.bunch.obb_half.x < 0 || m->u.bunch.obb_half.y < 0 || m->u.bunch.obb_half.z < 0 ||
+                !unitValid(m->u.bunch.obb_axis0) || !unitValid(m->u.bunch.obb_axis1)) {
+                return PL_E_VALUE;
+            }
             break;
         default:
             return PL_E_TYPE;

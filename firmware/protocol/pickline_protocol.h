@@ -1,5 +1,5 @@
 /*
- * pickline wire protocol, version 1: what the perception unit and the end-effector controller
+ * pickline wire protocol, version 2: what the perception unit and the end-effector controller
  * say to each other over CAN (classic or FD) or a serial line.
  *
  * Dependency-free C99 (stdint.h, stddef.h only): an STM32-class controller compiles this header
@@ -18,6 +18,10 @@
  * unit vectors in 1e-4 (int16), radii in 0.1 mm (uint16), times in ms, confidence 0..255 = 0..1.
  * Frames of reference: PL_REF_CAMERA (depth camera frame: x right, y down, z forward) or
  * PL_REF_BASE (robot base frame, through the configured hand-eye transform).
+ *
+ * Version 2 (from 1): the SURVEY command, FRAME's survey_id, and BUNCH grown from 5 to 10 groups
+ * (survey id, robot-frame approach, PCA-oriented box). A version-1 peer refuses version-2 serial
+ * frames (PL_E_VERSION) and a 10-group BUNCH on CAN (PL_E_LENGTH).
  */
 #ifndef PICKLINE_PROTOCOL_H
 #define PICKLINE_PROTOCOL_H
@@ -29,9 +33,9 @@
 extern "C" {
 #endif
 
-#define PL_PROTOCOL_VERSION 1u
+#define PL_PROTOCOL_VERSION 2u
 #define PL_GROUP_BYTES 6u
-#define PL_MAX_GROUPS 6u
+#define PL_MAX_GROUPS 10u  /* CAN FD: 2 + 10 * 6 = 62 bytes in a 64-byte frame */
 #define PL_MAX_PAYLOAD (PL_GROUP_BYTES * PL_MAX_GROUPS)
 /* version, type, seq, length, payload, crc(2); COBS adds at most 1 byte per 254, then 0x00. */
 #define PL_SERIAL_MAX_RAW (4u + PL_MAX_PAYLOAD + 2u)
@@ -72,7 +76,8 @@ typedef enum {
     PL_CMD_PAUSE = 3,
     PL_CMD_RESUME = 4,
     PL_CMD_CLEAR_FAULTS = 5,
-    PL_CMD_PING = 6
+    PL_CMD_PING = 6,
+    PL_CMD_SURVEY = 7          /* select bunch_survey, process the next frame, send its bunches */
 } pl_command_code;
 
 typedef enum {
@@ -161,6 +166,7 @@ typedef struct {
     uint8_t fruit_count;
     uint8_t bunch_count;  /* packed with line/fruit counts in group 1 */
     uint8_t latency_ms;   /* capture to send, saturating at 255 */
+    uint16_t survey_id;   /* the SURVEY this frame answers (1..65535), 0 for any other frame */
 } pl_frame;
 
 typedef struct {
@@ -188,15 +194,30 @@ typedef struct {
     uint8_t flags;        /* PL_FRUIT_* */
 } pl_fruit;
 
+#define PL_BUNCH_NO_BASE 0x01u   /* no [hand_eye] transform: approach_base is zero, not a point */
+#define PL_BUNCH_BASE_SATURATED 0x02u  /* approach_base did not fit and was clipped */
+
+/* One bunch of a survey. `ref` is PL_REF_CAMERA (| PL_FLAG_SATURATED) and names the frame of
+ * box_min, box_max, approach and the oriented box: the survey camera's. approach_base is the same
+ * viewpoint in the robot base frame (the [hand_eye] transform), for the arm to move to. The
+ * oriented box is the PCA box: obb_centre, half extents along axis0 (largest variance) and axis1;
+ * the third axis is axis0 x axis1, and its half extent obb_half.z. */
 typedef struct {
     uint32_t frame_id;
-    uint8_t index;
+    uint8_t index;        /* 0.. in picking order: what a later close-shot request names */
     uint8_t ref;
-    pl_vec3 box_min;      /* 0.1 mm */
+    pl_vec3 box_min;      /* 0.1 mm: axis-aligned box */
     pl_vec3 box_max;
-    pl_vec3 approach;     /* 0.1 mm: close-range viewpoint */
+    pl_vec3 approach;     /* 0.1 mm: close-range viewpoint, camera frame */
     uint8_t fruit_count;
     uint8_t order;        /* picking order, 0 first */
+    uint16_t survey_id;   /* as FRAME's: (survey_id, index) names this bunch */
+    uint8_t flags;        /* PL_BUNCH_* */
+    pl_vec3 approach_base; /* 0.1 mm: close-range viewpoint, robot base frame */
+    pl_vec3 obb_centre;   /* 0.1 mm */
+    pl_vec3 obb_half;     /* 0.1 mm, each 0..32767 (3276.7 mm) along axis0, axis1, axis0 x axis1 */
+    pl_vec3 obb_axis0;    /* 1e-4: unit vector */
+    pl_vec3 obb_axis1;    /* 1e-4: unit vector, orthogonal to axis0 */
 } pl_bunch;
 
 typedef struct {
@@ -235,7 +256,7 @@ size_t pl_message_used_bytes(uint8_t type);
 /* Checks a decoded command against the commands of this protocol version. PL_ACK_OK, or
  * PL_ACK_UNKNOWN_COMMAND for a code it does not define, or PL_ACK_BAD_ARGUMENT for an argument
  * outside its range: SELECT_PROFILE takes a pl_profile from LITCHI_BRANCH to INSPECT, every
- * other command takes 0. Commands carry only these integers: no length, index, address or path
+ * other command (SURVEY included) takes 0. Commands carry only these integers: no length, index, address or path
  * that a receiver could be made to follow. */
 pl_ack_result pl_command_check(const pl_command* command);
 

@@ -90,4 +90,35 @@ pl_message encodeFruit(const FruitPose& fruit, std::uint32_t frameId, std::uint8
     return m;
 }
 
+pl_message encodeBunch(const BunchTarget& bunch, std::uint32_t frameId, std::uint8_t index,
+                       std::uint16_t surveyId) noexcept {
+    pl_message m{};
+    m.type = PL_MSG_BUNCH;
+    pl_bunch& b = m.u.bunch;
+    bool saturated = false;
+    b.frame_id = frameId;
+    b.index = index;
+    b.survey_id = surveyId;
+    b.box_min = point(bunch.boxMin_mm, nullptr, &saturated);
+    b.box_max = point(bunch.boxMax_mm, nullptr, &saturated);
+    b.approach = point(bunch.approach_mm, nullptr, &saturated);
+    b.obb_centre = point(bunch.obbCentre_mm, nullptr, &saturated);
+    // Half extents are lengths: negative (never, from PCA) reads as 0, too long clips.
+    const Eigen::Vector3f half = bunch.obbHalfExtent_mm.cwiseMax(0.0f);
+    b.obb_half = point(half, nullptr, &saturated);
+    b.obb_axis0 = direction(bunch.obbAxes.col(0), nullptr);
+    b.obb_axis1 = direction(bunch.obbAxes.col(1), nullptr);
+    b.fruit_count = bunch.fruitCount > 255u ? std::uint8_t{255} : static_cast<std::uint8_t>(bunch.fruitCount);
+    b.order = bunch.order < 0 || bunch.order > 255 ? std::uint8_t{255} : static_cast<std::uint8_t>(bunch.order);
+    if (bunch.hasRobotFrame) {
+        bool baseSaturated = false;
+        b.approach_base = point(bunch.approachRobot_mm, nullptr, &baseSaturated);
+        if (baseSaturated) b.flags = static_cast<std::uint8_t>(b.flags | PL_BUNCH_BASE_SATURATED);
+    } else {
+        b.flags = static_cast<std::uint8_t>(b.flags | PL_BUNCH_NO_BASE);
+    }
+    b.ref = static_cast<std::uint8_t>(PL_REF_CAMERA | (saturated ? PL_FLAG_SATURATED : 0u));
+    return m;
+}
+
 }  // namespace pickline

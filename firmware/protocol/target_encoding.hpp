@@ -21,6 +21,11 @@ pl_message encodeLine(const PickingLine& line, std::uint32_t frameId, std::uint8
                       const RigidTransform* baseFromCamera) noexcept;
 pl_message encodeFruit(const FruitPose& fruit, std::uint32_t frameId, std::uint8_t index,
                        const RigidTransform* baseFromCamera) noexcept;
+// A survey bunch: boxes and approach in the camera frame, the approach also in the robot frame
+// (bunch.approachRobot_mm; PL_BUNCH_NO_BASE when !bunch.hasRobotFrame). surveyId: the SURVEY
+// that asked for this frame, 0 for none.
+pl_message encodeBunch(const BunchTarget& bunch, std::uint32_t frameId, std::uint8_t index,
+                       std::uint16_t surveyId) noexcept;
 
 float fromDecimillimetres(std::int16_t v) noexcept;
 float fromUnit1e4(std::int16_t v) noexcept;

@@ -68,7 +68,7 @@ std::vector<pl_message> everyType() {
     out.push_back(m);
     m = pl_message{};
     m.type = PL_MSG_FRAME;
-    m.u.frame = {42, PL_FRAME_OK, 1, 1400, 2, 0, 0, 12};
+    m.u.frame = {42, PL_FRAME_OK, 1, 1400, 2, 0, 0, 12, 0};
     out.push_back(m);
     m = pl_message{};
     m.type = PL_MSG_LINE;
@@ -82,7 +82,8 @@ std::vector<pl_message> everyType() {
     out.push_back(m);
     m = pl_message{};
     m.type = PL_MSG_BUNCH;
-    m.u.bunch = {42, 0, PL_REF_CAMERA, {-500, -500, 9000}, {500, 500, 11000}, {0, 0, 8000}, 12, 0};
+    m.u.bunch = {42, 0, PL_REF_CAMERA, {-500, -500, 9000}, {500, 500, 11000}, {0, 0, 8000}, 12, 0,
+                 3, 0, {250, -1800, 700}, {0, 0, 10000}, {600, 450, 300}, {10000, 0, 0}, {0, 10000, 0}};
     out.push_back(m);
     return out;
 }
@@ -155,7 +156,8 @@ void serialLinkSeeds() {
     Bytes all;
     const pl_message cmds[] = {command(PL_CMD_TRIGGER, 0, 1),     command(PL_CMD_SELECT_PROFILE, 1, 2),
                                command(PL_CMD_PAUSE, 0, 3),       command(PL_CMD_RESUME, 0, 4),
-                               command(PL_CMD_CLEAR_FAULTS, 0, 5), command(PL_CMD_PING, 0, 6)};
+                               command(PL_CMD_CLEAR_FAULTS, 0, 5), command(PL_CMD_PING, 0, 6),
+                               command(PL_CMD_SURVEY, 0, 7)};
     int i = 0;
     for (const pl_message& m : cmds) {
         const Bytes f = serialFrame(m, static_cast<std::uint8_t>(i));
@@ -180,7 +182,7 @@ void serialLinkSeeds() {
 
 void canLinkSeeds() {
     Bytes all;
-    for (std::uint8_t code = PL_CMD_TRIGGER; code <= PL_CMD_PING; ++code) {
+    for (std::uint8_t code = PL_CMD_TRIGGER; code <= PL_CMD_SURVEY; ++code) {
         const pl_message m = command(code, code == PL_CMD_SELECT_PROFILE ? 6 : 0, code);
         const Bytes classic = canRecords(m, 0);
         put("can_link", "command-" + std::to_string(code), classic);

@@ -86,7 +86,7 @@ bool parseArgs(int argc, char** argv, Options& o) {
 }
 
 void print(const pl_message& m) {
-    char line[512];
+    char line[1024];  // a BUNCH, its two frames and oriented box, is the longest (~400 characters)
     pickline::describeMessage(m, line, sizeof line);
     std::printf("%s\n", line);
     std::fflush(stdout);

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes firmware/protocol/pickline.dbc: the CAN view of the pickline wire protocol, version 1.
+"""Writes firmware/protocol/pickline.dbc: the CAN view of the pickline wire protocol, version 2.
 
 The layout is the one of firmware/protocol/pickline_protocol.h: a message is a payload of
 6-byte groups. Classic CAN sends one group per frame, [seq, part << 4 | count - 1, group];
@@ -34,7 +34,8 @@ MESSAGES = [
     ("FRAME", 0x04, [
         [("frame_id", 0, 32, False, 1, ""), ("status", 4, 8, False, 1, ""), ("profile", 5, 8, False, 1, "")],
         [("t_ms", 0, 32, False, 1, "ms"), ("line_count", 4, 8, False, 1, ""), ("fruit_count", 5, 8, False, 1, "")],
-        [("bunch_count", 0, 8, False, 1, ""), ("latency_ms", 1, 8, False, 1, "ms")]]),
+        [("bunch_count", 0, 8, False, 1, ""), ("latency_ms", 1, 8, False, 1, "ms"),
+         ("survey_id", 2, 16, False, 1, "")]]),
     ("LINE", 0x05, [
         vec("p0", 0.1, "mm"), vec("p1", 0.1, "mm"), vec("pick", 0.1, "mm"), vec("dir", 0.0001, ""),
         [("frame_id", 0, 32, False, 1, ""), ("index", 4, 8, False, 1, ""), ("ref", 5, 8, False, 1, "")],
@@ -47,8 +48,30 @@ MESSAGES = [
     ("BUNCH", 0x07, [
         vec("box_min", 0.1, "mm"), vec("box_max", 0.1, "mm"), vec("approach", 0.1, "mm"),
         [("frame_id", 0, 32, False, 1, ""), ("index", 4, 8, False, 1, ""), ("ref", 5, 8, False, 1, "")],
-        [("fruit_count", 0, 8, False, 1, ""), ("order", 1, 8, False, 1, "")]]),
+        vec("approach_base", 0.1, "mm"), vec("obb_centre", 0.1, "mm"), vec("obb_half", 0.1, "mm"),
+        vec("obb_axis0", 0.0001, ""), vec("obb_axis1", 0.0001, ""),
+        [("fruit_count", 0, 8, False, 1, ""), ("order", 1, 8, False, 1, ""), ("survey_id", 2, 16, False, 1, ""),
+         ("flags", 4, 8, False, 1, "")]]),
 ]
+
+# Signal comments: the frame of reference of what the controller moves the arm by.
+COMMENTS = {
+    "BUNCH": [
+        ("box_min_x", "axis-aligned box corner, survey camera frame (x right, y down, z forward), 0.1 mm"),
+        ("approach_x", "close-range viewpoint, survey camera frame, 0.1 mm"),
+        ("approach_base_x", "close-range viewpoint, robot base frame ([hand_eye] transform), 0.1 mm; "
+                            "zero with flags bit 0 (no hand-eye transform)"),
+        ("obb_centre_x", "PCA-oriented box centre, survey camera frame, 0.1 mm"),
+        ("obb_half_x", "PCA box half extents along axis0, axis1, axis0 x axis1; 0.1 mm, 0..3276.7 mm"),
+        ("obb_axis0_x", "PCA box first axis (largest variance), unit vector in 1e-4, camera frame"),
+        ("obb_axis1_x", "PCA box second axis, unit vector in 1e-4, camera frame; third = axis0 x axis1"),
+        ("survey_id", "the SURVEY this list answers (1..65535, 0 none); (survey_id, index) names a bunch"),
+        ("flags", "bit 0: no robot-frame approach; bit 1: robot-frame approach clipped"),
+    ],
+    "FRAME": [("survey_id", "the SURVEY this frame answers (1..65535), 0 for any other frame")],
+    "COMMAND": [("command", "pl_command_code: 1 trigger, 2 select_profile, 3 pause, 4 resume, "
+                            "5 clear_faults, 6 ping, 7 survey")],
+}
 
 SENDER = {"COMMAND": "Controller"}
 
@@ -75,7 +98,7 @@ def signal(name, start_bit, bits, signed, scale, unit, mux=""):
 
 
 def build(base):
-    out = ['VERSION "pickline protocol 1"', "", "NS_ :", "", "BS_:", "", "BU_: Perception Controller", ""]
+    out = ['VERSION "pickline protocol 2"', "", "NS_ :", "", "BS_:", "", "BU_: Perception Controller", ""]
     fd_ids = []
     for name, offset, groups in MESSAGES:
         sender = SENDER.get(name, "Perception")
@@ -105,7 +128,11 @@ def build(base):
             for fname, byte, bits, signed, scale, unit in fields:
                 out.append(signal(fname, 16 + 8 * (6 * g + byte), bits, signed, scale, unit, cmd))
         out.append("")
-    out.append('CM_ "pickline wire protocol version 1; see firmware/protocol/pickline_protocol.h";')
+    out.append('CM_ "pickline wire protocol version 2; see firmware/protocol/pickline_protocol.h";')
+    for name, offset, _ in MESSAGES:
+        for fd in (0, FD_OFFSET):
+            for sig, text in COMMENTS.get(name, []):
+                out.append(f'CM_ SG_ {base + fd + offset} {sig} "{text}";')
     out.append('BA_DEF_ BO_ "VFrameFormat" ENUM "StandardCAN","ExtendedCAN","reserved","J1939PG",'
                '"reserved","reserved","reserved","reserved","reserved","reserved","reserved",'
                '"reserved","reserved","reserved","StandardCAN_FD","ExtendedCAN_FD";')

@@ -63,6 +63,11 @@ Status BunchSurveyProfile::process(const RgbdFrame& frame, ConstLabelView, Frame
         t.fruitCount = b.box.fruitCount;
         t.order = b.box.order;
         t.approach_mm = b.viewpoint.camera_mm;
+        t.approachRobot_mm = b.viewpoint.robot_mm;
+        t.hasRobotFrame = !robotIsCamera_;
+        t.obbCentre_mm = b.box.obbCentre_mm;
+        t.obbAxes = b.box.obbAxes;
+        t.obbHalfExtent_mm = b.box.obbHalfExtent_mm;
         targets.bunches.push(t);
     }
     std::snprintf(targets.summary, sizeof targets.summary,

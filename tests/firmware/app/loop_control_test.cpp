@@ -42,6 +42,40 @@ public:
     }
 };
 
+// The survey profile's output without its detector: two bunches per frame, in picking order,
+// their close-range viewpoints in the camera frame and, through a hand-eye transform (90 degrees
+// about z, then 250 mm along y and 400 mm up), in the robot frame.
+class TwoBunchSurveyProfile final : public Profile {
+public:
+    TwoBunchSurveyProfile() {
+        robotFromCamera.rotation << 0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0;
+        robotFromCamera.translation_mm = Eigen::Vector3d(0.0, 250.0, 400.0);
+    }
+    const char* name() const noexcept override { return "bunch_survey"; }
+    unsigned outputs() const noexcept override { return kTargetBunches; }
+    bool needsLabels() const noexcept override { return false; }
+    Status configure(const Config&, const Calibration&, Arena&) override { return {}; }
+    Status process(const RgbdFrame&, ConstLabelView, FrameTargets& targets, StageTimer& timer) noexcept override {
+        for (int k = 0; k < 2; ++k) {
+            BunchTarget b;
+            b.id = 5 - k;
+            b.order = k;
+            b.fruitCount = static_cast<std::uint32_t>(12 - 4 * k);
+            b.boxMin_mm = Eigen::Vector3f(-80.0f + 200.0f * static_cast<float>(k), -50.0f, 1100.0f);
+            b.boxMax_mm = b.boxMin_mm + Eigen::Vector3f(120.0f, 90.0f, 70.0f);
+            b.approach_mm = Eigen::Vector3f(b.boxMin_mm.x() + 60.0f, -50.0f, 1000.0f);
+            b.approachRobot_mm = robotFromCamera.apply(b.approach_mm.cast<double>()).cast<float>();
+            b.hasRobotFrame = true;
+            b.obbCentre_mm = 0.5f * (b.boxMin_mm + b.boxMax_mm);
+            b.obbHalfExtent_mm = Eigen::Vector3f(60.0f, 45.0f, 35.0f);
+            targets.bunches.push(b);
+        }
+        timer.record("survey", 1);
+        return {};
+    }
+    RigidTransform robotFromCamera;
+};
+
 // A replay whose camera can be unplugged: grab() then fails as a live source does.
 class UnpluggableSource final : public CameraSource {
 public:
@@ -202,6 +236,104 @@ TEST_F(LoopControlTest, CommandTriggerTakesOneFramePerTrigger) {
     EXPECT_EQ(processAll(), 4);  // the frames left
     loop_->abandonWaiting();
     EXPECT_EQ(loop_->counts().skipped, 0u);
+}
+
+// The survey half of the two-stage protocol: SURVEY selects bunch_survey, takes the next frame and
+// answers with its ACK, then FRAME and BUNCH messages (picking order) naming the survey, each
+// bunch with its viewpoint in the camera and the robot frame and its PCA box.
+TEST_F(LoopControlTest, SurveyAnswersWithTheBunchListInRobotFrame) {
+    TwoBunchSurveyProfile survey;
+    options_.trigger = TriggerKind::kCommand;
+    start({&inspect_, &survey});
+    captureAll();
+    EXPECT_STREQ(loop_->activeProfile().name(), "inspect");
+    link_.command(PL_CMD_SURVEY, 0, 0x5151);
+    loop_->serviceControl();
+    EXPECT_EQ(link_.lastAck().command, PL_CMD_SURVEY);
+    EXPECT_EQ(link_.lastAck().result, PL_ACK_OK);
+    EXPECT_EQ(link_.lastAck().token, 0x5151);
+    EXPECT_STREQ(loop_->activeProfile().name(), "bunch_survey");
+    EXPECT_EQ(processAll(), 1);  // the one frame the survey asked for
+    // A plain trigger afterwards: the same profile, but no survey id.
+    link_.command(PL_CMD_TRIGGER, 0, 2);
+    link_.command(PL_CMD_SURVEY, 0, 3);
+    loop_->serviceControl();
+    EXPECT_EQ(processAll(), 2);
+
+    const auto frames = link_.ofType(PL_MSG_FRAME);
+    ASSERT_EQ(frames.size(), 3u);
+    EXPECT_EQ(frames[0].u.frame.profile, PL_PROFILE_BUNCH_SURVEY);
+    EXPECT_EQ(frames[0].u.frame.bunch_count, 2);
+    EXPECT_EQ(frames[0].u.frame.survey_id, 1);
+    EXPECT_EQ(frames[1].u.frame.survey_id, 0);
+    EXPECT_EQ(frames[2].u.frame.survey_id, 2);
+    const auto bunches = link_.ofType(PL_MSG_BUNCH);
+    ASSERT_EQ(bunches.size(), 6u);  // two per frame, once each (both frames in one message)
+    // The first survey's list follows its FRAME, in picking order.
+    std::size_t frameAt = 0, firstBunchAt = 0;
+    for (std::size_t i = 0; i < link_.sent.size(); ++i) {
+        if (link_.sent[i].type == PL_MSG_FRAME && frameAt == 0) frameAt = i + 1;
+        if (link_.sent[i].type == PL_MSG_BUNCH && firstBunchAt == 0) firstBunchAt = i + 1;
+    }
+    EXPECT_LT(frameAt, firstBunchAt);
+    for (int k = 0; k < 2; ++k) {
+        const pl_bunch& b = bunches[static_cast<std::size_t>(k)].u.bunch;
+        EXPECT_EQ(b.survey_id, 1);
+        EXPECT_EQ(b.frame_id, frames[0].u.frame.frame_id);
+        EXPECT_EQ(b.index, k);
+        EXPECT_EQ(b.order, k);
+        EXPECT_EQ(b.fruit_count, 12 - 4 * k);
+        EXPECT_EQ(b.ref, PL_REF_CAMERA);
+        EXPECT_EQ(b.flags, 0);
+        // Camera (x, y, z) = (-20 + 200k, -50, 1000) mm; robot = (50, 230 + 200k, 1400) mm.
+        EXPECT_EQ(b.approach.x, -200 + 2000 * k);
+        EXPECT_EQ(b.approach.y, -500);
+        EXPECT_EQ(b.approach.z, 10000);
+        EXPECT_EQ(b.approach_base.x, 500);
+        EXPECT_EQ(b.approach_base.y, 2300 + 2000 * k);
+        EXPECT_EQ(b.approach_base.z, 14000);
+        EXPECT_EQ(b.obb_half.x, 600);
+        EXPECT_EQ(b.obb_axis0.x, 10000);
+        EXPECT_EQ(b.obb_axis1.y, 10000);
+    }
+    EXPECT_EQ(bunches[2].u.bunch.survey_id, 0);
+    EXPECT_EQ(bunches[4].u.bunch.survey_id, 2);
+    // A pause forgets the pending survey with the triggers.
+    link_.command(PL_CMD_SURVEY, 0, 4);
+    link_.command(PL_CMD_PAUSE, 0, 5);
+    link_.command(PL_CMD_RESUME, 0, 6);
+    link_.command(PL_CMD_TRIGGER, 0, 7);
+    loop_->serviceControl();
+    EXPECT_EQ(processAll(), 1);
+    EXPECT_EQ(link_.ofType(PL_MSG_FRAME).back().u.frame.survey_id, 0);
+}
+
+TEST_F(LoopControlTest, SurveyWithoutTheSurveyProfileIsRefused) {
+    OneFruitProfile fruit;
+    options_.trigger = TriggerKind::kCommand;
+    start({&inspect_, &fruit});
+    captureAll();
+    link_.command(PL_CMD_SURVEY, 0, 0x77);
+    loop_->serviceControl();
+    EXPECT_EQ(link_.lastAck().command, PL_CMD_SURVEY);
+    EXPECT_EQ(link_.lastAck().result, PL_ACK_REFUSED);
+    EXPECT_EQ(link_.lastAck().token, 0x77);
+    EXPECT_STREQ(loop_->activeProfile().name(), "inspect");
+    EXPECT_EQ(processAll(), 0);  // no frame taken
+    EXPECT_NE(loop_->faultBits() & PL_FAULT_BIT(PL_FAULT_BAD_COMMAND), 0u);
+    const auto faults = link_.ofType(PL_MSG_FAULT);
+    ASSERT_FALSE(faults.empty());
+    EXPECT_EQ(faults.back().u.fault.code, PL_FAULT_BAD_COMMAND);
+    EXPECT_EQ(faults.back().u.fault.detail, PL_CMD_SURVEY);
+}
+
+TEST_F(LoopControlTest, SurveyFollowsTheTriggerModeRules) {
+    TwoBunchSurveyProfile survey;
+    start({&inspect_, &survey});  // free_run: triggers are not the controller's
+    link_.command(PL_CMD_SURVEY, 0, 9);
+    loop_->serviceControl();
+    EXPECT_EQ(link_.lastAck().result, PL_ACK_REFUSED);
+    EXPECT_STREQ(loop_->activeProfile().name(), "inspect");
 }
 
 TEST_F(LoopControlTest, LiveTriggerSkipsFramesGrabbedBeforeIt) {
@@ -375,9 +507,27 @@ TEST_F(LoopControlTest, ServingTheControllerAllocatesNothing) {
     EXPECT_EQ(loop_->counts().processed, 6u);
 }
 
+TEST_F(LoopControlTest, SurveysAndTheirBunchListsAllocateNothing) {
+    TwoBunchSurveyProfile survey;
+    options_.trigger = TriggerKind::kCommand;
+    start({&inspect_, &survey});
+    captureAll();
+    link_.sent.clear();
+    test::AllocationGuard guard;
+    for (int i = 0; i < 6; ++i) {
+        link_.command(PL_CMD_SURVEY, 0, static_cast<std::uint16_t>(i));
+        loop_->serviceControl();
+        processAll();
+    }
+    EXPECT_EQ(guard.total(), 0u);
+    EXPECT_EQ(loop_->counts().processed, 6u);
+    EXPECT_EQ(link_.ofType(PL_MSG_BUNCH).size(), 12u);
+    EXPECT_EQ(link_.ofType(PL_MSG_BUNCH).back().u.bunch.survey_id, 6);
+}
+
 // Every command the wire can carry (each code 0..255 with each argument 0..255) reaches the loop
-// through the intake: each is answered with its token, only the six known commands with a valid
-// argument are acted on, and none of them opens a file, allocates or leaves the loop in a state
+// through the intake: each is answered with its token, only the known commands with a valid
+// argument are acted on (SURVEY is refused here: no bunch_survey profile), and none of them opens a file, allocates or leaves the loop in a state
 // the protocol does not name. (A command is three bytes: code, argument, token; no command can
 // name a path, and the loop reads no file after start-up.)
 TEST_F(LoopControlTest, NoCommandOfTheWholeCommandSpaceOpensAFileOrAllocates) {

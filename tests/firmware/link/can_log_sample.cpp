@@ -96,6 +96,47 @@ int main(int argc, char** argv) {
     fault.u.fault = {PL_FAULT_CAMERA_TIMEOUT, 1, 2, 3, 77u, 110};
     if (!(*link)->send(fault)) return 1;
     expect("FAULT", "\"code\": 1, \"active\": 1, \"severity\": 2, \"count\": 3, \"frame_id\": 77, \"detail\": 110");
+    // A survey's answer: FRAME with its survey id, then a bunch in both frames with its PCA box.
+    pl_message frame{};
+    frame.type = PL_MSG_FRAME;
+    frame.u.frame = {3001u, PL_FRAME_OK, PL_PROFILE_BUNCH_SURVEY, 5000u, 0, 0, 1, 38, 17};
+    if (!(*link)->send(frame)) return 1;
+    expect("FRAME", "\"frame_id\": 3001, \"status\": 0, \"profile\": 4, \"t_ms\": 5000, \"line_count\": 0, \"fruit_count\": 0, \"bunch_count\": 1, \"latency_ms\": 38, \"survey_id\": 17");
+    BunchTarget bunch;
+    bunch.boxMin_mm = {-60.0f, -40.5f, 1050.0f};
+    bunch.boxMax_mm = {55.0f, 70.0f, 1120.0f};
+    bunch.fruitCount = 11;
+    bunch.order = 0;
+    bunch.approach_mm = {-2.5f, -40.5f, 950.0f};
+    bunch.approachRobot_mm = baseFromCamera.apply(bunch.approach_mm.cast<double>()).cast<float>();
+    bunch.hasRobotFrame = true;
+    bunch.obbCentre_mm = {-1.25f, 14.75f, 1085.0f};
+    bunch.obbAxes << 0.6f, 0.0f, 0.8f, 0.0f, 1.0f, 0.0f, -0.8f, 0.0f, 0.6f;
+    bunch.obbHalfExtent_mm = {62.5f, 55.25f, 20.0f};
+    const pl_message bm = encodeBunch(bunch, 3001u, 0, 17);
+    if (!(*link)->send(bm)) return 1;
+    {
+        const pl_bunch& b = bm.u.bunch;
+        char buf[2048];
+        std::snprintf(buf, sizeof buf,
+                      "\"box_min_x\": %.1f, \"box_min_y\": %.1f, \"box_min_z\": %.1f, \"box_max_x\": %.1f, \"box_max_y\": %.1f, "
+                      "\"box_max_z\": %.1f, \"approach_x\": %.1f, \"approach_y\": %.1f, \"approach_z\": %.1f, "
+                      "\"frame_id\": %u, \"index\": %u, \"ref\": %u, "
+                      "\"approach_base_x\": %.1f, \"approach_base_y\": %.1f, \"approach_base_z\": %.1f, "
+                      "\"obb_centre_x\": %.1f, \"obb_centre_y\": %.1f, \"obb_centre_z\": %.1f, "
+                      "\"obb_half_x\": %.1f, \"obb_half_y\": %.1f, \"obb_half_z\": %.1f, "
+                      "\"obb_axis0_x\": %.4f, \"obb_axis0_y\": %.4f, \"obb_axis0_z\": %.4f, "
+                      "\"obb_axis1_x\": %.4f, \"obb_axis1_y\": %.4f, \"obb_axis1_z\": %.4f, "
+                      "\"fruit_count\": %u, \"order\": %u, \"survey_id\": %u, \"flags\": %u",
+                      b.box_min.x * 0.1, b.box_min.y * 0.1, b.box_min.z * 0.1, b.box_max.x * 0.1, b.box_max.y * 0.1,
+                      b.box_max.z * 0.1, b.approach.x * 0.1, b.approach.y * 0.1, b.approach.z * 0.1, b.frame_id,
+                      b.index, b.ref, b.approach_base.x * 0.1, b.approach_base.y * 0.1, b.approach_base.z * 0.1,
+                      b.obb_centre.x * 0.1, b.obb_centre.y * 0.1, b.obb_centre.z * 0.1, b.obb_half.x * 0.1,
+                      b.obb_half.y * 0.1, b.obb_half.z * 0.1, b.obb_axis0.x * 1e-4, b.obb_axis0.y * 1e-4,
+                      b.obb_axis0.z * 1e-4, b.obb_axis1.x * 1e-4, b.obb_axis1.y * 1e-4, b.obb_axis1.z * 1e-4,
+                      b.fruit_count, b.order, b.survey_id, b.flags);
+        expect("BUNCH", buf);
+    }
     std::fprintf(json, "\n]\n");
     std::fclose(json);
     return 0;

@@ -16,7 +16,7 @@ static void check(int ok, const char* what) {
 }
 
 int main(void) {
-    pl_message cmd, line, back;
+    pl_message cmd, line, bunch, back;
     uint8_t wire[PL_SERIAL_MAX_FRAME];
     pl_serial_decoder dec;
     pl_can_frame frames[PL_MAX_GROUPS];
@@ -55,6 +55,34 @@ int main(void) {
           "line reassembles from classic CAN");
     n = pl_can_encode(&line, 4, PL_CAN_DEFAULT_BASE_ID, 1, frames, PL_MAX_GROUPS);
     check(n == 1 && frames[0].length == 48, "a line fits one CAN FD frame of 48 bytes");
+
+    memset(&bunch, 0, sizeof bunch);
+    bunch.type = PL_MSG_BUNCH;
+    bunch.u.bunch.frame_id = 99u;
+    bunch.u.bunch.survey_id = 4321u;
+    bunch.u.bunch.index = 3;
+    bunch.u.bunch.approach_base.z = -4500;
+    bunch.u.bunch.obb_half.x = 600;
+    bunch.u.bunch.obb_axis0.x = 10000;
+    bunch.u.bunch.obb_axis1.y = -10000;
+    bunch.u.bunch.fruit_count = 9;
+    n = pl_can_encode(&bunch, 5, PL_CAN_DEFAULT_BASE_ID, 0, frames, PL_MAX_GROUPS);
+    check(n == 10, "a bunch takes ten classic CAN frames");
+    got = 0;
+    for (i = 0; i < n; ++i) {
+        if (pl_can_decoder_push(&can, &frames[i], &back, &seq) == 1) got = 1;
+    }
+    check(got && back.type == PL_MSG_BUNCH && back.u.bunch.survey_id == 4321u && back.u.bunch.index == 3 &&
+              back.u.bunch.approach_base.z == -4500 && back.u.bunch.obb_half.x == 600 &&
+              back.u.bunch.obb_axis1.y == -10000 && back.u.bunch.fruit_count == 9,
+          "bunch reassembles from classic CAN");
+    n = pl_can_encode(&bunch, 6, PL_CAN_DEFAULT_BASE_ID, 1, frames, PL_MAX_GROUPS);
+    check(n == 1 && frames[0].length == 64, "a bunch fits one CAN FD frame of 64 bytes");
+    got = 0;
+    if (pl_can_decoder_push(&can, &frames[0], &back, &seq) == 1) got = 1;
+    check(got && seq == 6 && back.u.bunch.obb_axis0.x == 10000, "bunch decodes from CAN FD");
+    cmd.u.command.command = PL_CMD_SURVEY;
+    check(pl_command_check(&cmd.u.command) == PL_ACK_OK, "survey is a command of this version");
 
     printf("%d passed, %d failed\n", checks - failures, failures);
     return failures == 0 ? 0 : 1;

@@ -38,7 +38,7 @@ std::vector<pl_message> examples() {
     out.push_back(m);
     m = {};
     m.type = PL_MSG_FRAME;
-    m.u.frame = {77u, PL_FRAME_PARTIAL, PL_PROFILE_LITCHI_BRANCH, 2566u, 6, 0, 0, 41};
+    m.u.frame = {77u, PL_FRAME_PARTIAL, PL_PROFILE_LITCHI_BRANCH, 2566u, 6, 0, 0, 41, 0xBEEF};
     out.push_back(m);
     m = {};
     m.type = PL_MSG_LINE;
@@ -72,6 +72,14 @@ std::vector<pl_message> examples() {
     m.u.bunch.approach = vec(0, -200, 8000);
     m.u.bunch.fruit_count = 14;
     m.u.bunch.order = 0;
+    m.u.bunch.index = 2;
+    m.u.bunch.survey_id = 0xFFFE;
+    m.u.bunch.flags = PL_BUNCH_BASE_SATURATED;
+    m.u.bunch.approach_base = vec(-32768, 32767, -1);
+    m.u.bunch.obb_centre = vec(5, -3, 9250);
+    m.u.bunch.obb_half = vec(32767, 150, 0);
+    m.u.bunch.obb_axis0 = vec(0, 10000, 0);
+    m.u.bunch.obb_axis1 = vec(-7071, 0, 7071);
     out.push_back(m);
     return out;
 }
@@ -208,40 +216,44 @@ TEST(ProtocolSerial, TruncatedFrameAndFloodResynchronise) {
 }
 
 TEST(ProtocolSerial, WrongVersionIsRejected) {
-    auto f = serialFrame(examples()[0], 1);
-    // Re-encode by hand with version 2: decode the COBS, change, fix CRC, re-encode.
-    std::vector<std::uint8_t> raw;
-    std::size_t r = 0;
-    while (r + 1 < f.size()) {
-        const std::uint8_t code = f[r++];
-        for (std::uint8_t i = 1; i < code; ++i) raw.push_back(f[r++]);
-        if (code != 0xFF && r + 1 < f.size()) raw.push_back(0);
-    }
-    raw[0] = 2;
-    const std::uint16_t crc = pl_crc16(raw.data(), raw.size() - 2);
-    raw[raw.size() - 2] = static_cast<std::uint8_t>(crc >> 8);
-    raw[raw.size() - 1] = static_cast<std::uint8_t>(crc & 0xFF);
-    std::vector<std::uint8_t> enc(1, 0);
-    std::size_t codeAt = 0;
-    std::uint8_t code = 1;
-    for (std::uint8_t b : raw) {
-        if (b == 0) {
-            enc[codeAt] = code;
-            codeAt = enc.size();
-            enc.push_back(0);
-            code = 1;
-        } else {
-            enc.push_back(b);
-            ++code;
+    ASSERT_EQ(PL_PROTOCOL_VERSION, 2u);
+    for (const std::uint8_t version : {std::uint8_t{1}, static_cast<std::uint8_t>(PL_PROTOCOL_VERSION + 1)}) {
+        auto f = serialFrame(examples()[0], 1);
+        // Re-encode by hand with another version (version 1's peer, or a later one): decode the
+        // COBS, change, fix CRC, re-encode.
+        std::vector<std::uint8_t> raw;
+        std::size_t r = 0;
+        while (r + 1 < f.size()) {
+            const std::uint8_t code = f[r++];
+            for (std::uint8_t i = 1; i < code; ++i) raw.push_back(f[r++]);
+            if (code != 0xFF && r + 1 < f.size()) raw.push_back(0);
         }
+        raw[0] = version;
+        const std::uint16_t crc = pl_crc16(raw.data(), raw.size() - 2);
+        raw[raw.size() - 2] = static_cast<std::uint8_t>(crc >> 8);
+        raw[raw.size() - 1] = static_cast<std::uint8_t>(crc & 0xFF);
+        std::vector<std::uint8_t> enc(1, 0);
+        std::size_t codeAt = 0;
+        std::uint8_t code = 1;
+        for (std::uint8_t b : raw) {
+            if (b == 0) {
+                enc[codeAt] = code;
+                codeAt = enc.size();
+                enc.push_back(0);
+                code = 1;
+            } else {
+                enc.push_back(b);
+                ++code;
+            }
+        }
+        enc[codeAt] = code;
+        enc.push_back(0);
+        pl_serial_decoder d;
+        pl_serial_decoder_init(&d);
+        const Decoded out = feed(d, enc);
+        EXPECT_TRUE(out.messages.empty());
+        EXPECT_EQ(d.version_errors, 1u);
     }
-    enc[codeAt] = code;
-    enc.push_back(0);
-    pl_serial_decoder d;
-    pl_serial_decoder_init(&d);
-    const Decoded out = feed(d, enc);
-    EXPECT_TRUE(out.messages.empty());
-    EXPECT_EQ(d.version_errors, 1u);
 }
 
 TEST(ProtocolSerial, RandomBytesNeverDecodeWrongAndNeverAllocate) {
@@ -331,7 +343,8 @@ namespace pickline {
 namespace {
 
 TEST(Protocol, CommandCheckKnowsEveryCommandAndItsArgument) {
-    for (std::uint8_t code : {PL_CMD_TRIGGER, PL_CMD_PAUSE, PL_CMD_RESUME, PL_CMD_CLEAR_FAULTS, PL_CMD_PING}) {
+    for (std::uint8_t code :
+         {PL_CMD_TRIGGER, PL_CMD_PAUSE, PL_CMD_RESUME, PL_CMD_CLEAR_FAULTS, PL_CMD_PING, PL_CMD_SURVEY}) {
         pl_command c{code, 0, 1};
         EXPECT_EQ(pl_command_check(&c), PL_ACK_OK) << int{code};
         c.arg = 1;
@@ -345,10 +358,59 @@ TEST(Protocol, CommandCheckKnowsEveryCommandAndItsArgument) {
     EXPECT_EQ(pl_command_check(&select), PL_ACK_BAD_ARGUMENT);
     select.arg = PL_PROFILE_INSPECT + 1;
     EXPECT_EQ(pl_command_check(&select), PL_ACK_BAD_ARGUMENT);
-    for (int code : {0, 7, 0x80, 0xFF}) {
+    for (int code : {0, 8, 0x80, 0xFF}) {
         const pl_command c{static_cast<std::uint8_t>(code), 0, 0};
         EXPECT_EQ(pl_command_check(&c), PL_ACK_UNKNOWN_COMMAND) << code;
     }
+}
+
+// Version 2's bunch: every field lands where the header says, the decoder refuses what the
+// controller could not act on (a robot-frame ref where the camera frame is promised, negative
+// half extents, a component beyond a unit vector's, unknown flags).
+TEST(Protocol, BunchCarriesSurveyRobotApproachAndOrientedBox) {
+    const pl_message m = examples()[7];
+    ASSERT_EQ(m.type, PL_MSG_BUNCH);
+    std::array<std::uint8_t, PL_MAX_PAYLOAD> buf{};
+    ASSERT_EQ(pl_encode_payload(&m, buf.data(), buf.size()), 60);
+    EXPECT_EQ(buf[24], 0x00);  // approach_base.x = -32768, group 4
+    EXPECT_EQ(buf[25], 0x80);
+    EXPECT_EQ(buf[36], 0xFF);  // obb_half.x = 32767, group 6
+    EXPECT_EQ(buf[37], 0x7F);
+    EXPECT_EQ(buf[54], 14);    // fruit_count, group 9
+    EXPECT_EQ(buf[56], 0xFE);  // survey_id
+    EXPECT_EQ(buf[57], 0xFF);
+    EXPECT_EQ(buf[58], PL_BUNCH_BASE_SATURATED);
+    pl_message back{};
+    ASSERT_EQ(pl_decode_payload(PL_MSG_BUNCH, buf.data(), 60, &back), PL_OK);
+    EXPECT_EQ(back.u.bunch.survey_id, 0xFFFE);
+    EXPECT_EQ(back.u.bunch.approach_base.y, 32767);
+    EXPECT_EQ(back.u.bunch.obb_axis1.x, -7071);
+    EXPECT_EQ(back.u.bunch.obb_half.y, 150);
+
+    const auto refused = [](pl_message bad) {
+        std::array<std::uint8_t, PL_MAX_PAYLOAD> b{};
+        const int n = pl_encode_payload(&bad, b.data(), b.size());
+        pl_message out{};
+        return n > 0 && pl_decode_payload(PL_MSG_BUNCH, b.data(), static_cast<std::size_t>(n), &out) == PL_E_VALUE;
+    };
+    pl_message bad = m;
+    bad.u.bunch.ref = PL_REF_BASE;
+    EXPECT_TRUE(refused(bad));
+    bad = m;
+    bad.u.bunch.obb_half.z = -1;
+    EXPECT_TRUE(refused(bad));
+    bad = m;
+    bad.u.bunch.obb_axis0.y = 10001;
+    EXPECT_TRUE(refused(bad));
+    bad = m;
+    bad.u.bunch.obb_axis1.z = -10001;
+    EXPECT_TRUE(refused(bad));
+    bad = m;
+    bad.u.bunch.flags = 0x04;
+    EXPECT_TRUE(refused(bad));
+    bad = m;
+    bad.u.bunch.ref = PL_REF_CAMERA | PL_FLAG_SATURATED;
+    EXPECT_FALSE(refused(bad));
 }
 
 TEST(Protocol, ReservedBytesMustBeZero) {
