@@ -19,6 +19,7 @@ constexpr std::int64_t kLinkRetryNs = 100'000'000;
 constexpr std::int64_t kLinkReportNs = 1'000'000'000;
 // Triggers the loop keeps while frames are on their way; more are answered BUSY.
 constexpr std::uint32_t kMaxPendingTriggers = 8;
+static_assert(kMaxPendingTriggers <= 8, "FrameLoop::surveyMask_ holds one bit per pending trigger");
 
 }  // namespace
 

@@ -294,6 +294,101 @@ TEST_F(PicklineRunTest, CommandTriggerOverASerialLinkTakesOneFramePerTrigger) {
     EXPECT_NE(r.out.find("2 frames skipped"), std::string::npos) << r.out;
 }
 
+// The survey half of the two-stage protocol over a serial line: SURVEY switches to bunch_survey
+// (the tiny seeded detector), takes one frame and answers with ACK, FRAME (survey id 1) and its
+// bunches, each with the robot-frame viewpoint of [hand_eye] (300 mm up: z + 3000 in 0.1 mm).
+TEST_F(PicklineRunTest, SurveyOverASerialLinkAnswersWithTheBunchList) {
+    spec_.frames = 3;
+    writeScene();
+    PtyController ctl;
+    ASSERT_FALSE(ctl.slaveName.empty());
+    const char* root = std::getenv("PICKLINE_SOURCE_DIR");
+    const std::string model = std::string(root != nullptr ? root : ".") + "/tests/data/detection/tiny_det.onnx";
+    test::writeTextFile(config_, "[pipeline]\nprofile = \"inspect\"\nsegmenter = \"truth\"\n"
+                                 "[link]\nkind = \"serial\"\nserial_device = \"" + ctl.slaveName +
+                                     "\"\nheartbeat_ms = 50\nprofiles = \"bunch_survey\"\n"
+                                     "[bunch_survey]\ndetector_model = \"" + model + "\"\n"
+                                     "[hand_eye]\nto = \"base\"\nz_mm = 300.0\n[trigger]\nmode = \"command\"\n");
+    const pid_t pid = start({"--config", config_, "--replay", replay_});
+    ASSERT_GT(pid, 0);
+    ASSERT_TRUE(ctl.readUntil([&] { return ctl.count(PL_MSG_HEARTBEAT) > 0; }, 10000));
+    ctl.command(PL_CMD_SURVEY, 31);
+    const pl_frame* frame = nullptr;
+    const bool got = ctl.readUntil(
+        [&] {
+            for (const pl_message& m : ctl.received) {
+                if (m.type == PL_MSG_FRAME) frame = &m.u.frame;
+            }
+            return frame != nullptr && ctl.count(PL_MSG_BUNCH) >= std::size_t{frame->bunch_count};
+        },
+        10000);
+    ctl.readUntil([] { return false; }, 200);  // nothing more comes: one survey, one frame
+    ASSERT_EQ(::kill(pid, SIGTERM), 0);
+    const RunResult r = finish(pid);
+    ASSERT_TRUE(got) << r.out << r.err;
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    std::vector<pl_ack> acks;
+    std::vector<pl_frame> frames;
+    std::vector<pl_bunch> bunches;
+    for (const pl_message& m : ctl.received) {
+        if (m.type == PL_MSG_ACK) acks.push_back(m.u.ack);
+        if (m.type == PL_MSG_FRAME) frames.push_back(m.u.frame);
+        if (m.type == PL_MSG_BUNCH) bunches.push_back(m.u.bunch);
+    }
+    ASSERT_EQ(acks.size(), 1u);
+    EXPECT_EQ(acks[0].command, PL_CMD_SURVEY);
+    EXPECT_EQ(acks[0].result, PL_ACK_OK);
+    EXPECT_EQ(acks[0].token, 31);
+    ASSERT_EQ(frames.size(), 1u);
+    EXPECT_EQ(frames[0].profile, PL_PROFILE_BUNCH_SURVEY);
+    EXPECT_EQ(frames[0].status, PL_FRAME_OK) << r.out;
+    EXPECT_EQ(frames[0].survey_id, 1);
+    ASSERT_EQ(bunches.size(), std::size_t{frames[0].bunch_count});
+    for (std::size_t i = 0; i < bunches.size(); ++i) {
+        EXPECT_EQ(bunches[i].survey_id, 1);
+        EXPECT_EQ(bunches[i].frame_id, frames[0].frame_id);
+        EXPECT_EQ(std::size_t{bunches[i].index}, i);
+        EXPECT_EQ(std::size_t{bunches[i].order}, i);
+        EXPECT_EQ(bunches[i].flags, 0);
+        EXPECT_EQ(bunches[i].approach_base.x, bunches[i].approach.x);
+        EXPECT_EQ(bunches[i].approach_base.y, bunches[i].approach.y);
+        EXPECT_NEAR(bunches[i].approach_base.z - bunches[i].approach.z, 3000, 1);
+    }
+    EXPECT_NE(r.out.find("3 frames captured, 1 processed"), std::string::npos) << r.out;
+}
+
+TEST_F(PicklineRunTest, SurveyWithoutTheSurveyProfileIsRefusedOverASerialLink) {
+    spec_.frames = 2;
+    writeScene();
+    PtyController ctl;
+    ASSERT_FALSE(ctl.slaveName.empty());
+    test::writeTextFile(config_, "[pipeline]\nprofile = \"inspect\"\nsegmenter = \"truth\"\n"
+                                 "[link]\nkind = \"serial\"\nserial_device = \"" + ctl.slaveName +
+                                     "\"\nheartbeat_ms = 50\n[trigger]\nmode = \"command\"\n");
+    const pid_t pid = start({"--config", config_, "--replay", replay_});
+    ASSERT_GT(pid, 0);
+    ASSERT_TRUE(ctl.readUntil([&] { return ctl.count(PL_MSG_HEARTBEAT) > 0; }, 10000));
+    ctl.command(PL_CMD_SURVEY, 41);
+    const bool got = ctl.readUntil([&] { return ctl.count(PL_MSG_ACK) >= 1; }, 10000);
+    ctl.readUntil([] { return false; }, 200);
+    ASSERT_EQ(::kill(pid, SIGTERM), 0);
+    const RunResult r = finish(pid);
+    ASSERT_TRUE(got) << r.out << r.err;
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    pl_ack ack{};
+    bool badCommand = false;
+    for (const pl_message& m : ctl.received) {
+        if (m.type == PL_MSG_ACK) ack = m.u.ack;
+        if (m.type == PL_MSG_FAULT && m.u.fault.code == PL_FAULT_BAD_COMMAND && m.u.fault.active == 1) badCommand = true;
+    }
+    EXPECT_EQ(ack.command, PL_CMD_SURVEY);
+    EXPECT_EQ(ack.result, PL_ACK_REFUSED);
+    EXPECT_EQ(ack.token, 41);
+    EXPECT_TRUE(badCommand);
+    EXPECT_EQ(ctl.count(PL_MSG_FRAME), 0u);
+    EXPECT_EQ(ctl.count(PL_MSG_BUNCH), 0u);
+}
+
 TEST_F(PicklineRunTest, FramesFlagStopsAfterN) {
     writeScene();
     const std::string t = dir_.file("targets.jsonl");

@@ -95,6 +95,12 @@ TEST(BunchSurveyProfile, DetectsAndReportsBunchesInPickingOrder) {
         }
         EXPECT_EQ(t.approach_mm, bunches[i].viewpoint.camera_mm);
         EXPECT_NEAR(bunches[i].viewpoint.robot_mm.z() - bunches[i].viewpoint.camera_mm.z(), 300.0f, 1e-3f);
+        // What the BUNCH message carries: the robot-frame viewpoint and the PCA box.
+        EXPECT_TRUE(t.hasRobotFrame);
+        EXPECT_EQ(t.approachRobot_mm, bunches[i].viewpoint.robot_mm);
+        EXPECT_EQ(t.obbCentre_mm, bunches[i].box.obbCentre_mm);
+        EXPECT_EQ(t.obbAxes, bunches[i].box.obbAxes);
+        EXPECT_EQ(t.obbHalfExtent_mm, bunches[i].box.obbHalfExtent_mm);
     }
     // No colour image: an error, the next frame comes.
     RgbdFrame blind;
