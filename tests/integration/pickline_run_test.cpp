@@ -344,6 +344,7 @@ TEST_F(PicklineRunTest, SurveyOverASerialLinkAnswersWithTheBunchList) {
     EXPECT_EQ(frames[0].status, PL_FRAME_OK) << r.out;
     EXPECT_EQ(frames[0].survey_id, 1);
     ASSERT_EQ(bunches.size(), std::size_t{frames[0].bunch_count});
+    EXPECT_GT(bunches.size(), 0u) << r.out;  // the seeded detector finds fruits in the fixture
     for (std::size_t i = 0; i < bunches.size(); ++i) {
         EXPECT_EQ(bunches[i].survey_id, 1);
         EXPECT_EQ(bunches[i].frame_id, frames[0].frame_id);
