@@ -64,7 +64,7 @@ std::vector<pl_message> everyType() {
     out.push_back(m);
     m = pl_message{};
     m.type = PL_MSG_HEARTBEAT;
-    m.u.heartbeat = {1000, PL_STATE_RUNNING, PL_PROFILE_LITCHI_BRANCH, 99, PL_FAULT_NONE};
+    m.u.heartbeat = {1000, PL_STATE_RUNNING, PL_PROFILE_LITCHI_BRANCH, 99, PL_FAULT_NONE, 101, 1, 1, 0};
     out.push_back(m);
     m = pl_message{};
     m.type = PL_MSG_FRAME;
