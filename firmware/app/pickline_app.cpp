@@ -9,9 +9,11 @@
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -97,6 +99,7 @@ struct Program {
     std::unique_ptr<FrameLoop> loop;
     std::unique_ptr<Arena> arena;
     int targetsFd = -1;
+    int profileFd = -1;  // output.profile_out, opened at start-up and written when the run ends
     std::unique_ptr<ControllerLink> link;
     // --inject-faults: the camera and the link the loop sees wrap the real ones.
     std::unique_ptr<FaultyCamera> faultyCamera;
@@ -412,17 +415,42 @@ void printSummary(const FrameLoop& loop) {
     std::fflush(stdout);
 }
 
-Status writeProfile(const FrameLoop& loop, const std::string& path) {
+// The per-stage summary into the file opened at start-up, then closed.
+Status writeProfile(const FrameLoop& loop, int fd, const std::string& path) {
     std::vector<char> text(1024 + 256 * static_cast<std::size_t>(StageProfiler::kMaxStages));
     const std::size_t n = loop.profiler().formatJson(text.data(), text.size(), loop.counts());
-    if (n == 0) return PICKLINE_FAIL(ErrorCode::kInternal, "%s: profile does not fit its buffer", path.c_str());
-    std::FILE* f = std::fopen(path.c_str(), "wb");
-    if (f == nullptr) return std::unexpected(Error::fromErrno(ErrorCode::kIo, errno, "%s", path.c_str()));
-    const std::size_t wrote = std::fwrite(text.data(), 1, n, f);
-    if (std::fclose(f) != 0 || wrote != n) {
-        return std::unexpected(Error::fromErrno(ErrorCode::kIo, errno, "%s: write failed", path.c_str()));
+    Status status;
+    if (n == 0) status = PICKLINE_FAIL(ErrorCode::kInternal, "%s: profile does not fit its buffer", path.c_str());
+    for (std::size_t done = 0; status && done < n;) {
+        const ssize_t w = ::write(fd, text.data() + done, n - done);
+        if (w < 0 && errno == EINTR) continue;
+        if (w <= 0) {
+            status = std::unexpected(Error::fromErrno(ErrorCode::kIo, errno, "%s: write failed", path.c_str()));
+            break;
+        }
+        done += static_cast<std::size_t>(w);
     }
-    return {};
+    if (::close(fd) != 0 && status) {
+        status = std::unexpected(Error::fromErrno(ErrorCode::kIo, errno, "%s: write failed", path.c_str()));
+    }
+    return status;
+}
+
+// Opens an output file of the run (targets, profile) for writing, making its folder first if
+// it does not exist yet; `what` names the setting in the error.
+Expected<int> openOutputFile(const std::string& path, const char* what) {
+    const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+    if (!parent.empty()) {
+        std::error_code ec;
+        std::filesystem::create_directories(parent, ec);
+        if (ec) {
+            return std::unexpected(Error::fromErrno(ErrorCode::kIo, ec.value(), "%s %s: cannot make its folder",
+                                                    what, path.c_str()));
+        }
+    }
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) return std::unexpected(Error::fromErrno(ErrorCode::kIo, errno, "%s %s", what, path.c_str()));
+    return fd;
 }
 
 }  // namespace
@@ -449,13 +477,18 @@ Status startUp(Program& p, const std::vector<SectionBinding>& sections, std::uin
     if (!p.config.output.targetsOut.empty()) {
         // Opened before configuring so that the loop writes to it; --check leaves it untouched.
         if (!p.line.check) {
-            p.targetsFd = ::open(p.config.output.targetsOut.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-            if (p.targetsFd < 0) {
-                return std::unexpected(Error::fromErrno(ErrorCode::kIo, errno, "--targets-out %s",
-                                                        p.config.output.targetsOut.c_str()));
-            }
+            auto fd = openOutputFile(p.config.output.targetsOut, "--targets-out");
+            if (!fd) return std::unexpected(fd.error());
+            p.targetsFd = *fd;
         }
         p.options.targetsFd = p.targetsFd;
+    }
+    if (!p.config.output.profileOut.empty() && !p.line.check) {
+        // Opened now so that a path that cannot be written is a start-up error, not one found
+        // after the whole run.
+        auto fd = openOutputFile(p.config.output.profileOut, "output.profile_out");
+        if (!fd) return std::unexpected(fd.error());
+        p.profileFd = *fd;
     }
     if (!p.line.check) {
         PICKLINE_TRY(openLink(p));
@@ -585,8 +618,9 @@ int runPickline(int argc, const char* const* argv) {
         return startupError(Error::fromErrno(ErrorCode::kIo, errno, "--targets-out %s",
                                              p.config.output.targetsOut.c_str()));
     }
-    if (!p.config.output.profileOut.empty()) {
-        if (auto s = writeProfile(*p.loop, p.config.output.profileOut); !s) return startupError(s.error());
+    if (p.profileFd >= 0) {
+        const int fd = std::exchange(p.profileFd, -1);
+        if (auto s = writeProfile(*p.loop, fd, p.config.output.profileOut); !s) return startupError(s.error());
     }
     return kExitOk;
 }

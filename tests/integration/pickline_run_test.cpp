@@ -410,13 +410,28 @@ TEST_F(PicklineRunTest, StartUpErrorsExitWithOneAndSayWhy) {
         {{"--config", config_, "--replay", dir_.file("nowhere")}, "nowhere/manifest.json"},
         {{"--config", config_, "--replay", replay_, "--profile", "no_such"}, "unknown profile 'no_such'"},
         {{"--config", config_, "--replay", future}, "replay format version 2 is newer than this pickline (1)"},
-        {{"--config", config_, "--replay", replay_, "--targets-out", dir_.file("no/dir/t.jsonl")}, "--targets-out"},
+        // An output under a regular file: its folder cannot be made. Both are found at start-up.
+        {{"--config", config_, "--replay", replay_, "--targets-out", config_ + "/t.jsonl"}, "--targets-out"},
+        {{"--config", config_, "--replay", replay_, "--profile-out", config_ + "/p.json"}, "output.profile_out"},
     };
     for (const Case& c : cases) {
         const RunResult r = run(c.args);
         EXPECT_EQ(r.exitCode, 1) << c.expect << "\n" << r.out << r.err;
         EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+        EXPECT_EQ(r.out.find("frame 0"), std::string::npos) << c.expect << ": ran before failing\n" << r.out;
     }
+}
+
+TEST_F(PicklineRunTest, OutputFilesGetTheirFoldersMade) {
+    spec_.frames = 2;
+    writeScene();
+    const std::string t = dir_.file("new/targets/t.jsonl");
+    const std::string p = dir_.file("new/profile/p.json");
+    const RunResult r = run({"--config", config_, "--replay", replay_, "--targets-out", t, "--profile-out", p});
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    EXPECT_EQ(targets(t).size(), 2u);
+    const std::string profile = test::readTextFile(p);
+    EXPECT_NE(profile.find("\"stages\""), std::string::npos) << profile;
 }
 
 
