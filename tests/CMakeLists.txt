@@ -6,7 +6,7 @@ include(GoogleTest)
 # - PICKLINE_TEST_COMPILE_OPTIONS come after the build type's options (the last -O and -g win):
 #   the presets compile the gtest sources at -O1 — they are most of each build's compile time and
 #   little of its run time, while the code under test keeps -O2/-O3.
-# - PICKLINE_TEST_UNITY compiles each test executable's sources in batches of up to eight as one
+# - PICKLINE_TEST_UNITY compiles each test executable's sources in batches of up to 16 as one
 #   translation unit, so gtest's and Eigen's headers are read and their inline code compiled once
 #   a batch instead of once a file. Names at file scope in a test source must therefore be unique
 #   within its executable (shared helpers live in tests/support or a folder's support library).
@@ -15,7 +15,7 @@ option(PICKLINE_TEST_UNITY "Compile each test executable's sources in unity batc
 
 function(pickline_test_compile target)
   target_compile_options(${target} PRIVATE ${PICKLINE_TEST_COMPILE_OPTIONS})
-  set_target_properties(${target} PROPERTIES UNITY_BUILD ${PICKLINE_TEST_UNITY} UNITY_BUILD_BATCH_SIZE 8)
+  set_target_properties(${target} PROPERTIES UNITY_BUILD ${PICKLINE_TEST_UNITY} UNITY_BUILD_BATCH_SIZE 16)
 endfunction()
 
 # One test executable per folder, discovered by ctest at test time (so the aarch64 build need not

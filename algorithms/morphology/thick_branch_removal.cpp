@@ -210,6 +210,16 @@ void ThickBranchRemoval::distanceRowBackward(int y) noexcept {
 }
 
 // The cores of row y (its distances final) seed its reach; rowLo_/rowHi_[y] get their columns.
+// The depth a core test uses at (x, y): the lookup's, or the fallback where it has none.
+float ThickBranchRemoval::depthOf(const DepthLookup& depth, int x, int y) noexcept {
+    float z = 0.0f;
+    if (depth.depthAt != nullptr) {
+        z = depth.depthAt(depth.context, x, y);
+        ++stats_.lookups;
+    }
+    return z > 0.0f ? z : params_.fallbackDepth_mm;
+}
+
 void ThickBranchRemoval::coresOfRow(int y, const DepthLookup& depth) noexcept {
     // d / 3 pixels * z / focal >= half-width  <=>  d * z >= 3 * half-width * focal.
     const float need = static_cast<float>(kStraight) * params_.coreHalfWidth_mm * focal_px_;
@@ -234,12 +244,7 @@ void ThickBranchRemoval::coresOfRow(int y, const DepthLookup& depth) noexcept {
         if (d[x] < dMin) continue;  // background (0) or too thin at any depth of the range
         const float dx = static_cast<float>(d[x]);
         if (!(nearDepth > 0.0f && dx * nearDepth >= need)) {
-            float z = 0.0f;
-            if (depth.depthAt != nullptr) {
-                z = depth.depthAt(depth.context, x, y);
-                ++stats_.lookups;
-            }
-            if (!(z > 0.0f)) z = params_.fallbackDepth_mm;
+            const float z = depthOf(depth, x, y);
             if (dx * z < need) continue;
         }
         ++stats_.corePixels;
@@ -263,12 +268,7 @@ void ThickBranchRemoval::findCores(const DepthLookup& depth) noexcept {
         for (int x = 0; x < width_; ++x) {
             const float dx = static_cast<float>(d[x]);
             if (d[x] == 0 || dx < farNeed) continue;
-            float z = 0.0f;
-            if (depth.depthAt != nullptr) {
-                z = depth.depthAt(depth.context, x, y);
-                ++stats_.lookups;
-            }
-            if (!(z > 0.0f)) z = params_.fallbackDepth_mm;
+            const float z = depthOf(depth, x, y);
             if (dx * z < need) continue;
             ++stats_.corePixels;
             r[x] = static_cast<std::uint16_t>(std::min<std::uint32_t>(d[x] + margin, 0xFFFEu));

@@ -95,6 +95,7 @@ private:
     void distanceTransform() noexcept;
     void distanceRowForward(int y) noexcept;
     void distanceRowBackward(int y) noexcept;
+    float depthOf(const DepthLookup& depth, int x, int y) noexcept;
     void coresOfRow(int y, const DepthLookup& depth) noexcept;
     void findCores(const DepthLookup& depth) noexcept;
     void reconstruct() noexcept;

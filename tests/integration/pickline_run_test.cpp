@@ -19,6 +19,7 @@
 
 #include "firmware/protocol/pickline_protocol.h"
 #include "tests/drivers/replay/replay_fixture.hpp"
+#include "tests/support/files.hpp"
 #include "tests/support/notify_socket.hpp"
 
 namespace pickline {
@@ -302,8 +303,7 @@ TEST_F(PicklineRunTest, SurveyOverASerialLinkAnswersWithTheBunchList) {
     writeScene();
     PtyController ctl;
     ASSERT_FALSE(ctl.slaveName.empty());
-    const char* root = std::getenv("PICKLINE_SOURCE_DIR");
-    const std::string model = std::string(root != nullptr ? root : ".") + "/tests/data/detection/tiny_det.onnx";
+    const std::string model = test::sourcePath("tests/data/detection/tiny_det.onnx");
     test::writeTextFile(config_, "[pipeline]\nprofile = \"inspect\"\nsegmenter = \"truth\"\n"
                                  "[link]\nkind = \"serial\"\nserial_device = \"" + ctl.slaveName +
                                      "\"\nheartbeat_ms = 50\nprofiles = \"bunch_survey\"\n"
@@ -670,8 +670,7 @@ TEST_F(WaitForFixTest, InvalidConfigurationOnRestartIsReportedUntilFixed) {
 }
 
 TEST_F(WaitForFixTest, CorruptGmmModelIsReportedUntilReplaced) {
-    const char* root = std::getenv("PICKLINE_SOURCE_DIR");
-    const std::string models = std::string(root != nullptr ? root : ".") + "/models/gmm/litchi.gmm";
+    const std::string models = test::sourcePath("models/gmm/litchi.gmm");
     const std::string model = dir_.file("litchi.gmm");
     test::writeTextFile(model, "not a gmm file\n\x01\x02");
     const std::string cfg = "[pipeline]\nprofile = \"litchi_branch\"\nsegmenter = \"gmm\"\n[gmm]\npath = \"" + model +
@@ -680,8 +679,7 @@ TEST_F(WaitForFixTest, CorruptGmmModelIsReportedUntilReplaced) {
 }
 
 TEST_F(WaitForFixTest, CorruptSvmModelIsReportedUntilReplaced) {
-    const char* root = std::getenv("PICKLINE_SOURCE_DIR");
-    const std::string models = std::string(root != nullptr ? root : ".") + "/models/citrus/citrus-svm.txt";
+    const std::string models = test::sourcePath("models/citrus/citrus-svm.txt");
     const std::string model = dir_.file("citrus-svm.txt");
     test::writeTextFile(model, "svm 3\ngamma nan\n");
     const std::string cfg = "[pipeline]\nprofile = \"citrus_fruit\"\nsegmenter = \"truth\"\n[citrus_fruit]\nsvm_path = \"" +

@@ -10,7 +10,7 @@ endif()
 
 # Benchmarks: a separate executable, not run by ctest, built only when Google Benchmark is found.
 find_package(benchmark QUIET)
-if(benchmark_FOUND)
+if(benchmark_FOUND AND NOT PICKLINE_SANITIZE)  # a benchmark means nothing under the sanitizers
   add_executable(pickline_clustering_bench bench_geometry.cpp)
   pickline_target_defaults(pickline_clustering_bench)
   target_link_libraries(pickline_clustering_bench PRIVATE pickline::clustering pickline::registration

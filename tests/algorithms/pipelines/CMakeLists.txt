@@ -13,18 +13,23 @@ if(PICKLINE_OPENCV_objdetect_LIBRARY AND EXISTS ${PICKLINE_OPENCV_INCLUDE_DIR}/o
   target_compile_definitions(pickline_citrus_fruit_tests PRIVATE PICKLINE_HAVE_OPENCV_HOG=1)
 endif()
 
-# Host harness that scores the pipeline on replay folders (truth labels in, targets JSON lines out);
-# run by hand with pickline-evaluate, not by ctest.
-add_executable(pickline-litchi-branch-replay litchi_branch_replay.cpp)
-pickline_target_defaults(pickline-litchi-branch-replay)
-target_link_libraries(pickline-litchi-branch-replay PRIVATE pickline::litchi_branch pickline::replay
-                      pickline::image_io nlohmann_json::nlohmann_json)
+# The two timing and scoring harnesses below are run by hand, not by ctest: not built in the
+# sanitize build, where their times would mean nothing and their code has no test to run.
+if(NOT PICKLINE_SANITIZE)
+  # Host harness that scores the pipeline on replay folders (truth labels in, targets JSON lines out);
+  # run by hand with pickline-evaluate, not by ctest.
+  add_executable(pickline-litchi-branch-replay litchi_branch_replay.cpp)
+  pickline_target_defaults(pickline-litchi-branch-replay)
+  target_link_libraries(pickline-litchi-branch-replay PRIVATE pickline::litchi_branch pickline::replay
+                        pickline::image_io nlohmann_json::nlohmann_json)
 
-# Host harness that times the guava pose pipeline after segmentation on replay folders (thread CPU
-# and wall time per frame); run by hand, not by ctest.
-add_executable(pickline-guava-pose-timing guava_pose_timing.cpp)
-pickline_target_defaults(pickline-guava-pose-timing)
-target_link_libraries(pickline-guava-pose-timing PRIVATE pickline::guava_pose pickline::replay
-                      pickline::image_io)
+  # Host harness that times the guava pose pipeline after segmentation on replay folders (thread CPU
+  # and wall time per frame); run by hand, not by ctest.
+  add_executable(pickline-guava-pose-timing guava_pose_timing.cpp)
+  pickline_target_defaults(pickline-guava-pose-timing)
+  target_link_libraries(pickline-guava-pose-timing PRIVATE pickline::guava_pose pickline::replay
+                        pickline::image_io)
+endif()
+
 pickline_test(pickline_bunch_survey_tests SOURCES bunch_boxes_test.cpp bunch_survey_pipeline_test.cpp
               LIBS pickline::bunch_survey)

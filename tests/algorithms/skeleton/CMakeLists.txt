@@ -25,7 +25,7 @@ endif()
 
 # Google Benchmark of every stage; not run by ctest.
 find_package(benchmark QUIET)
-if(benchmark_FOUND)
+if(benchmark_FOUND AND NOT PICKLINE_SANITIZE)  # a benchmark means nothing under the sanitizers
   add_executable(pickline_skeleton_bench bench_stages.cpp)
   pickline_target_defaults(pickline_skeleton_bench)
   target_link_libraries(pickline_skeleton_bench PRIVATE pickline::skeleton pickline::morphology
