@@ -6,9 +6,9 @@
 # about a minute in all (tools/fuzz/run-fuzzers.sh --total 60; a crash fails the run; skipped with
 # a message where libFuzzer is not installed); its build is the `fuzz` build preset, which builds
 # only the fuzzer executables (target pickline-fuzzers) and the libraries they link, instrumented
-# (-O1 -g1). The sanitize build compiles the code under test at -O2 -g1 and the test sources at
-# -O1 -g1, which keeps the four stages inside CI's budget on two cores (README "The two commands"
-# has the measured times).
+# (-O1 -g1). Every build compiles the test sources at -O1 in unity batches (tests/CMakeLists.txt)
+# and the sanitize build the code under test at -O2 -g1, which keeps the four stages inside CI's
+# budget on two cores (README "The two commands" has the measured times).
 #   tools/run-tests.sh [host] [sanitize] [aarch64] [fuzz]     (default: all four)
 set -euo pipefail
 cd "$(dirname "$0")/.."
