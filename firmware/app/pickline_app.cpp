@@ -293,8 +293,14 @@ void printStartup(const Program& p) {
     } else if (!p.loop->format().labels) {
         std::printf("  note: the replay has no labels.png; profiles get no label map\n");
     }
+    for (const Profile* profile : p.profiles) {
+        if (const std::string details = profile->details(); !details.empty()) {
+            std::printf("  profile %s:\n", profile->name());
+            std::fputs(details.c_str(), stdout);
+        }
+    }
     if (p.link) {
-        std::printf("  link %s: FRAME, LINE, FRUIT and FAULT messages per frame (protocol v%u)", p.link->name(),
+        std::printf("  link %s: FRAME, LINE, FRUIT, BUNCH and FAULT messages per frame (protocol v%u)", p.link->name(),
                     PL_PROTOCOL_VERSION);
         if (c.link.heartbeat_ms > 0) std::printf(", HEARTBEAT every %d ms", c.link.heartbeat_ms);
         std::printf("\n");

@@ -6,6 +6,8 @@
 // make<Name>Profile() factory, and one PICKLINE_PROFILE line in profile_list.inc.
 #pragma once
 
+#include <string>
+
 #include "algorithms/core/arena.hpp"
 #include "algorithms/core/error.hpp"
 #include "algorithms/core/image_view.hpp"
@@ -28,6 +30,9 @@ public:
     // True when process() cannot work without a label map (the loop then refuses to start
     // without a segmenter that gives one); false when labels are optional extra input.
     virtual bool needsLabels() const noexcept = 0;
+    // Lines for the start-up summary after configure() (a model the profile loaded, its card);
+    // empty when there is nothing beyond the name. Start-up only: it may allocate.
+    virtual std::string details() const { return {}; }
 
     // Checks the parameters and carves every buffer from `arena`. Called twice: on a sizing
     // arena (spans without memory: never write through them), then on the real arena.

@@ -358,6 +358,19 @@ TEST_F(PicklineRunTest, SurveyOverASerialLinkAnswersWithTheBunchList) {
     EXPECT_NE(r.out.find("3 frames captured, 1 processed"), std::string::npos) << r.out;
 }
 
+TEST_F(PicklineRunTest, CheckPrintsTheSurveyDetectorAndItsCard) {
+    spec_.frames = 1;
+    writeScene();
+    const std::string model = test::sourcePath("tests/data/detection/tiny_det.onnx");
+    test::writeTextFile(config_, "[pipeline]\nprofile = \"bunch_survey\"\nsegmenter = \"truth\"\n"
+                                 "[bunch_survey]\ndetector_model = \"" + model + "\"\n");
+    const RunResult r = run({"--config", config_, "--replay", replay_, "--check"});
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    EXPECT_NE(r.out.find("  profile bunch_survey:\n    detector: dnn-detector " + model), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("model card 1 (detection): tiny_det.onnx, sha256 "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("output yolov5 [1, "), std::string::npos) << r.out;
+}
+
 TEST_F(PicklineRunTest, SurveyWithoutTheSurveyProfileIsRefusedOverASerialLink) {
     spec_.frames = 2;
     writeScene();

@@ -83,4 +83,9 @@ std::unique_ptr<Profile> makeBunchSurveyProfile(const ProfileSettings& settings)
     return std::make_unique<BunchSurveyProfile>(settings.bunchSurvey);
 }
 
+std::string BunchSurveyProfile::details() const {
+    if (!detector_) return {};
+    return std::string("    detector: ") + detector_->description() + "\n" + detector_->details();
+}
+
 }  // namespace pickline

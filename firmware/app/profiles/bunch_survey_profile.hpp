@@ -28,6 +28,8 @@ public:
     const char* name() const noexcept override { return "bunch_survey"; }
     unsigned outputs() const noexcept override { return kTargetBunches; }
     bool needsLabels() const noexcept override { return false; }
+    // The detector and its model card.
+    std::string details() const override;
     // Loads the detector on the first call (start-up), then carves every buffer.
     Status configure(const Config& config, const Calibration& calibration, Arena& arena) override;
     Status process(const RgbdFrame& frame, ConstLabelView labels, FrameTargets& targets,
