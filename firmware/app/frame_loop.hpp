@@ -140,6 +140,7 @@ private:
     // TRIGGER's rules (command trigger mode, not paused, at most kMaxPendingTriggers): the ack
     // result; on PL_ACK_OK one more frame is asked for, marked as a survey's when `survey`.
     std::uint8_t queueTrigger(bool survey) noexcept;
+    int profileIndex(std::uint8_t id) const noexcept;  // of profiles_, -1 when not configured
     void raiseFault(std::uint16_t code, std::uint32_t frameId, std::uint16_t detail) noexcept;
     // Latches `code` without a FAULT message (the caller sends one); the console hears of it
     // when it was not latched yet.

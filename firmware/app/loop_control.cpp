@@ -216,10 +216,7 @@ void FrameLoop::handleCommand(const pl_command& c) noexcept {
             return;
         case PL_CMD_SURVEY: {
             // SELECT_PROFILE bunch_survey + TRIGGER, the frame marked as this survey's answer.
-            int survey = -1;
-            for (int i = 0; i < profileCount_; ++i) {
-                if (profileIds_[i] == PL_PROFILE_BUNCH_SURVEY) survey = i;
-            }
+            const int survey = profileIndex(PL_PROFILE_BUNCH_SURVEY);
             if (survey < 0) {
                 answer(c, PL_ACK_REFUSED);  // no bunch_survey profile configured
                 raiseFault(PL_FAULT_BAD_COMMAND, lastFrameId_, c.command);
@@ -231,12 +228,10 @@ void FrameLoop::handleCommand(const pl_command& c) noexcept {
             return;
         }
         case PL_CMD_SELECT_PROFILE:
-            for (int i = 0; i < profileCount_; ++i) {
-                if (profileIds_[i] == c.arg && c.arg != PL_PROFILE_NONE) {
-                    active_ = i;
-                    answer(c, PL_ACK_OK);
-                    return;
-                }
+            if (const int i = c.arg != PL_PROFILE_NONE ? profileIndex(c.arg) : -1; i >= 0) {
+                active_ = i;
+                answer(c, PL_ACK_OK);
+                return;
             }
             answer(c, PL_ACK_BAD_ARGUMENT);
             raiseFault(PL_FAULT_BAD_COMMAND, lastFrameId_, c.arg);
@@ -266,6 +261,13 @@ void FrameLoop::handleCommand(const pl_command& c) noexcept {
             raiseFault(PL_FAULT_BAD_COMMAND, lastFrameId_, c.command);
             return;
     }
+}
+
+int FrameLoop::profileIndex(std::uint8_t id) const noexcept {
+    for (int i = 0; i < profileCount_; ++i) {
+        if (profileIds_[i] == id) return i;
+    }
+    return -1;
 }
 
 std::uint8_t FrameLoop::queueTrigger(bool survey) noexcept {
