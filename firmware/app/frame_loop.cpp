@@ -167,17 +167,25 @@ bool FrameLoop::processStep() noexcept {
             ring_.empty().push(index);
             return true;
         }
-        --triggers_;
+        const PendingTrigger t = popTrigger();
         triggerAt_ns_ = monotonicNs();  // a further trigger waits for a frame after this one
-        if ((surveyMask_ & 1u) != 0) {
+        frameSurveyId_ = 0;
+        frameCloseShot_ = false;
+        frameBunch_ = 0;
+        if (t.request == Request::kSurvey) {
             lastSurveyId_ = static_cast<std::uint16_t>(lastSurveyId_ == 0xFFFF ? 1 : lastSurveyId_ + 1);
             frameSurveyId_ = lastSurveyId_;
-        } else {
-            frameSurveyId_ = 0;
+            if (const int i = profileIndex(PL_PROFILE_BUNCH_SURVEY); i >= 0) active_ = i;
+        } else if (t.request == Request::kCloseShot) {
+            frameSurveyId_ = t.survey;
+            frameCloseShot_ = true;
+            frameBunch_ = t.bunch;
+            if (const int i = profileIndex(PL_PROFILE_STEM_CLOSE); i >= 0) active_ = i;
         }
-        surveyMask_ = static_cast<std::uint8_t>(surveyMask_ >> 1);
     } else {
         frameSurveyId_ = 0;
+        frameCloseShot_ = false;
+        frameBunch_ = 0;
     }
     Profile* const profile = profiles_[active_];
     setReady(false);
@@ -262,6 +270,11 @@ void FrameLoop::writeLines(const FrameSlot& slot, const char* error) noexcept {
 void FrameLoop::sendToController(const FrameSlot& slot, const char* error) noexcept {
     const auto frameId = static_cast<std::uint32_t>(slot.frame.frameId < 0 ? 0 : slot.frame.frameId);
     lastFrameId_ = frameId;
+    if (frameSurveyId_ != 0 && !frameCloseShot_) {
+        // A survey's answer: the bunches a CLOSE_SHOT may name from now on (none when it failed).
+        answeredSurvey_ = frameSurveyId_;
+        answeredBunches_ = static_cast<std::uint8_t>(error != nullptr ? 0 : sentBunches());
+    }
     // A camera that vanished (ErrorCode::kDevice from the source) is an error-level fault, a bad
     // frame or a failed profile a warning.
     const std::uint16_t code = slot.outcome != GrabOutcome::kError ? std::uint16_t{PL_FAULT_PIPELINE}
@@ -279,6 +292,8 @@ void FrameLoop::sendToController(const FrameSlot& slot, const char* error) noexc
         clearFault(PL_FAULT_BAD_FRAME, 0);
         if (error == nullptr) clearFault(PL_FAULT_PIPELINE, 0);
     }
+    // A survey or close shot answered: the requests work again.
+    if (frameSurveyId_ != 0) clearFault(PL_FAULT_REQUEST_TIMEOUT, 0);
     if (options_.link == nullptr) return;
     const int refs = options_.baseFromCamera != nullptr ? 2 : 1;
     pl_message m{};
@@ -293,10 +308,11 @@ void FrameLoop::sendToController(const FrameSlot& slot, const char* error) noexc
     m.u.frame.t_ms = static_cast<std::uint32_t>(slot.frame.colourTimestamp_us / 1000);
     m.u.frame.line_count = static_cast<std::uint8_t>(targets_.lines.size() > 255 ? 255 : targets_.lines.size());
     m.u.frame.fruit_count = static_cast<std::uint8_t>(targets_.fruits.size() > 255 ? 255 : targets_.fruits.size());
-    m.u.frame.bunch_count = static_cast<std::uint8_t>(targets_.bunches.size() > 255 ? 255 : targets_.bunches.size());
+    m.u.frame.bunch_count = static_cast<std::uint8_t>(sentBunches());
     const std::int64_t total_us = timer_.count() > 0 ? timer_.us(timer_.count() - 1) : 0;
     m.u.frame.latency_ms = static_cast<std::uint8_t>(total_us / 1000 > 255 ? 255 : total_us / 1000);
     m.u.frame.survey_id = frameSurveyId_;
+    m.u.frame.bunch_index = frameBunch_;
     (void)sendToLink(m);
     if (error != nullptr) {
         pl_message f{};
@@ -319,7 +335,7 @@ void FrameLoop::sendToController(const FrameSlot& slot, const char* error) noexc
         }
     }
     // Bunches once, in picking order: each message carries the camera and the robot frame.
-    const std::size_t bunches = targets_.bunches.size() > 255 ? 255 : targets_.bunches.size();
+    const std::size_t bunches = sentBunches();
     for (std::size_t i = 0; i < bunches; ++i) {
         (void)sendToLink(encodeBunch(targets_.bunches[i], frameId, static_cast<std::uint8_t>(i), frameSurveyId_));
     }

@@ -10,8 +10,16 @@
 // possible, where every frame should be scored). Dropped frames are counted and reported.
 //
 //   serviceControl()  pipeline thread, between frames: the controller's commands (TRIGGER,
-//                  SELECT_PROFILE, PAUSE, RESUME, CLEAR_FAULTS, PING, each answered with an ACK),
-//                  the GPIO trigger edge, the heartbeat, the fault line, and the link's health.
+//                  SELECT_PROFILE, PAUSE, RESUME, CLEAR_FAULTS, PING, SURVEY, CLOSE_SHOT, each
+//                  answered with an ACK), the GPIO trigger edge, the heartbeat, the fault line,
+//                  the link's health, and the deadline of pending SURVEY / CLOSE_SHOT requests.
+//
+// The two-stage protocol: SURVEY is a trigger whose frame bunch_survey processes; its FRAME
+// carries a new survey id and its BUNCH messages (survey id, index) name each bunch. CLOSE_SHOT
+// names one bunch of the last survey sent; its frame is processed by stem_close and goes out with
+// that survey id and bunch index. A bunch the last survey did not send is refused at once (NACK,
+// FAULT unknown_bunch); a request still without its frame after requestTimeout_ms is dropped
+// (FAULT request_timeout).
 //
 // Trigger modes: free_run processes every frame; gpio and command process one frame per trigger.
 // A live source (dropWhenFull) then skips frames grabbed before the trigger, so the frame
@@ -25,7 +33,9 @@
 // console line; the fault line drops with the last one): camera faults (timeout, lost, bad
 // frame) with the next frame captured whole, PIPELINE with the next frame the profile
 // processes, the link's faults when it takes messages again (or, after a hung-up peer, once it
-// is reopened and polled), BAD_COMMAND with the next valid command. CLEAR_FAULTS clears all.
+// is reopened and polled), BAD_COMMAND with the next valid command, UNKNOWN_BUNCH with the next
+// CLOSE_SHOT accepted, REQUEST_TIMEOUT with the next survey or close shot answered. CLEAR_FAULTS
+// clears all.
 #pragma once
 
 #include <atomic>
@@ -68,6 +78,7 @@ struct FrameLoopOptions {
     GpioLines* gpio = nullptr;      // ready/fault outputs, trigger input (borrowed; null: none)
     int heartbeat_ms = 0;           // HEARTBEAT period on the link; 0: none
     int frameTimeout_ms = 1000;     // camera.frame_timeout_ms, for the console's stall message
+    int requestTimeout_ms = 0;      // link.request_timeout_ms: SURVEY / CLOSE_SHOT deadline; 0: none
 };
 
 struct ControlCounts {
@@ -137,9 +148,26 @@ private:
     static void onCommand(void* self, const pl_command& command, std::uint8_t seq);
     void handleCommand(const pl_command& command) noexcept;
     void answer(const pl_command& command, std::uint8_t result) noexcept;
+    // What a pending trigger asks for: a plain frame, a survey's, or a close shot of one bunch.
+    enum class Request : std::uint8_t { kFrame, kSurvey, kCloseShot };
+    struct PendingTrigger {
+        Request request = Request::kFrame;
+        std::uint16_t survey = 0;            // kCloseShot: the survey the bunch belongs to
+        std::uint8_t bunch = 0;              // kCloseShot: its index in that survey
+        std::int64_t at_ns = 0;              // when it was accepted
+    };
+    static constexpr std::uint32_t kMaxPendingTriggers = 8;
     // TRIGGER's rules (command trigger mode, not paused, at most kMaxPendingTriggers): the ack
-    // result; on PL_ACK_OK one more frame is asked for, marked as a survey's when `survey`.
-    std::uint8_t queueTrigger(bool survey) noexcept;
+    // result; on PL_ACK_OK one more frame is asked for, of the kind `t` says.
+    std::uint8_t queueTrigger(const PendingTrigger& t) noexcept;
+    PendingTrigger popTrigger() noexcept;    // the oldest pending trigger
+    void closeShot(const pl_command& command) noexcept;
+    // Bunches a frame sends: at most 255, indexed 0..254 by a byte.
+    std::size_t sentBunches() const noexcept {
+        return targets_.bunches.size() > 255 ? 255 : targets_.bunches.size();
+    }
+    // A SURVEY or CLOSE_SHOT that waited longer than requestTimeout_ms: dropped, FAULT sent.
+    void expireRequests(std::int64_t now_ns) noexcept;
     int profileIndex(std::uint8_t id) const noexcept;  // of profiles_, -1 when not configured
     void raiseFault(std::uint16_t code, std::uint32_t frameId, std::uint16_t detail) noexcept;
     // Latches `code` without a FAULT message (the caller sends one); the console hears of it
@@ -197,9 +225,14 @@ private:
     bool paused_ = false;
     std::uint32_t triggers_ = 0;            // triggers not yet given a frame
     std::int64_t triggerAt_ns_ = 0;         // when the oldest of them came
-    std::uint8_t surveyMask_ = 0;           // bit k: pending trigger k (0 = oldest) is a SURVEY's
+    PendingTrigger pendingTriggers_[kMaxPendingTriggers];  // [0] oldest, triggers_ of them
     std::uint16_t lastSurveyId_ = 0;        // the last survey id given (1..65535, then 1 again)
-    std::uint16_t frameSurveyId_ = 0;       // the frame being processed answers this survey; 0 none
+    std::uint16_t frameSurveyId_ = 0;       // the frame being processed answers this survey (or is
+                                            // a close shot of its bunch); 0 none
+    bool frameCloseShot_ = false;           // the frame being processed is a close shot ...
+    std::uint8_t frameBunch_ = 0;           // ... of this bunch of survey frameSurveyId_
+    std::uint16_t answeredSurvey_ = 0;      // the last survey whose bunch list was sent; 0 none
+    std::uint8_t answeredBunches_ = 0;      // how many bunches it sent
     bool ready_ = false;                    // last value set on the ready line
     bool faultLine_ = false;
     bool linesSet_ = false;                 // the lines were set at least once

@@ -17,9 +17,6 @@ namespace {
 constexpr std::int64_t kLinkRetryNs = 100'000'000;
 // Link failures reach the console at most this often.
 constexpr std::int64_t kLinkReportNs = 1'000'000'000;
-// Triggers the loop keeps while frames are on their way; more are answered BUSY.
-constexpr std::uint32_t kMaxPendingTriggers = 8;
-static_assert(kMaxPendingTriggers <= 8, "FrameLoop::surveyMask_ holds one bit per pending trigger");
 
 }  // namespace
 
@@ -52,9 +49,12 @@ std::uint32_t saturate32(std::uint64_t v) noexcept {
 void FrameLoop::resetControl() noexcept {
     paused_ = false;
     triggers_ = 0;
-    surveyMask_ = 0;
     lastSurveyId_ = 0;
     frameSurveyId_ = 0;
+    frameCloseShot_ = false;
+    frameBunch_ = 0;
+    answeredSurvey_ = 0;
+    answeredBunches_ = 0;
     triggerAt_ns_ = 0;
     ready_ = faultLine_ = linesSet_ = false;
     faultBits_ = 0;
@@ -189,10 +189,14 @@ void FrameLoop::serviceControl() noexcept {
     if (options_.trigger == TriggerKind::kGpio && options_.gpio != nullptr) {
         auto edge = options_.gpio->waitTrigger(0);
         if (edge && *edge == TriggerWait::kTriggered && !paused_ && triggers_ < kMaxPendingTriggers) {
-            // never a survey: SURVEY needs the command trigger mode
+            // never a survey or a close shot: those need the command trigger mode
+            PendingTrigger t;
+            t.at_ns = now;
+            pendingTriggers_[triggers_] = t;
             if (triggers_++ == 0) triggerAt_ns_ = now;
         }
     }
+    expireRequests(now);
     if (link != nullptr && options_.heartbeat_ms > 0 && now >= nextHeartbeat_ns_) {
         nextHeartbeat_ns_ = now + static_cast<std::int64_t>(options_.heartbeat_ms) * 1000000;
         pl_message m{};
@@ -212,7 +216,7 @@ void FrameLoop::handleCommand(const pl_command& c) noexcept {
     clearFault(PL_FAULT_BAD_COMMAND, 0);
     switch (c.command) {
         case PL_CMD_TRIGGER:
-            answer(c, queueTrigger(false));
+            answer(c, queueTrigger(PendingTrigger{}));
             return;
         case PL_CMD_SURVEY: {
             // SELECT_PROFILE bunch_survey + TRIGGER, the frame marked as this survey's answer.
@@ -222,11 +226,16 @@ void FrameLoop::handleCommand(const pl_command& c) noexcept {
                 raiseFault(PL_FAULT_BAD_COMMAND, lastFrameId_, c.command);
                 return;
             }
-            const std::uint8_t result = queueTrigger(true);
+            PendingTrigger t;
+            t.request = Request::kSurvey;
+            const std::uint8_t result = queueTrigger(t);
             if (result == PL_ACK_OK) active_ = survey;
             answer(c, result);
             return;
         }
+        case PL_CMD_CLOSE_SHOT:
+            closeShot(c);
+            return;
         case PL_CMD_SELECT_PROFILE:
             if (const int i = c.arg != PL_PROFILE_NONE ? profileIndex(c.arg) : -1; i >= 0) {
                 active_ = i;
@@ -238,8 +247,7 @@ void FrameLoop::handleCommand(const pl_command& c) noexcept {
             return;
         case PL_CMD_PAUSE:
             paused_ = true;
-            triggers_ = 0;
-            surveyMask_ = 0;
+            triggers_ = 0;  // pending surveys and close shots go with the triggers
             setReady(false);
             answer(c, PL_ACK_OK);
             return;
@@ -270,14 +278,71 @@ int FrameLoop::profileIndex(std::uint8_t id) const noexcept {
     return -1;
 }
 
-std::uint8_t FrameLoop::queueTrigger(bool survey) noexcept {
+std::uint8_t FrameLoop::queueTrigger(const PendingTrigger& t) noexcept {
     if (options_.trigger != TriggerKind::kCommand || paused_) {
         return PL_ACK_REFUSED;  // free_run or gpio mode, or paused: not acted on
     }
     if (triggers_ >= kMaxPendingTriggers) return PL_ACK_BUSY;
-    if (survey) surveyMask_ = static_cast<std::uint8_t>(surveyMask_ | (1u << triggers_));
-    if (triggers_++ == 0) triggerAt_ns_ = monotonicNs();
+    const std::int64_t now = monotonicNs();
+    pendingTriggers_[triggers_] = t;
+    pendingTriggers_[triggers_].at_ns = now;
+    if (triggers_++ == 0) triggerAt_ns_ = now;
     return PL_ACK_OK;
+}
+
+FrameLoop::PendingTrigger FrameLoop::popTrigger() noexcept {
+    const PendingTrigger t = pendingTriggers_[0];
+    for (std::uint32_t i = 1; i < triggers_; ++i) pendingTriggers_[i - 1] = pendingTriggers_[i];
+    --triggers_;
+    return t;
+}
+
+// SELECT_PROFILE stem_close + TRIGGER for one bunch of the last survey sent: the frame goes out
+// with that survey id and bunch index. A bunch that survey did not send (another survey, an
+// index past its list) is refused with FAULT unknown_bunch, never left waiting.
+void FrameLoop::closeShot(const pl_command& c) noexcept {
+    if (profileIndex(PL_PROFILE_STEM_CLOSE) < 0) {
+        answer(c, PL_ACK_REFUSED);  // no stem_close profile configured
+        raiseFault(PL_FAULT_BAD_COMMAND, lastFrameId_, c.command);
+        return;
+    }
+    if (answeredSurvey_ == 0 || c.survey_id != answeredSurvey_ || c.arg >= answeredBunches_) {
+        answer(c, PL_ACK_BAD_ARGUMENT);
+        writeText("pickline: CLOSE_SHOT of bunch %u of survey %u refused: the last survey sent is %u "
+                  "with %u bunches\n",
+                  c.arg, c.survey_id, answeredSurvey_, answeredBunches_);
+        raiseFault(PL_FAULT_UNKNOWN_BUNCH, lastFrameId_, c.survey_id);
+        return;
+    }
+    clearFault(PL_FAULT_UNKNOWN_BUNCH, 0);
+    PendingTrigger t;
+    t.request = Request::kCloseShot;
+    t.survey = c.survey_id;
+    t.bunch = c.arg;
+    answer(c, queueTrigger(t));
+}
+
+void FrameLoop::expireRequests(std::int64_t now_ns) noexcept {
+    if (options_.requestTimeout_ms <= 0) return;
+    const std::int64_t limit = static_cast<std::int64_t>(options_.requestTimeout_ms) * 1000000;
+    std::uint32_t kept = 0;
+    for (std::uint32_t i = 0; i < triggers_; ++i) {
+        const PendingTrigger& t = pendingTriggers_[i];
+        if (t.request == Request::kFrame || now_ns - t.at_ns <= limit) {
+            pendingTriggers_[kept++] = t;
+            continue;
+        }
+        const bool survey = t.request == Request::kSurvey;
+        writeText("pickline: fault request_timeout (warning): %s got no frame in %d ms; dropped\n",
+                  survey ? "a SURVEY" : "a CLOSE_SHOT", options_.requestTimeout_ms);
+        // detail: the command; the controller knows which of its requests is still unanswered
+        raiseFault(PL_FAULT_REQUEST_TIMEOUT, lastFrameId_,
+                   survey ? std::uint16_t{PL_CMD_SURVEY} : std::uint16_t{PL_CMD_CLOSE_SHOT});
+    }
+    if (kept != triggers_ && kept > 0 && pendingTriggers_[0].at_ns > triggerAt_ns_) {
+        triggerAt_ns_ = pendingTriggers_[0].at_ns;
+    }
+    triggers_ = kept;
 }
 
 void FrameLoop::answer(const pl_command& c, std::uint8_t result) noexcept {

@@ -215,6 +215,7 @@ void fillLoopOptions(Program& p) {
     o.trigger = c.trigger;
     o.heartbeat_ms = c.link.heartbeat_ms;
     o.frameTimeout_ms = c.camera.frameTimeout_ms;
+    o.requestTimeout_ms = c.link.request_timeout_ms;
 }
 
 // The link to the end-effector controller from [link]; opened before the loop so that a missing

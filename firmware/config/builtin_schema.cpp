@@ -170,6 +170,10 @@ constexpr KeySpec kLinkKeys[] = {
                                    "well under a 33 ms frame"),
     numberKey<&K::heartbeat_ms>("heartbeat_ms", 0, 60000, "ms", "HEARTBEAT period; 0: none",
                                 "1 Hz, a controller's usual watchdog"),
+    numberKey<&K::request_timeout_ms>("request_timeout_ms", 0, 60000, "ms",
+                                      "a SURVEY or CLOSE_SHOT still without its frame after this "
+                                      "long is dropped with FAULT request_timeout; 0: never",
+                                      "two camera frame timeouts"),
     stringKey<&K::profiles>("profiles", 255,
                             "more profiles SELECT_PROFILE may switch to, comma-separated "
                             "(\"inspect,litchi_branch\"); configured at start-up with "

@@ -83,6 +83,7 @@ struct LinkConfig {
     std::string canLogPath;           // can_log: candump-format file ("-": standard output)
     int writeTimeout_ms = 5;          // a message the link cannot take in this time is dropped (counted)
     int heartbeat_ms = 1000;          // HEARTBEAT period; 0: none
+    int request_timeout_ms = 2000;    // a SURVEY or CLOSE_SHOT without a frame this long: REQUEST_TIMEOUT
     std::string profiles;             // more profiles SELECT_PROFILE may switch to ("a,b"), besides pipeline.profile
 };
 

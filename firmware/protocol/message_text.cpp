@@ -23,7 +23,7 @@ const char* faultCodeName(std::uint16_t code) noexcept {
     static const char* const kNames[] = {"none", "camera_timeout", "camera_lost", "bad_frame",
                                          "pipeline", "capacity", "link_write", "link_bus_off",
                                          "config", "model", "frame_dropped", "bad_command",
-                                         "link_peer_lost"};
+                                         "link_peer_lost", "unknown_bunch", "request_timeout"};
     return code < sizeof kNames / sizeof kNames[0] ? kNames[code] : "unknown";
 }
 
@@ -36,6 +36,7 @@ const char* commandName(std::uint8_t command) noexcept {
         case PL_CMD_CLEAR_FAULTS: return "clear_faults";
         case PL_CMD_PING: return "ping";
         case PL_CMD_SURVEY: return "survey";
+        case PL_CMD_CLOSE_SHOT: return "close_shot";
         default: return "unknown";
     }
 }
@@ -78,6 +79,11 @@ std::size_t describeMessage(const pl_message& m, char* out, std::size_t capacity
         case PL_MSG_COMMAND:
             n = std::snprintf(out, capacity, "COMMAND %s arg=%u token=%u", commandName(m.u.command.command),
                               m.u.command.arg, m.u.command.token);
+            if (m.u.command.survey_id != 0 && n >= 0 && static_cast<std::size_t>(n) < capacity) {
+                const int more = std::snprintf(out + n, capacity - static_cast<std::size_t>(n), " survey=%u",
+                                               m.u.command.survey_id);
+                n = more < 0 ? more : n + more;
+            }
             break;
         case PL_MSG_ACK:
             n = std::snprintf(out, capacity, "ACK %s result=%u token=%u", commandName(m.u.ack.command),
@@ -101,6 +107,13 @@ std::size_t describeMessage(const pl_message& m, char* out, std::size_t capacity
                               "FRAME %u %s profile=%s t=%ums lines=%u fruits=%u bunches=%u latency=%ums survey=%u",
                               f.frame_id, f.status < 3 ? kStatus[f.status] : "unknown", profileName(f.profile),
                               f.t_ms, f.line_count, f.fruit_count, f.bunch_count, f.latency_ms, f.survey_id);
+            if (f.profile == PL_PROFILE_STEM_CLOSE && f.survey_id != 0 && n >= 0 &&
+                static_cast<std::size_t>(n) < capacity) {
+                // a close shot: the bunch of that survey it looked at
+                const int more = std::snprintf(out + n, capacity - static_cast<std::size_t>(n), " bunch=%u",
+                                               f.bunch_index);
+                n = more < 0 ? more : n + more;
+            }
             break;
         }
         case PL_MSG_LINE: {

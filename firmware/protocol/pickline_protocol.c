@@ -1,4 +1,4 @@
-/* pickline wire protocol, version 2: encoder and decoder. See pickline_protocol.h. */
+/* pickline wire protocol, version 3: encoder and decoder. See pickline_protocol.h. */
 #include "pickline_protocol.h"
 
 /* ---- little-endian field access ---- */
@@ -38,13 +38,20 @@ size_t pl_message_groups(uint8_t type) {
 }
 
 /* Bytes used per type (the layouts below); the rest of the last group is reserved. */
-static const uint8_t kUsedBytes[PL_MSG_TYPE_COUNT] = {12, 4, 4, 24, 16, 34, 23, 59};
+static const uint8_t kUsedBytes[PL_MSG_TYPE_COUNT] = {12, 6, 4, 24, 17, 34, 23, 59};
 
 size_t pl_message_used_bytes(uint8_t type) {
     return type < PL_MSG_TYPE_COUNT ? kUsedBytes[type] : 0u;
 }
 
 pl_ack_result pl_command_check(const pl_command* c) {
+    if (c->command == PL_CMD_CLOSE_SHOT) {
+        return c->survey_id != 0u ? PL_ACK_OK : PL_ACK_BAD_ARGUMENT;
+    }
+    if (c->survey_id != 0u) {
+        return c->command >= PL_CMD_TRIGGER && c->command <= PL_CMD_SURVEY ? PL_ACK_BAD_ARGUMENT
+                                                                           : PL_ACK_UNKNOWN_COMMAND;
+    }
     switch (c->command) {
         case PL_CMD_SELECT_PROFILE:
             return c->arg >= PL_PROFILE_LITCHI_BRANCH && c->arg <= PL_PROFILE_INSPECT
@@ -84,6 +91,7 @@ int pl_encode_payload(const pl_message* m, uint8_t* out, size_t capacity) {
             g[0][0] = m->u.command.command;
             g[0][1] = m->u.command.arg;
             put16(g[0] + 2, m->u.command.token);
+            put16(g[0] + 4, m->u.command.survey_id);
             break;
         case PL_MSG_ACK:
             g[0][0] = m->u.ack.command;
@@ -111,6 +119,7 @@ int pl_encode_payload(const pl_message* m, uint8_t* out, size_t capacity) {
             g[2][0] = m->u.frame.bunch_count;
             g[2][1] = m->u.frame.latency_ms;
             put16(g[2] + 2, m->u.frame.survey_id);
+            g[2][4] = m->u.frame.bunch_index;
             break;
         case PL_MSG_LINE:
             putVec(g[0], m->u.line.p0);
@@ -187,6 +196,7 @@ int pl_decode_payload(uint8_t type, const uint8_t* in, size_t length, pl_message
             m->u.command.command = g[0][0];
             m->u.command.arg = g[0][1];
             m->u.command.token = get16(g[0] + 2);
+            m->u.command.survey_id = get16(g[0] + 4);
             break;
         case PL_MSG_ACK:
             m->u.ack.command = g[0][0];
@@ -216,6 +226,7 @@ int pl_decode_payload(uint8_t type, const uint8_t* in, size_t length, pl_message
             m->u.frame.bunch_count = g[2][0];
             m->u.frame.latency_ms = g[2][1];
             m->u.frame.survey_id = get16(g[2] + 2);
+            m->u.frame.bunch_index = g[2][4];
             if (m->u.frame.status > PL_FRAME_PARTIAL) return PL_E_VALUE;
             break;
         case PL_MSG_LINE:

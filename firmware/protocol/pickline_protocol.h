@@ -1,5 +1,5 @@
 /*
- * pickline wire protocol, version 2: what the perception unit and the end-effector controller
+ * pickline wire protocol, version 3: what the perception unit and the end-effector controller
  * say to each other over CAN (classic or FD) or a serial line.
  *
  * Dependency-free C99 (stdint.h, stddef.h only): an STM32-class controller compiles this header
@@ -22,6 +22,10 @@
  * Version 2 (from 1): the SURVEY command, FRAME's survey_id, and BUNCH grown from 5 to 10 groups
  * (survey id, robot-frame approach, PCA-oriented box). A version-1 peer refuses version-2 serial
  * frames (PL_E_VERSION) and a 10-group BUNCH on CAN (PL_E_LENGTH).
+ * Version 3 (from 2): the CLOSE_SHOT command, COMMAND's survey_id (bytes 4-5, zero for every
+ * other command), FRAME's bunch_index, and the faults UNKNOWN_BUNCH and REQUEST_TIMEOUT. A
+ * version-2 peer refuses version-3 serial frames (PL_E_VERSION) and, on CAN, a COMMAND or FRAME
+ * whose new bytes are not zero (PL_E_VALUE: reserved bytes must be zero).
  */
 #ifndef PICKLINE_PROTOCOL_H
 #define PICKLINE_PROTOCOL_H
@@ -33,7 +37,7 @@
 extern "C" {
 #endif
 
-#define PL_PROTOCOL_VERSION 2u
+#define PL_PROTOCOL_VERSION 3u
 #define PL_GROUP_BYTES 6u
 #define PL_MAX_GROUPS 10u  /* CAN FD: 2 + 10 * 6 = 62 bytes in a 64-byte frame */
 #define PL_MAX_PAYLOAD (PL_GROUP_BYTES * PL_MAX_GROUPS)
@@ -77,7 +81,9 @@ typedef enum {
     PL_CMD_RESUME = 4,
     PL_CMD_CLEAR_FAULTS = 5,
     PL_CMD_PING = 6,
-    PL_CMD_SURVEY = 7          /* select bunch_survey, process the next frame, send its bunches */
+    PL_CMD_SURVEY = 7,         /* select bunch_survey, process the next frame, send its bunches */
+    PL_CMD_CLOSE_SHOT = 8      /* arg: bunch index, survey_id: its survey; select stem_close,
+                                  process the next frame, send its point + line */
 } pl_command_code;
 
 typedef enum {
@@ -112,7 +118,9 @@ typedef enum {
     PL_FAULT_MODEL = 9,
     PL_FAULT_FRAME_DROPPED = 10,
     PL_FAULT_BAD_COMMAND = 11,
-    PL_FAULT_LINK_PEER_LOST = 12  /* the serial peer hung up (or its device vanished) */
+    PL_FAULT_LINK_PEER_LOST = 12, /* the serial peer hung up (or its device vanished) */
+    PL_FAULT_UNKNOWN_BUNCH = 13,  /* CLOSE_SHOT named a bunch the last survey did not send */
+    PL_FAULT_REQUEST_TIMEOUT = 14 /* a SURVEY or CLOSE_SHOT got no frame in link.request_timeout_ms */
 } pl_fault_code;
 
 typedef struct { int16_t x, y, z; } pl_vec3;  /* 0.1 mm, or 1e-4 for unit vectors */
@@ -134,6 +142,7 @@ typedef struct {
     uint8_t command;      /* pl_command_code */
     uint8_t arg;
     uint16_t token;       /* echoed in the ack */
+    uint16_t survey_id;   /* CLOSE_SHOT: the survey whose bunch `arg` is (1..65535); 0 otherwise */
 } pl_command;
 
 typedef struct {
@@ -166,7 +175,10 @@ typedef struct {
     uint8_t fruit_count;
     uint8_t bunch_count;  /* packed with line/fruit counts in group 1 */
     uint8_t latency_ms;   /* capture to send, saturating at 255 */
-    uint16_t survey_id;   /* the SURVEY this frame answers (1..65535), 0 for any other frame */
+    uint16_t survey_id;   /* the SURVEY this frame answers, or the survey of the bunch a
+                             CLOSE_SHOT names (1..65535); 0 for any other frame */
+    uint8_t bunch_index;  /* a close shot's frame (profile stem_close, survey_id not 0): the
+                             bunch's index in that survey; 0 for any other frame */
 } pl_frame;
 
 typedef struct {

@@ -43,10 +43,10 @@ Bytes readBytes(const fs::path& p) {
     return Bytes(s.begin(), s.end());
 }
 
-pl_message command(std::uint8_t code, std::uint8_t arg, std::uint16_t token) {
+pl_message command(std::uint8_t code, std::uint8_t arg, std::uint16_t token, std::uint16_t survey = 0) {
     pl_message m{};
     m.type = PL_MSG_COMMAND;
-    m.u.command = {code, arg, token};
+    m.u.command = {code, arg, token, survey};
     return m;
 }
 
@@ -58,6 +58,7 @@ std::vector<pl_message> everyType() {
     m.u.fault = {PL_FAULT_CAMERA_TIMEOUT, 1, 2, 3, 1234, 5};
     out.push_back(m);
     out.push_back(command(PL_CMD_SELECT_PROFILE, PL_PROFILE_LITCHI_BRANCH, 0x1234));
+    out.push_back(command(PL_CMD_CLOSE_SHOT, 2, 0x1235, 77));
     m = pl_message{};
     m.type = PL_MSG_ACK;
     m.u.ack = {PL_CMD_PING, PL_ACK_OK, 7};
@@ -68,7 +69,9 @@ std::vector<pl_message> everyType() {
     out.push_back(m);
     m = pl_message{};
     m.type = PL_MSG_FRAME;
-    m.u.frame = {42, PL_FRAME_OK, 1, 1400, 2, 0, 0, 12, 0};
+    m.u.frame = {42, PL_FRAME_OK, 1, 1400, 2, 0, 0, 12, 0, 0};
+    out.push_back(m);
+    m.u.frame = {43, PL_FRAME_OK, PL_PROFILE_STEM_CLOSE, 1433, 1, 0, 0, 20, 77, 2};
     out.push_back(m);
     m = pl_message{};
     m.type = PL_MSG_LINE;

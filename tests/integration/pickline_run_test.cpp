@@ -221,10 +221,10 @@ struct PtyController {
         if (master >= 0) ::close(master);
         if (slave >= 0) ::close(slave);
     }
-    void command(std::uint8_t code, std::uint16_t token) {
+    void command(std::uint8_t code, std::uint16_t token, std::uint8_t arg = 0, std::uint16_t survey = 0) {
         pl_message m{};
         m.type = PL_MSG_COMMAND;
-        m.u.command = {code, 0, token};
+        m.u.command = {code, arg, token, survey};
         std::uint8_t frame[PL_SERIAL_MAX_FRAME];
         const int n = pl_serial_encode(&m, seq++, frame, sizeof frame);
         ASSERT_GT(n, 0);

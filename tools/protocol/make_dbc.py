@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes firmware/protocol/pickline.dbc: the CAN view of the pickline wire protocol, version 2.
+"""Writes firmware/protocol/pickline.dbc: the CAN view of the pickline wire protocol, version 3.
 
 The layout is the one of firmware/protocol/pickline_protocol.h: a message is a payload of
 6-byte groups. Classic CAN sends one group per frame, [seq, part << 4 | count - 1, group];
@@ -23,7 +23,8 @@ MESSAGES = [
          ("severity", 3, 8, False, 1, ""), ("count", 4, 16, False, 1, "")],
         [("frame_id", 0, 32, False, 1, ""), ("detail", 4, 16, False, 1, "")]]),
     ("COMMAND", 0x01, [
-        [("command", 0, 8, False, 1, ""), ("arg", 1, 8, False, 1, ""), ("token", 2, 16, False, 1, "")]]),
+        [("command", 0, 8, False, 1, ""), ("arg", 1, 8, False, 1, ""), ("token", 2, 16, False, 1, ""),
+         ("survey_id", 4, 16, False, 1, "")]]),
     ("ACK", 0x02, [
         [("command", 0, 8, False, 1, ""), ("result", 1, 8, False, 1, ""), ("token", 2, 16, False, 1, "")]]),
     ("HEARTBEAT", 0x03, [
@@ -35,7 +36,7 @@ MESSAGES = [
         [("frame_id", 0, 32, False, 1, ""), ("status", 4, 8, False, 1, ""), ("profile", 5, 8, False, 1, "")],
         [("t_ms", 0, 32, False, 1, "ms"), ("line_count", 4, 8, False, 1, ""), ("fruit_count", 5, 8, False, 1, "")],
         [("bunch_count", 0, 8, False, 1, ""), ("latency_ms", 1, 8, False, 1, "ms"),
-         ("survey_id", 2, 16, False, 1, "")]]),
+         ("survey_id", 2, 16, False, 1, ""), ("bunch_index", 4, 8, False, 1, "")]]),
     ("LINE", 0x05, [
         vec("p0", 0.1, "mm"), vec("p1", 0.1, "mm"), vec("pick", 0.1, "mm"), vec("dir", 0.0001, ""),
         [("frame_id", 0, 32, False, 1, ""), ("index", 4, 8, False, 1, ""), ("ref", 5, 8, False, 1, "")],
@@ -68,9 +69,14 @@ COMMENTS = {
         ("survey_id", "the SURVEY this list answers (1..65535, 0 none); (survey_id, index) names a bunch"),
         ("flags", "bit 0: no robot-frame approach; bit 1: robot-frame approach clipped"),
     ],
-    "FRAME": [("survey_id", "the SURVEY this frame answers (1..65535), 0 for any other frame")],
+    "FRAME": [("survey_id", "the SURVEY this frame answers, or the survey of the bunch a CLOSE_SHOT "
+                            "names (1..65535); 0 for any other frame"),
+              ("bunch_index", "a close shot's frame (profile 5 stem_close, survey_id not 0): the bunch's "
+                              "index in that survey; 0 otherwise")],
     "COMMAND": [("command", "pl_command_code: 1 trigger, 2 select_profile, 3 pause, 4 resume, "
-                            "5 clear_faults, 6 ping, 7 survey")],
+                            "5 clear_faults, 6 ping, 7 survey, 8 close_shot"),
+                ("arg", "select_profile: pl_profile; close_shot: the bunch's index in its survey; else 0"),
+                ("survey_id", "close_shot: the survey the bunch belongs to (1..65535); 0 for every other command")],
 }
 
 SENDER = {"COMMAND": "Controller"}
@@ -78,7 +84,8 @@ SENDER = {"COMMAND": "Controller"}
 # pl_fault_code in pickline_protocol.h
 FAULT_CODES = [(0, "none"), (1, "camera_timeout"), (2, "camera_lost"), (3, "bad_frame"), (4, "pipeline"),
                (5, "capacity"), (6, "link_write"), (7, "link_bus_off"), (8, "config"), (9, "model"),
-               (10, "frame_dropped"), (11, "bad_command"), (12, "link_peer_lost")]
+               (10, "frame_dropped"), (11, "bad_command"), (12, "link_peer_lost"), (13, "unknown_bunch"),
+               (14, "request_timeout")]
 
 
 def fmt(x):
@@ -98,7 +105,7 @@ def signal(name, start_bit, bits, signed, scale, unit, mux=""):
 
 
 def build(base):
-    out = ['VERSION "pickline protocol 2"', "", "NS_ :", "", "BS_:", "", "BU_: Perception Controller", ""]
+    out = ['VERSION "pickline protocol 3"', "", "NS_ :", "", "BS_:", "", "BU_: Perception Controller", ""]
     fd_ids = []
     for name, offset, groups in MESSAGES:
         sender = SENDER.get(name, "Perception")
@@ -128,7 +135,7 @@ def build(base):
             for fname, byte, bits, signed, scale, unit in fields:
                 out.append(signal(fname, 16 + 8 * (6 * g + byte), bits, signed, scale, unit, cmd))
         out.append("")
-    out.append('CM_ "pickline wire protocol version 2; see firmware/protocol/pickline_protocol.h";')
+    out.append('CM_ "pickline wire protocol version 3; see firmware/protocol/pickline_protocol.h";')
     for name, offset, _ in MESSAGES:
         for fd in (0, FD_OFFSET):
             for sig, text in COMMENTS.get(name, []):

@@ -46,8 +46,8 @@ public:
         return {};
     }
 
-    void command(std::uint8_t code, std::uint8_t arg, std::uint16_t token) {
-        inbox.push_back(pl_command{code, arg, token});
+    void command(std::uint8_t code, std::uint8_t arg, std::uint16_t token, std::uint16_t survey = 0) {
+        inbox.push_back(pl_command{code, arg, token, survey});
     }
     std::vector<pl_message> ofType(std::uint8_t type) const {
         std::vector<pl_message> out;

@@ -403,7 +403,7 @@ TEST(SerialPeerFault, ControllerThatHangsUpAndReturnsIsServedAgain) {
     ASSERT_TRUE(port);
     pl_message ping{};
     ping.type = PL_MSG_COMMAND;
-    ping.u.command = {PL_CMD_PING, 0, 0x4242};
+    ping.u.command = {PL_CMD_PING, 0, 0x4242, 0};
     std::array<std::uint8_t, PL_SERIAL_MAX_FRAME> frame{};
     const int n = pl_serial_encode(&ping, 1, frame.data(), frame.size());
     ASSERT_GT(n, 0);

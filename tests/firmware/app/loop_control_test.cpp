@@ -76,6 +76,27 @@ public:
     RigidTransform robotFromCamera;
 };
 
+// The close shot's output without its segmenter: one positioning line, its top end the picking point.
+class OneLineStemProfile final : public Profile {
+public:
+    const char* name() const noexcept override { return "stem_close"; }
+    unsigned outputs() const noexcept override { return kTargetLines; }
+    bool needsLabels() const noexcept override { return false; }
+    Status configure(const Config&, const Calibration&, Arena&) override { return {}; }
+    Status process(const RgbdFrame&, ConstLabelView, FrameTargets& targets, StageTimer& timer) noexcept override {
+        PickingLine l;
+        l.p0_mm = Eigen::Vector3f(10.0f, 40.0f, 130.0f);
+        l.p1_mm = Eigen::Vector3f(12.0f, -20.0f, 128.0f);
+        l.pickingPoint_mm = l.p1_mm;
+        l.direction = (l.p1_mm - l.p0_mm).normalized();
+        l.confidence = 0.9f;
+        l.support = 60;
+        (void)targets.lines.push(l);
+        timer.record("stem", 1);
+        return {};
+    }
+};
+
 // A replay whose camera can be unplugged: grab() then fails as a live source does.
 class UnpluggableSource final : public CameraSource {
 public:
@@ -327,6 +348,169 @@ TEST_F(LoopControlTest, SurveyWithoutTheSurveyProfileIsRefused) {
     EXPECT_EQ(faults.back().u.fault.detail, PL_CMD_SURVEY);
 }
 
+// The close half: CLOSE_SHOT names a bunch of the last survey by (survey id, index); stem_close
+// takes the next frame, and FRAME names the survey and the bunch before the line.
+TEST_F(LoopControlTest, CloseShotAnswersWithTheLineOfTheNamedBunch) {
+    TwoBunchSurveyProfile survey;
+    OneLineStemProfile stem;
+    options_.trigger = TriggerKind::kCommand;
+    start({&inspect_, &survey, &stem});
+    captureAll();
+    link_.command(PL_CMD_SURVEY, 0, 1);
+    loop_->serviceControl();
+    ASSERT_EQ(processAll(), 1);
+    link_.sent.clear();
+    link_.command(PL_CMD_CLOSE_SHOT, 1, 0x0C05, 1);  // bunch 1 (the second in picking order) of survey 1
+    loop_->serviceControl();
+    EXPECT_EQ(link_.lastAck().command, PL_CMD_CLOSE_SHOT);
+    EXPECT_EQ(link_.lastAck().result, PL_ACK_OK);
+    EXPECT_EQ(link_.lastAck().token, 0x0C05);
+    {
+        test::AllocationGuard guard;
+        EXPECT_EQ(processAll(), 1);
+        EXPECT_EQ(guard.total(), 0u);
+    }
+    EXPECT_STREQ(loop_->activeProfile().name(), "stem_close");
+    ASSERT_GE(link_.sent.size(), 3u);
+    EXPECT_EQ(link_.sent[0].type, PL_MSG_ACK);
+    ASSERT_EQ(link_.sent[1].type, PL_MSG_FRAME);
+    const pl_frame& f = link_.sent[1].u.frame;
+    EXPECT_EQ(f.profile, PL_PROFILE_STEM_CLOSE);
+    EXPECT_EQ(f.survey_id, 1);
+    EXPECT_EQ(f.bunch_index, 1);
+    EXPECT_EQ(f.line_count, 1);
+    EXPECT_EQ(f.bunch_count, 0);
+    ASSERT_EQ(link_.sent[2].type, PL_MSG_LINE);
+    EXPECT_EQ(link_.sent[2].u.line.frame_id, f.frame_id);
+    EXPECT_EQ(link_.sent[2].u.line.pick.y, -200);  // the top end, 0.1 mm
+    EXPECT_EQ(link_.sent[2].u.line.pick.z, 1280);
+    // Both bunches of that survey may be asked for, in any order and again.
+    link_.command(PL_CMD_CLOSE_SHOT, 0, 2, 1);
+    link_.command(PL_CMD_CLOSE_SHOT, 1, 3, 1);
+    loop_->serviceControl();
+    EXPECT_EQ(processAll(), 2);
+    const auto frames = link_.ofType(PL_MSG_FRAME);
+    ASSERT_EQ(frames.size(), 3u);
+    EXPECT_EQ(frames[1].u.frame.bunch_index, 0);
+    EXPECT_EQ(frames[2].u.frame.bunch_index, 1);
+    // A plain trigger after it: stem_close stays selected, the frame names no survey.
+    link_.command(PL_CMD_TRIGGER, 0, 4);
+    loop_->serviceControl();
+    EXPECT_EQ(processAll(), 1);
+    EXPECT_EQ(link_.ofType(PL_MSG_FRAME).back().u.frame.survey_id, 0);
+    EXPECT_EQ(link_.ofType(PL_MSG_FRAME).back().u.frame.bunch_index, 0);
+    EXPECT_EQ(loop_->faultBits(), 0u);
+}
+
+// A bunch the last survey did not send is refused at once with a fault that names the survey
+// asked for; the next close shot accepted clears it.
+TEST_F(LoopControlTest, CloseShotOfAnUnknownBunchIsAFaultNotAWait) {
+    TwoBunchSurveyProfile survey;
+    OneLineStemProfile stem;
+    options_.trigger = TriggerKind::kCommand;
+    start({&inspect_, &survey, &stem});
+    captureAll();
+    const auto expectRefused = [&](std::uint8_t index, std::uint16_t surveyId) {
+        link_.sent.clear();
+        link_.command(PL_CMD_CLOSE_SHOT, index, 0x99, surveyId);
+        loop_->serviceControl();
+        EXPECT_EQ(link_.lastAck().result, PL_ACK_BAD_ARGUMENT) << int{index} << " of " << surveyId;
+        const auto faults = link_.ofType(PL_MSG_FAULT);
+        ASSERT_EQ(faults.size(), 1u);
+        EXPECT_EQ(faults[0].u.fault.code, PL_FAULT_UNKNOWN_BUNCH);
+        EXPECT_EQ(faults[0].u.fault.active, 1);
+        EXPECT_EQ(faults[0].u.fault.detail, surveyId);
+        EXPECT_EQ(processAll(), 0);  // nothing waits for a frame
+    };
+    expectRefused(0, 1);  // no survey yet
+    link_.command(PL_CMD_SURVEY, 0, 1);
+    loop_->serviceControl();
+    ASSERT_EQ(processAll(), 1);  // survey 1: two bunches
+    expectRefused(2, 1);         // past its list
+    expectRefused(0, 2);         // a survey that was never sent
+    EXPECT_NE(loop_->faultBits() & PL_FAULT_BIT(PL_FAULT_UNKNOWN_BUNCH), 0u);
+    EXPECT_NE(console().find("CLOSE_SHOT of bunch 0 of survey 2 refused: the last survey sent is 1 with 2 bunches"),
+              std::string::npos)
+        << console();
+    link_.sent.clear();
+    link_.command(PL_CMD_CLOSE_SHOT, 1, 5, 1);
+    loop_->serviceControl();
+    EXPECT_EQ(link_.lastAck().result, PL_ACK_OK);
+    EXPECT_EQ(loop_->faultBits() & PL_FAULT_BIT(PL_FAULT_UNKNOWN_BUNCH), 0u);
+    const auto cleared = link_.ofType(PL_MSG_FAULT);
+    ASSERT_EQ(cleared.size(), 1u);
+    EXPECT_EQ(cleared[0].u.fault.code, PL_FAULT_UNKNOWN_BUNCH);
+    EXPECT_EQ(cleared[0].u.fault.active, 0);
+    EXPECT_EQ(processAll(), 1);
+    // A newer survey replaces the list: survey 1's bunches are unknown from then on.
+    link_.command(PL_CMD_SURVEY, 0, 6);
+    loop_->serviceControl();
+    ASSERT_EQ(processAll(), 1);
+    expectRefused(0, 1);
+}
+
+TEST_F(LoopControlTest, CloseShotWithoutTheStemProfileIsRefused) {
+    TwoBunchSurveyProfile survey;
+    options_.trigger = TriggerKind::kCommand;
+    start({&inspect_, &survey});
+    captureAll();
+    link_.command(PL_CMD_SURVEY, 0, 1);
+    loop_->serviceControl();
+    ASSERT_EQ(processAll(), 1);
+    link_.sent.clear();
+    link_.command(PL_CMD_CLOSE_SHOT, 0, 0x31, 1);
+    loop_->serviceControl();
+    EXPECT_EQ(link_.lastAck().result, PL_ACK_REFUSED);
+    const auto faults = link_.ofType(PL_MSG_FAULT);
+    ASSERT_EQ(faults.size(), 1u);
+    EXPECT_EQ(faults[0].u.fault.code, PL_FAULT_BAD_COMMAND);
+    EXPECT_EQ(faults[0].u.fault.detail, PL_CMD_CLOSE_SHOT);
+    EXPECT_EQ(processAll(), 0);
+    EXPECT_STREQ(loop_->activeProfile().name(), "bunch_survey");
+}
+
+// A request the camera gives no frame for is not waited for forever: after
+// link.request_timeout_ms it is dropped and FAULT request_timeout names the command; plain
+// triggers keep waiting. The next request answered clears the fault.
+TEST_F(LoopControlTest, RequestsWithoutAFrameTimeOut) {
+    TwoBunchSurveyProfile survey;
+    OneLineStemProfile stem;
+    options_.trigger = TriggerKind::kCommand;
+    options_.requestTimeout_ms = 40;
+    start({&inspect_, &survey, &stem});
+    ASSERT_EQ(loop_->captureStep(1000), CaptureStep::kHandedOver);
+    link_.command(PL_CMD_SURVEY, 0, 1);
+    loop_->serviceControl();
+    ASSERT_EQ(processAll(), 1);  // survey 1, answered
+    link_.sent.clear();
+    link_.command(PL_CMD_CLOSE_SHOT, 0, 2, 1);  // no frame captured for it
+    link_.command(PL_CMD_TRIGGER, 0, 3);
+    loop_->serviceControl();
+    EXPECT_EQ(processAll(), 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(60));
+    loop_->serviceControl();
+    auto faults = link_.ofType(PL_MSG_FAULT);
+    ASSERT_EQ(faults.size(), 1u);
+    EXPECT_EQ(faults[0].u.fault.code, PL_FAULT_REQUEST_TIMEOUT);
+    EXPECT_EQ(faults[0].u.fault.active, 1);
+    EXPECT_EQ(faults[0].u.fault.detail, PL_CMD_CLOSE_SHOT);
+    EXPECT_NE(console().find("a CLOSE_SHOT got no frame in 40 ms; dropped"), std::string::npos) << console();
+    // The close shot is gone; the plain trigger still takes the next frame.
+    ASSERT_EQ(loop_->captureStep(1000), CaptureStep::kHandedOver);
+    EXPECT_EQ(processAll(), 1);
+    EXPECT_EQ(link_.ofType(PL_MSG_FRAME).back().u.frame.survey_id, 0);
+    EXPECT_NE(loop_->faultBits() & PL_FAULT_BIT(PL_FAULT_REQUEST_TIMEOUT), 0u);
+    link_.command(PL_CMD_CLOSE_SHOT, 1, 4, 1);
+    loop_->serviceControl();
+    ASSERT_EQ(loop_->captureStep(1000), CaptureStep::kHandedOver);
+    EXPECT_EQ(processAll(), 1);
+    EXPECT_EQ(link_.ofType(PL_MSG_FRAME).back().u.frame.bunch_index, 1);
+    EXPECT_EQ(loop_->faultBits() & PL_FAULT_BIT(PL_FAULT_REQUEST_TIMEOUT), 0u);
+    faults = link_.ofType(PL_MSG_FAULT);
+    EXPECT_EQ(faults.back().u.fault.code, PL_FAULT_REQUEST_TIMEOUT);
+    EXPECT_EQ(faults.back().u.fault.active, 0);
+}
+
 TEST_F(LoopControlTest, SurveyFollowsTheTriggerModeRules) {
     TwoBunchSurveyProfile survey;
     start({&inspect_, &survey});  // free_run: triggers are not the controller's
@@ -527,9 +711,10 @@ TEST_F(LoopControlTest, SurveysAndTheirBunchListsAllocateNothing) {
 
 // Every command the wire can carry (each code 0..255 with each argument 0..255) reaches the loop
 // through the intake: each is answered with its token, only the known commands with a valid
-// argument are acted on (SURVEY is refused here: no bunch_survey profile), and none of them opens a file, allocates or leaves the loop in a state
-// the protocol does not name. (A command is three bytes: code, argument, token; no command can
-// name a path, and the loop reads no file after start-up.)
+// argument are acted on (SURVEY and CLOSE_SHOT are refused here: no bunch_survey or stem_close
+// profile), and none of them opens a file, allocates or leaves the loop in a state the protocol
+// does not name. (A command is code, argument, token and survey id; no command can name a path,
+// and the loop reads no file after start-up.)
 TEST_F(LoopControlTest, NoCommandOfTheWholeCommandSpaceOpensAFileOrAllocates) {
     OneFruitProfile fruit;
     options_.trigger = TriggerKind::kCommand;

@@ -99,9 +99,9 @@ int main(int argc, char** argv) {
     // A survey's answer: FRAME with its survey id, then a bunch in both frames with its PCA box.
     pl_message frame{};
     frame.type = PL_MSG_FRAME;
-    frame.u.frame = {3001u, PL_FRAME_OK, PL_PROFILE_BUNCH_SURVEY, 5000u, 0, 0, 1, 38, 17};
+    frame.u.frame = {3001u, PL_FRAME_OK, PL_PROFILE_BUNCH_SURVEY, 5000u, 0, 0, 1, 38, 17, 0};
     if (!(*link)->send(frame)) return 1;
-    expect("FRAME", "\"frame_id\": 3001, \"status\": 0, \"profile\": 4, \"t_ms\": 5000, \"line_count\": 0, \"fruit_count\": 0, \"bunch_count\": 1, \"latency_ms\": 38, \"survey_id\": 17");
+    expect("FRAME", "\"frame_id\": 3001, \"status\": 0, \"profile\": 4, \"t_ms\": 5000, \"line_count\": 0, \"fruit_count\": 0, \"bunch_count\": 1, \"latency_ms\": 38, \"survey_id\": 17, \"bunch_index\": 0");
     BunchTarget bunch;
     bunch.boxMin_mm = {-60.0f, -40.5f, 1050.0f};
     bunch.boxMax_mm = {55.0f, 70.0f, 1120.0f};
@@ -137,6 +137,12 @@ int main(int argc, char** argv) {
                       b.fruit_count, b.order, b.survey_id, b.flags);
         expect("BUNCH", buf);
     }
+    // The close shot of that survey's bunch 3: FRAME names the survey and the bunch.
+    pl_message shot{};
+    shot.type = PL_MSG_FRAME;
+    shot.u.frame = {3002u, PL_FRAME_OK, PL_PROFILE_STEM_CLOSE, 5400u, 1, 0, 0, 21, 17, 3};
+    if (!(*link)->send(shot)) return 1;
+    expect("FRAME", "\"frame_id\": 3002, \"status\": 0, \"profile\": 5, \"t_ms\": 5400, \"line_count\": 1, \"fruit_count\": 0, \"bunch_count\": 0, \"latency_ms\": 21, \"survey_id\": 17, \"bunch_index\": 3");
     std::fprintf(json, "\n]\n");
     std::fclose(json);
     return 0;

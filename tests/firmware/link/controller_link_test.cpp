@@ -29,7 +29,7 @@ pl_message heartbeat(std::uint32_t frames) {
 std::vector<std::uint8_t> commandFrame(std::uint8_t code, std::uint16_t token, std::uint8_t arg = 0) {
     pl_message m{};
     m.type = PL_MSG_COMMAND;
-    m.u.command = {code, arg, token};
+    m.u.command = {code, arg, token, 0};
     std::vector<std::uint8_t> out(PL_SERIAL_MAX_FRAME);
     const int n = pl_serial_encode(&m, 1, out.data(), out.size());
     out.resize(static_cast<std::size_t>(n));
@@ -162,12 +162,12 @@ TEST(CommandIntake, AnswersAreBoundedPerPoll) {
     auto handler = [](void* ctx, const pl_command&, std::uint8_t) { ++*static_cast<int*>(ctx); };
     pl_message bad{};
     bad.type = PL_MSG_COMMAND;
-    bad.u.command = {0x99, 0, 1};
+    bad.u.command = {0x99, 0, 1, 0};
     for (int i = 0; i < 10; ++i) intake.take(1, bad, 0, handler, &handled, stats);
     intake.take(PL_E_CRC, pl_message{}, 0, handler, &handled, stats);
     pl_message ping{};
     ping.type = PL_MSG_COMMAND;
-    ping.u.command = {PL_CMD_PING, 0, 2};
+    ping.u.command = {PL_CMD_PING, 0, 2, 0};
     intake.take(1, ping, 0, handler, &handled, stats);
     pl_message notACommand{};
     notACommand.type = PL_MSG_FRAME;  // the controller never sends these

@@ -147,7 +147,7 @@ TEST(TargetEncoding, BunchInCameraAndRobotFrameWithOrientedBox) {
 TEST(TargetEncoding, SurveyCommandAndFrameSurveyIdAreNamed) {
     pl_message c{};
     c.type = PL_MSG_COMMAND;
-    c.u.command = {PL_CMD_SURVEY, 0, 12};
+    c.u.command = {PL_CMD_SURVEY, 0, 12, 0};
     char text[256];
     describeMessage(c, text, sizeof text);
     EXPECT_NE(std::string(text).find("survey"), std::string::npos) << text;

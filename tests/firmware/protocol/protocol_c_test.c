@@ -83,6 +83,16 @@ int main(void) {
     check(got && seq == 6 && back.u.bunch.obb_axis0.x == 10000, "bunch decodes from CAN FD");
     cmd.u.command.command = PL_CMD_SURVEY;
     check(pl_command_check(&cmd.u.command) == PL_ACK_OK, "survey is a command of this version");
+    cmd.u.command.command = PL_CMD_CLOSE_SHOT;
+    cmd.u.command.arg = 4;
+    cmd.u.command.survey_id = 321u;
+    check(pl_command_check(&cmd.u.command) == PL_ACK_OK, "close shot of bunch 4 of survey 321");
+    n = pl_can_encode(&cmd, 7, PL_CAN_DEFAULT_BASE_ID, 0, frames, PL_MAX_GROUPS);
+    got = 0;
+    if (n == 1 && pl_can_decoder_push(&can, &frames[0], &back, &seq) == 1) got = 1;
+    check(got && back.u.command.survey_id == 321u && back.u.command.arg == 4, "close shot round trip on CAN");
+    cmd.u.command.survey_id = 0u;
+    check(pl_command_check(&cmd.u.command) == PL_ACK_BAD_ARGUMENT, "a close shot names its survey");
 
     printf("%d passed, %d failed\n", checks - failures, failures);
     return failures == 0 ? 0 : 1;

@@ -26,7 +26,7 @@ std::vector<pl_message> examples() {
     out.push_back(m);
     m = {};
     m.type = PL_MSG_COMMAND;
-    m.u.command = {PL_CMD_SELECT_PROFILE, PL_PROFILE_GUAVA_POSE, 0x1234};
+    m.u.command = {PL_CMD_CLOSE_SHOT, 17, 0x1234, 0xBEEF};
     out.push_back(m);
     m = {};
     m.type = PL_MSG_ACK;
@@ -38,7 +38,7 @@ std::vector<pl_message> examples() {
     out.push_back(m);
     m = {};
     m.type = PL_MSG_FRAME;
-    m.u.frame = {77u, PL_FRAME_PARTIAL, PL_PROFILE_LITCHI_BRANCH, 2566u, 6, 0, 0, 41, 0xBEEF};
+    m.u.frame = {77u, PL_FRAME_PARTIAL, PL_PROFILE_STEM_CLOSE, 2566u, 6, 0, 0, 41, 0xBEEF, 17};
     out.push_back(m);
     m = {};
     m.type = PL_MSG_LINE;
@@ -216,7 +216,7 @@ TEST(ProtocolSerial, TruncatedFrameAndFloodResynchronise) {
 }
 
 TEST(ProtocolSerial, WrongVersionIsRejected) {
-    ASSERT_EQ(PL_PROTOCOL_VERSION, 2u);
+    ASSERT_EQ(PL_PROTOCOL_VERSION, 3u);
     for (const std::uint8_t version : {std::uint8_t{1}, static_cast<std::uint8_t>(PL_PROTOCOL_VERSION + 1)}) {
         auto f = serialFrame(examples()[0], 1);
         // Re-encode by hand with another version (version 1's peer, or a later one): decode the
@@ -345,12 +345,15 @@ namespace {
 TEST(Protocol, CommandCheckKnowsEveryCommandAndItsArgument) {
     for (std::uint8_t code :
          {PL_CMD_TRIGGER, PL_CMD_PAUSE, PL_CMD_RESUME, PL_CMD_CLEAR_FAULTS, PL_CMD_PING, PL_CMD_SURVEY}) {
-        pl_command c{code, 0, 1};
+        pl_command c{code, 0, 1, 0};
         EXPECT_EQ(pl_command_check(&c), PL_ACK_OK) << int{code};
         c.arg = 1;
         EXPECT_EQ(pl_command_check(&c), PL_ACK_BAD_ARGUMENT) << int{code};
+        c.arg = 0;
+        c.survey_id = 1;  // only CLOSE_SHOT names a survey
+        EXPECT_EQ(pl_command_check(&c), PL_ACK_BAD_ARGUMENT) << int{code};
     }
-    pl_command select{PL_CMD_SELECT_PROFILE, PL_PROFILE_LITCHI_BRANCH, 0};
+    pl_command select{PL_CMD_SELECT_PROFILE, PL_PROFILE_LITCHI_BRANCH, 0, 0};
     EXPECT_EQ(pl_command_check(&select), PL_ACK_OK);
     select.arg = PL_PROFILE_INSPECT;
     EXPECT_EQ(pl_command_check(&select), PL_ACK_OK);
@@ -358,10 +361,53 @@ TEST(Protocol, CommandCheckKnowsEveryCommandAndItsArgument) {
     EXPECT_EQ(pl_command_check(&select), PL_ACK_BAD_ARGUMENT);
     select.arg = PL_PROFILE_INSPECT + 1;
     EXPECT_EQ(pl_command_check(&select), PL_ACK_BAD_ARGUMENT);
-    for (int code : {0, 8, 0x80, 0xFF}) {
-        const pl_command c{static_cast<std::uint8_t>(code), 0, 0};
-        EXPECT_EQ(pl_command_check(&c), PL_ACK_UNKNOWN_COMMAND) << code;
+    select.survey_id = 9;
+    select.arg = PL_PROFILE_LITCHI_BRANCH;
+    EXPECT_EQ(pl_command_check(&select), PL_ACK_BAD_ARGUMENT);
+    // CLOSE_SHOT: any bunch index, and a survey id from 1; which bunches exist is the firmware's
+    // to judge (the last survey it sent).
+    for (int index : {0, 1, 254, 255}) {
+        const pl_command c{PL_CMD_CLOSE_SHOT, static_cast<std::uint8_t>(index), 7, 1};
+        EXPECT_EQ(pl_command_check(&c), PL_ACK_OK) << index;
     }
+    const pl_command noSurvey{PL_CMD_CLOSE_SHOT, 0, 7, 0};
+    EXPECT_EQ(pl_command_check(&noSurvey), PL_ACK_BAD_ARGUMENT);
+    for (int code : {0, 9, 0x80, 0xFF}) {
+        for (std::uint16_t survey : {std::uint16_t{0}, std::uint16_t{3}}) {
+            const pl_command c{static_cast<std::uint8_t>(code), 0, 0, survey};
+            EXPECT_EQ(pl_command_check(&c), PL_ACK_UNKNOWN_COMMAND) << code;
+        }
+    }
+}
+
+// Version 3's command and frame: CLOSE_SHOT's survey id in COMMAND bytes 4-5, the close shot's
+// bunch index in FRAME byte 16; a version-2 peer's reserved bytes, so it refuses them (not zero).
+TEST(Protocol, CloseShotCommandAndFrameLayout) {
+    pl_message c{};
+    c.type = PL_MSG_COMMAND;
+    c.u.command = {PL_CMD_CLOSE_SHOT, 3, 0x0102, 0xA1B2};
+    std::uint8_t buf[PL_MAX_PAYLOAD] = {};
+    ASSERT_EQ(pl_encode_payload(&c, buf, sizeof buf), 6);
+    const std::uint8_t command[6] = {PL_CMD_CLOSE_SHOT, 3, 0x02, 0x01, 0xB2, 0xA1};
+    EXPECT_EQ(std::memcmp(buf, command, 6), 0);
+    pl_message back{};
+    ASSERT_EQ(pl_decode_payload(PL_MSG_COMMAND, buf, 6, &back), PL_OK);
+    EXPECT_EQ(back.u.command.survey_id, 0xA1B2);
+    EXPECT_EQ(back.u.command.arg, 3);
+
+    pl_message f{};
+    f.type = PL_MSG_FRAME;
+    f.u.frame = {5u, PL_FRAME_OK, PL_PROFILE_STEM_CLOSE, 10u, 1, 0, 0, 12, 0x0203, 0xC4};
+    ASSERT_EQ(pl_encode_payload(&f, buf, sizeof buf), 18);
+    EXPECT_EQ(buf[14], 0x03);  // survey_id
+    EXPECT_EQ(buf[15], 0x02);
+    EXPECT_EQ(buf[16], 0xC4);  // bunch_index
+    EXPECT_EQ(buf[17], 0x00);  // reserved
+    ASSERT_EQ(pl_decode_payload(PL_MSG_FRAME, buf, 18, &back), PL_OK);
+    EXPECT_EQ(back.u.frame.bunch_index, 0xC4);
+    EXPECT_EQ(back.u.frame.survey_id, 0x0203);
+    buf[17] = 1;
+    EXPECT_EQ(pl_decode_payload(PL_MSG_FRAME, buf, 18, &back), PL_E_VALUE);
 }
 
 // Version 2's bunch: every field lands where the header says, the decoder refuses what the
