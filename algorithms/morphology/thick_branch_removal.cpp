@@ -42,13 +42,6 @@ inline std::uint16_t minusOrZero(std::uint16_t v, std::uint16_t w) noexcept {
     return v > w ? static_cast<std::uint16_t>(v - w) : std::uint16_t{0};
 }
 
-// Four consecutive values all at most kStraight: nothing to carry along a row from them.
-inline bool lowQuad(const std::uint16_t* p) noexcept {
-    std::uint64_t v;
-    std::memcpy(&v, p, sizeof v);
-    return (v & 0xFFFCFFFCFFFCFFFCull) == 0;
-}
-
 // Eight consecutive values all below t (t >= 1): no core candidate among them (uint16 lanes).
 using U16x8 = std::uint16_t __attribute__((vector_size(16)));
 inline bool allBelow(const std::uint16_t* p, U16x8 t) noexcept {
@@ -183,13 +176,25 @@ void ThickBranchRemoval::distanceRowForward(int y) noexcept {
     if (lo >= w) return;
     std::uint16_t* d = dist_.data() + index(0, y);
     verticalMin(d + lo, d + lo - stride_, w - lo);
-    for (int x = lo; x < w; ++x) {
-        if (x + 4 <= w && zeroQuad(d + x)) {
-            x += 3;
+    // d[x] = min(d[x], d[x - 1] + 3), background (0) staying 0, is the running minimum
+    // min over j <= x of d[j] + 3 (x - j) = min(d[j] - 3 j) + 3 x: one min a pixel, no branch.
+    // d[lo - 1] is background (or the frame): the first term.
+    // Eight background pixels in a row stay 0 and leave the minimum at the last one's term.
+    std::int32_t m = static_cast<std::int32_t>(d[lo - 1]) - kStraight * (lo - 1);
+    int x = lo;
+    for (; x + 8 <= w; x += 8) {
+        if (zeroQuad(d + x) && zeroQuad(d + x + 4)) {
+            m = -kStraight * (x + 7);
             continue;
         }
-        if (d[x] == 0) continue;
-        d[x] = minPlus(d[x], d[x - 1], kStraight);
+        for (int i = x; i < x + 8; ++i) {
+            m = std::min(m, static_cast<std::int32_t>(d[i]) - kStraight * i);
+            d[i] = static_cast<std::uint16_t>(m + kStraight * i);
+        }
+    }
+    for (; x < w; ++x) {
+        m = std::min(m, static_cast<std::int32_t>(d[x]) - kStraight * x);
+        d[x] = static_cast<std::uint16_t>(m + kStraight * x);
     }
 }
 
@@ -199,13 +204,22 @@ void ThickBranchRemoval::distanceRowBackward(int y) noexcept {
     if (lo >= w) return;
     std::uint16_t* d = dist_.data() + index(0, y);
     verticalMin(d + lo, d + lo + stride_, w - lo);
-    for (int x = w - 1; x >= lo; --x) {
-        if (x >= lo + 3 && zeroQuad(d + x - 3)) {
-            x -= 3;
+    // The mirror of the forward scan: min over j >= x of d[j] + 3 (j - x), from d[w] (background).
+    std::int32_t m = static_cast<std::int32_t>(d[w]) + kStraight * w;
+    int x = w - 1;
+    for (; x - 7 >= lo; x -= 8) {
+        if (zeroQuad(d + x - 3) && zeroQuad(d + x - 7)) {
+            m = kStraight * (x - 7);
             continue;
         }
-        if (d[x] == 0) continue;
-        d[x] = minPlus(d[x], d[x + 1], kStraight);
+        for (int i = x; i > x - 8; --i) {
+            m = std::min(m, static_cast<std::int32_t>(d[i]) + kStraight * i);
+            d[i] = static_cast<std::uint16_t>(m - kStraight * i);
+        }
+    }
+    for (; x >= lo; --x) {
+        m = std::min(m, static_cast<std::int32_t>(d[x]) + kStraight * x);
+        d[x] = static_cast<std::uint16_t>(m - kStraight * x);
     }
 }
 
@@ -324,27 +338,48 @@ void ThickBranchRemoval::reachRow(int y, int from, int& prevLo, int& prevHi) noe
         lo = std::min(lo, a);
         hi = std::max(hi, b);
     }
+    // Along the row, r[x] = max(r[x], r[x -/+ 1] - 3) (terms at or below 0 add nothing; r >= 0)
+    // is the running maximum of r[j] - 3 |x - j|, i.e. max(r[j] + 3 j) - 3 x rightwards and
+    // max(r[j] - 3 j) + 3 x leftwards: one max a pixel, no branch. Past the range the values are
+    // 0 and the carry goes on while it is positive.
+    // Eight zeros that no carry reaches stay 0 and only move the maximum to the last one's term.
     if (lo <= hi && from < y) {
+        std::int32_t m = static_cast<std::int32_t>(r[lo]) + kStraight * lo;
         int x = lo + 1;
-        while (x < w && (x <= hi || r[x - 1] > kStraight)) {
-            if (r[x - 1] <= kStraight && x + 4 <= w && lowQuad(r + x)) {  // nothing to carry
-                x += 4;
+        for (; x + 7 <= hi; x += 8) {
+            if (m <= kStraight * x && zeroQuad(r + x) && zeroQuad(r + x + 4)) {
+                m = kStraight * (x + 7);
                 continue;
             }
-            r[x] = maxMinus(r[x], r[x - 1], kStraight);
-            ++x;
+            for (int i = x; i < x + 8; ++i) {
+                m = std::max(m, static_cast<std::int32_t>(r[i]) + kStraight * i);
+                r[i] = static_cast<std::uint16_t>(m - kStraight * i);
+            }
         }
+        for (; x <= hi; ++x) {
+            m = std::max(m, static_cast<std::int32_t>(r[x]) + kStraight * x);
+            r[x] = static_cast<std::uint16_t>(m - kStraight * x);
+        }
+        for (; x < w && m - kStraight * x > 0; ++x) r[x] = static_cast<std::uint16_t>(m - kStraight * x);
         hi = x - 1;
     } else if (lo <= hi) {
+        std::int32_t m = static_cast<std::int32_t>(r[hi]) - kStraight * hi;
         int x = hi - 1;
-        while (x >= 0 && (x >= lo || r[x + 1] > kStraight)) {
-            if (r[x + 1] <= kStraight && x >= 3 && lowQuad(r + x - 3)) {
-                x -= 4;
+        for (; x - 7 >= lo; x -= 8) {
+            if (m + kStraight * x <= 0 && zeroQuad(r + x - 3) && zeroQuad(r + x - 7)) {
+                m = -kStraight * (x - 7);
                 continue;
             }
-            r[x] = maxMinus(r[x], r[x + 1], kStraight);
-            --x;
+            for (int i = x; i > x - 8; --i) {
+                m = std::max(m, static_cast<std::int32_t>(r[i]) - kStraight * i);
+                r[i] = static_cast<std::uint16_t>(m + kStraight * i);
+            }
         }
+        for (; x >= lo; --x) {
+            m = std::max(m, static_cast<std::int32_t>(r[x]) - kStraight * x);
+            r[x] = static_cast<std::uint16_t>(m + kStraight * x);
+        }
+        for (; x >= 0 && m + kStraight * x > 0; --x) r[x] = static_cast<std::uint16_t>(m + kStraight * x);
         lo = x + 1;
     }
     // Trimmed to the non-zero values, so that a range shrinks where the reach runs out.
