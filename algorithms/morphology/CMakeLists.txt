@@ -3,7 +3,8 @@
 add_library(pickline_morphology STATIC
   fruitless_twig_filter.cpp
   hole_fill.cpp
-  thick_branch_removal.cpp)
+  thick_branch_removal.cpp
+  connected_components.cpp)
 add_library(pickline::morphology ALIAS pickline_morphology)
 pickline_target_defaults(pickline_morphology)
 target_link_libraries(pickline_morphology PUBLIC pickline::core)

@@ -29,3 +29,13 @@ add_library(pickline::bunch_survey ALIAS pickline_bunch_survey)
 pickline_target_defaults(pickline_bunch_survey)
 target_link_libraries(pickline_bunch_survey PUBLIC pickline::detection pickline::registration pickline::clustering
                       pickline::fitting pickline::core)
+
+add_library(pickline_stem_close STATIC
+  stem_close/main_fork.cpp
+  stem_close/stem_close_pipeline.cpp
+  stem_close/stem_line.cpp
+  stem_close/stem_mask.cpp)
+add_library(pickline::stem_close ALIAS pickline_stem_close)
+pickline_target_defaults(pickline_stem_close)
+target_link_libraries(pickline_stem_close PUBLIC pickline::instances pickline::detection pickline::registration
+                      pickline::morphology pickline::skeleton pickline::fitting pickline::core)

@@ -10,3 +10,9 @@ foreach(part IN LISTS PICKLINE_SEGMENTATION_PARTS)
     add_subdirectory(${part})
   endif()
 endforeach()
+
+# pickline::instances: bunch and bifurcate-stem instances (instances.hpp) from a label map.
+add_library(pickline_instances STATIC label_instances.cpp)
+add_library(pickline::instances ALIAS pickline_instances)
+pickline_target_defaults(pickline_instances)
+target_link_libraries(pickline_instances PUBLIC pickline::morphology pickline::segmentation pickline::core)
