@@ -1,3 +1,3 @@
 pickline_test(pickline_morphology_tests
-  SOURCES hole_fill_test.cpp fruitless_twig_filter_test.cpp thick_branch_removal_test.cpp
+  SOURCES hole_fill_test.cpp fruitless_twig_filter_test.cpp thick_branch_removal_test.cpp connected_components_test.cpp
   LIBS pickline::morphology pickline_skeleton_test_support)

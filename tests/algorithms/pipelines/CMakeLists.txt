@@ -33,3 +33,5 @@ endif()
 
 pickline_test(pickline_bunch_survey_tests SOURCES bunch_boxes_test.cpp bunch_survey_pipeline_test.cpp
               LIBS pickline::bunch_survey)
+
+pickline_test(pickline_stem_close_tests SOURCES stem_close_test.cpp LIBS pickline::stem_close)

@@ -5,3 +5,5 @@ foreach(part IN LISTS PICKLINE_TEST_SEGMENTATION_PARTS)
     add_subdirectory(${part})
   endif()
 endforeach()
+
+pickline_test(pickline_instances_tests SOURCES label_instances_test.cpp LIBS pickline::instances)
