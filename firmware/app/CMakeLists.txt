@@ -26,7 +26,7 @@ add_library(pickline_app STATIC
 add_library(pickline::app ALIAS pickline_app)
 pickline_target_defaults(pickline_app)
 target_link_libraries(pickline_app PUBLIC pickline::replay pickline::camera pickline::config pickline::core
-                      pickline::litchi_branch pickline::guava_pose pickline::citrus_fruit pickline::bunch_survey
+                      pickline::litchi_branch pickline::guava_pose pickline::citrus_fruit pickline::bunch_survey pickline::stem_close
                       pickline::detection_dnn pickline::segmentation
                       pickline::gmm_segmenter pickline::segmentation_dnn pickline::controller_link pickline::target_encoding pickline::gpio pickline::watchdog
                       Threads::Threads)

@@ -10,3 +10,5 @@ PICKLINE_PROFILE("citrus_fruit", makeCitrusFruitProfile,
                  "citrus fruits: centre and diameter per fruit (citrus paper)")
 PICKLINE_PROFILE("bunch_survey", makeBunchSurveyProfile,
                  "litchi far survey: fruit detector, bunches, picking order, close-range viewpoints (long/close paper)")
+PICKLINE_PROFILE("stem_close", makeStemCloseProfile,
+                 "litchi close shot: point + line on the fruit-bearing stem, picking point at its top (long/close paper)")

@@ -7,11 +7,12 @@ std::vector<SectionBinding> bindProfileSections(ProfileSettings& settings) {
             bindSection(guavaPoseSection(), settings.guavaPose),
             bindSection(citrusFruitSection(), settings.citrusFruit),
             bindSection(bunchSurveySection(), settings.bunchSurvey),
+            bindSection(stemCloseSection(), settings.stemClose),
             bindSection(gmmSection(), settings.gmm)};
 }
 
 std::vector<const SectionSpec*> profileSections() {
-    return {&litchiBranchSection(), &guavaPoseSection(), &citrusFruitSection(), &bunchSurveySection(), &gmmSection()};
+    return {&litchiBranchSection(), &guavaPoseSection(), &citrusFruitSection(), &bunchSurveySection(), &stemCloseSection(), &gmmSection()};
 }
 
 }  // namespace pickline

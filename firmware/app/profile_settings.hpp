@@ -9,6 +9,7 @@
 #include "firmware/app/profiles/guava_pose_settings.hpp"
 #include "firmware/app/profiles/citrus_fruit_settings.hpp"
 #include "firmware/app/profiles/litchi_branch_settings.hpp"
+#include "firmware/app/profiles/stem_close_settings.hpp"
 #include "firmware/app/segmenters/gmm_settings.hpp"
 #include "firmware/config/config_schema.hpp"
 
@@ -19,6 +20,7 @@ struct ProfileSettings {
     GuavaPoseSettings guavaPose;
     CitrusFruitSettings citrusFruit;
     BunchSurveySettings bunchSurvey;
+    StemCloseSettings stemClose;
     GmmSettings gmm;  // [gmm]: the segmenter's section, bound like a profile's
 };
 

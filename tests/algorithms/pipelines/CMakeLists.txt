@@ -35,3 +35,12 @@ pickline_test(pickline_bunch_survey_tests SOURCES bunch_boxes_test.cpp bunch_sur
               LIBS pickline::bunch_survey)
 
 pickline_test(pickline_stem_close_tests SOURCES stem_close_test.cpp LIBS pickline::stem_close)
+
+# Time per close shot on a synthetic 1280x720 frame (Google Benchmark); run by hand, not by ctest.
+find_package(benchmark QUIET)
+if(benchmark_FOUND AND NOT PICKLINE_SANITIZE)
+  add_executable(pickline_stem_close_bench stem_close_bench.cpp)
+  pickline_target_defaults(pickline_stem_close_bench)
+  target_link_libraries(pickline_stem_close_bench PRIVATE pickline::stem_close pickline::segmentation_dnn
+                        benchmark::benchmark)
+endif()

@@ -24,12 +24,17 @@ struct CloseScene {
     std::vector<std::uint8_t> labels;
     std::vector<std::uint16_t> depthImage;
 
-    // A camera pair: colour w x h with focal f, depth at half the size and focal, 25 mm to the left
-    // of the colour camera.
-    static CloseScene make(int w, int h, double f) {
-        CloseScene s{w, h, w / 2, h / 2, {}, {}, {}, {}, {}};
+    // A camera pair: colour w x h with focal f, depth dw x dh with focal df (default: half the
+    // colour's size and focal), 25 mm to the left of the colour camera.
+    static CloseScene make(int w, int h, double f, int dw = 0, int dh = 0, double df = 0.0) {
+        if (dw == 0) {
+            dw = w / 2;
+            dh = h / 2;
+            df = f / 2;
+        }
+        CloseScene s{w, h, dw, dh, {}, {}, {}, {}, {}};
         s.colour.intrinsics = {w, h, f, f, 0.5 * (w - 1), 0.5 * (h - 1), {0, 0, 0, 0, 0}};
-        s.depth.intrinsics = {w / 2, h / 2, f / 2, f / 2, 0.5 * (w / 2 - 1), 0.5 * (h / 2 - 1), {0, 0, 0, 0, 0}};
+        s.depth.intrinsics = {dw, dh, df, df, 0.5 * (dw - 1), 0.5 * (dh - 1), {0, 0, 0, 0, 0}};
         s.colourFromDepth.translation_mm = {-25.0, 0.0, 0.0};
         s.labels.assign(static_cast<std::size_t>(w * h), kLabelBackground);
         s.depthImage.assign(static_cast<std::size_t>(s.depthWidth * s.depthHeight), 0);
