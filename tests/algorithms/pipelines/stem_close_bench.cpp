@@ -31,6 +31,8 @@ namespace {
 struct Shot {
     test::CloseScene scene = test::CloseScene::make(1280, 720, 910.0, 848, 480, 425.0);
     Arena arena = std::move(*Arena::create(1));
+    std::size_t sourceBytes = 0;  // arena bytes of the instance source, then of the pipeline
+    std::size_t pipelineBytes = 0;
     segmentation::LabelInstances source;
     pipelines::StemClosePipeline pipeline;
 
@@ -42,9 +44,11 @@ struct Shot {
         segmentation::LabelInstances probeSource;
         pipelines::StemClosePipeline probe;
         if (auto s = probeSource.configure(1280, 720, sizing); !s) die("instances", s.error());
+        sourceBytes = sizing.used();
         if (auto s = probe.configure({}, scene.depth, scene.colour, scene.colourFromDepth, sizing); !s) {
             die("stem_close", s.error());
         }
+        pipelineBytes = sizing.used() - sourceBytes;
         arena = std::move(*Arena::create(sizing.used()));
         if (auto s = source.configure(1280, 720, arena); !s) die("instances", s.error());
         if (auto s = pipeline.configure({}, scene.depth, scene.colour, scene.colourFromDepth, arena); !s) {
@@ -65,6 +69,7 @@ void instances(benchmark::State& state) {
         if (!r) die("instances", r.error());
         benchmark::DoNotOptimize(r->bunches.data());
     }
+    state.counters["arena_MiB"] = static_cast<double>(s.sourceBytes) / (1024.0 * 1024.0);
 }
 
 void pipelineOnly(benchmark::State& state) {
@@ -82,6 +87,7 @@ void pipelineOnly(benchmark::State& state) {
         support = r->line.support;
     }
     state.counters["line_px"] = support;
+    state.counters["arena_MiB"] = static_cast<double>(s.pipelineBytes) / (1024.0 * 1024.0);
 }
 
 void wholeShot(benchmark::State& state) {

@@ -298,6 +298,27 @@ TEST(StemClosePipeline, FindsTheCentreBunchsStemLinePickingPointAndReference) {
     EXPECT_EQ(p->pipeline.stemMask().height(), 80);
 }
 
+TEST(StemClosePipeline, AtCloseRangeOn1280x720ThePickingPointIsHalfAStemWidthBelowItsTop) {
+    // D435i-like: colour 1280x720 (f 910), depth 848x480 (f 425); a 24 px stem from row 40 to
+    // its fork at rows 270-390, 150 mm away.
+    CloseScene scene = CloseScene::make(1280, 720, 910.0, 848, 480, 425.0);
+    scene.bunch(640, 40, 330, 24, 60, 220);
+    scene.bunch(150, 120, 380, 20, 50, 180);
+    scene.render(150.0, 450);
+    auto p = pipelineFor(scene);
+    auto r = runOn(*p, scene);
+    ASSERT_TRUE(r.has_value()) << r.error().message();
+    ASSERT_TRUE(r->found()) << stemCloseFailure(r->flags);
+    EXPECT_NEAR(r->image.top_px.x(), 639.5f, 1.0f);
+    EXPECT_NEAR(r->image.bottom_px.x(), 639.5f, 1.0f);
+    // Thinning stops about half the width (12 px) inside each end of the stem (rows 40-269).
+    EXPECT_NEAR(r->image.top_px.y(), 40.0f + 12.0f, 3.0f);
+    EXPECT_NEAR(r->image.bottom_px.y(), 269.0f - 12.0f, 3.0f);
+    const Eigen::Vector3d top = scene.pointAt(639.5, 52.0, 150.0);
+    EXPECT_LT((r->line.pickingPoint_mm.cast<double>() - top).norm(), 3.0 * 150.0 / 910.0 + 0.2);
+    EXPECT_NEAR(r->referenceZ_mm, 150.0f, 0.5f);
+}
+
 TEST(StemClosePipeline, ReportsEachNotFoundReasonAsAFlag) {
     {
         CloseScene empty = CloseScene::make(320, 240, 300.0);
