@@ -12,6 +12,7 @@ const char* stemCloseFailure(std::uint16_t flags) noexcept {
     if (flags & kStemCloseNoFork) return "no bifurcate stem inside the bunch";
     if (flags & kStemCloseEmptyStem) return "empty fruit-bearing stem mask";
     if (flags & kStemCloseNoDepth) return "no depth on the main bifurcate stem";
+    if (flags & kStemCloseTooLarge) return "stem larger than the configured stem box";
     if (flags & kStemCloseNoLine) return "no line from the stem's skeleton";
     return "";
 }
@@ -35,7 +36,12 @@ Status StemClosePipeline::configure(const StemCloseParams& params, const CameraM
     const int w = colourCamera.intrinsics.width;
     const int h = colourCamera.intrinsics.height;
     PICKLINE_TRY(stemMask_.configure(params.stemMask, w, h, arena));
-    PICKLINE_TRY(line_.configure(params.line, w, h, arena));
+    if (params.maxStemWidth_px < 1 || params.maxStemHeight_px < 1) {
+        return PICKLINE_FAIL(ErrorCode::kOutOfRange, "stem close: stem box %dx%d must be positive",
+                             params.maxStemWidth_px, params.maxStemHeight_px);
+    }
+    PICKLINE_TRY(line_.configure(params.line, std::min(w, params.maxStemWidth_px), std::min(h, params.maxStemHeight_px),
+                                 arena));
     auto window = arena.allocate<float>(params.maxWindowCells, "stem_close.reference_window");
     if (!window) return std::unexpected(window.error());
     window_ = *window;
@@ -139,6 +145,10 @@ Expected<StemCloseResult> StemClosePipeline::process(ConstDepthView depth, const
                                r.image);
         if (!l) return std::unexpected(l.error());
         r.lineStats = *l;
+        if (l->tooLarge) {
+            r.flags |= kStemCloseTooLarge;
+            return r;
+        }
         if (!l->fitted) {
             r.flags |= kStemCloseNoLine;
             return r;

@@ -17,8 +17,8 @@
 //
 // Output, depth camera frame (REPLAY-FORMAT.md): the line (p0 = top = picking point, p1 = lower
 // end, direction p0 -> p1) and the reference point, in a fixed result. What was not found is a
-// flag of the result (no bunch, no fork inside it, empty stem mask, no depth at the fork, no line
-// from the skeleton), never an error: errors are kept for input of the wrong shape.
+// flag of the result (no bunch, no fork inside it, empty stem mask, no depth at the fork, a stem
+// larger than the configured box, no line from the skeleton), never an error: errors are kept for input of the wrong shape.
 //
 // configure() carves every buffer; process() never allocates.
 #pragma once
@@ -55,6 +55,12 @@ struct StemCloseParams {
     CentreRule centreRule = CentreRule::kCentreLine;
     StemMaskParams stemMask;
     StemLineParams line;
+    // The largest box of the kept stem piece the line stages take, pixels (clamped to the colour
+    // image); their buffers are sized by it, a larger stem gives the flag kStemCloseTooLarge.
+    // Pipeline choice: a 30-80 mm stem at 100-150 mm is 180-730 px long at f = 910 px, leaning
+    // less than 45 degrees from the vertical.
+    int maxStemWidth_px = 640;
+    int maxStemHeight_px = 720;
     // Side of the reference window as a fraction of the fork's box, centred on the fork's mask
     // centre; only samples on the fork's mask count. Pipeline choice: the paper takes "the center
     // point of the main bifurcate stem"; a median over its middle half is robust to holes and to
@@ -72,10 +78,12 @@ enum StemCloseFlags : std::uint16_t {
     kStemCloseNoLine = 1u << 4,        // the skeleton gave no line (too short, no spread)
     kStemCloseBroken = 1u << 5,        // note: the stem mask was in pieces; the largest was used
     kStemCloseDropped = 1u << 6,       // note: the instance source dropped instances
+    kStemCloseTooLarge = 1u << 7,      // the stem's box exceeds maxStemWidth_px x maxStemHeight_px
 };
 // The flags that mean "no line".
 inline constexpr std::uint16_t kStemCloseFailures =
-    kStemCloseNoBunch | kStemCloseNoFork | kStemCloseEmptyStem | kStemCloseNoDepth | kStemCloseNoLine;
+    kStemCloseNoBunch | kStemCloseNoFork | kStemCloseEmptyStem | kStemCloseNoDepth | kStemCloseNoLine |
+    kStemCloseTooLarge;
 
 // The names of the failure flags set in `flags`, for messages: "no bunch", "no fork inside the
 // bunch", ...; the first failure only ("" when none).

@@ -33,15 +33,16 @@ Status StemLine::configure(const StemLineParams& params, int maxWidth, int maxHe
 Expected<StemLineStats> StemLine::process(ConstLabelView stem, int x0, int y0, const CameraModel& colour, float z_mm,
                                           PickingLine& line, StemLine2d& image) noexcept {
     if (storage_.empty()) return PICKLINE_FAIL(ErrorCode::kInternal, "stem line: process before configure");
-    if (stem.empty() || stem.width() > maxWidth_ || stem.height() > maxHeight_) {
-        return PICKLINE_FAIL(ErrorCode::kFormat, "stem line: stem mask %dx%d is empty or larger than %dx%d",
-                             stem.width(), stem.height(), maxWidth_, maxHeight_);
-    }
+    if (stem.empty()) return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "stem line: empty stem mask");
     if (!(z_mm > 0.0f)) {
         return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "stem line: reference depth %g mm is not positive",
                              static_cast<double>(z_mm));
     }
     StemLineStats stats;
+    if (stem.width() > maxWidth_ || stem.height() > maxHeight_) {
+        stats.tooLarge = true;
+        return stats;
+    }
     skeleton_ = LabelView::packed(storage_.data(), stem.width(), stem.height());
     PICKLINE_TRY(thinning_.process(stem, skeleton_));
     PICKLINE_TRY(burrs_.process(skeleton_, skeleton_));

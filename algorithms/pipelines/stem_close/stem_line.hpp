@@ -52,6 +52,7 @@ struct StemLineParams {
 };
 
 struct StemLineStats {
+    bool tooLarge = false;             // the stem's box exceeds the configured size: no line
     std::uint32_t skeletonPixels = 0;  // after burr removal and pruning
     std::uint32_t overflow = 0;        // path pixels beyond maxPathPixels
     bool fitted = false;               // false: too few pixels or no spread
@@ -67,6 +68,8 @@ class StemLine {
 public:
     Status configure(const StemLineParams& params, int maxWidth, int maxHeight, Arena& arena) noexcept;
 
+    // maxWidth x maxHeight: the largest stem box it takes (the buffers of thinning, burr removal
+    // and pruning are sized by it); a larger one gives stats.tooLarge and no line.
     // stem: 0/1 mask whose (0, 0) is colour pixel (x0, y0); colour: the colour camera; z_mm: the
     // reference depth along the colour camera's z. Writes `line` (colour camera frame, see above)
     // and `image` when stats.fitted.

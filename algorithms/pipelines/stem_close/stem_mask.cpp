@@ -87,7 +87,15 @@ Expected<StemMaskStats> StemMask::process(const segmentation::InstanceMask& bunc
         std::uint8_t* out = mask_.row(y);
         for (int x = 0; x < w; ++x) out[x] = best >= 0 && in[x] == keep ? 1 : 0;
     }
-    stats.keptPixels = best >= 0 ? pieces[static_cast<std::size_t>(best)].area : 0;
+    stats.keptPixels = 0;
+    if (best >= 0) {
+        // The kept piece's own box: the stages after it work on no more than the stem.
+        const morphology::Component& c = pieces[static_cast<std::size_t>(best)];
+        mask_ = LabelView::unchecked(&mask_.at(c.x0, c.y0), c.x1 - c.x0 + 1, c.y1 - c.y0 + 1, mask_.strideBytes());
+        x0_ += c.x0;
+        y0_ += c.y0;
+        stats.keptPixels = c.area;
+    }
     stats.empty = stats.keptPixels < params_.minPixels;
     return stats;
 }

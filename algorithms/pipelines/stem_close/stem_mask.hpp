@@ -8,8 +8,8 @@
 // largest 8-connected piece is kept (a stem of even width: the longest); ties go to the piece whose
 // centre is nearest the top centre of the fork. Pieces are counted so that the caller can flag it.
 //
-// Output: a 0/1 mask of the kept piece over the part's box, whose (0, 0) is colour pixel
-// (x0(), y0()). configure() carves the box buffer and the labelling; process() never allocates.
+// Output: a 0/1 mask of the kept piece over its own bounding box, whose (0, 0) is colour pixel
+// (x0(), y0()); the stages after it work on no more than the stem. configure() carves the box buffer and the labelling; process() never allocates.
 #pragma once
 
 #include <cstdint>

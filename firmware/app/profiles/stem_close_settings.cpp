@@ -35,6 +35,12 @@ constexpr KeySpec kKeys[] = {
     numberKey<&S::minStemPixels>("min_stem_pixels", 1, 1e7, "px",
                                  "a fruit-bearing stem mask smaller than this is empty",
                                  "pipeline choice: a 4 mm stem at 100-200 mm is 20-40 px wide"),
+    numberKey<&S::maxStemWidth_px>("max_stem_width_px", 1, 16384, "px",
+                                    "widest box of the fruit-bearing stem the line stages take (memory is sized by it)",
+                                    "pipeline choice: a stem leaning less than 45 degrees at 100-150 mm"),
+    numberKey<&S::maxStemHeight_px>("max_stem_height_px", 1, 16384, "px",
+                                     "tallest box of the fruit-bearing stem the line stages take",
+                                     "pipeline choice: a 30-80 mm stem at 100-150 mm is 180-730 px at f = 910 px"),
     numberKey<&S::maxSpurLength_px>("max_spur_length_px", 0, 10000, "px",
                                     "skeleton spurs shorter than this are burrs",
                                     "pipeline choice: about the stem's width at close range"),
@@ -66,6 +72,8 @@ pipelines::StemCloseParams stemCloseParams(const StemCloseSettings& s) {
     p.grid.scale = s.gridScale;
     p.centreRule = s.centreRule;
     p.stemMask.minPixels = s.minStemPixels;
+    p.maxStemWidth_px = s.maxStemWidth_px;
+    p.maxStemHeight_px = s.maxStemHeight_px;
     p.line.burrs.maxSpurLength = s.maxSpurLength_px;
     p.line.prune = s.prune;
     p.line.minSupport = s.minLineSupport;

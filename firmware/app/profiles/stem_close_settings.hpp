@@ -23,6 +23,8 @@ struct StemCloseSettings {
     std::uint32_t maxBunches = 32;
     std::uint32_t maxForks = 64;
     std::uint32_t minStemPixels = 50;
+    int maxStemWidth_px = 640;
+    int maxStemHeight_px = 720;
     int maxSpurLength_px = 24;
     bool prune = true;
     std::uint32_t minLineSupport = 10;

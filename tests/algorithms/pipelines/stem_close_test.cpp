@@ -117,11 +117,15 @@ TEST(StemCloseStemMask, TakesTheBunchAboveTheForkAndTheLargestPiece) {
     EXPECT_EQ(stats->pieces, 1u);  // the stray piece is no part of this bunch
     EXPECT_EQ(stats->keptPixels, 5u * 80u);
     EXPECT_FALSE(stats->empty);
+    // The kept piece's own box: the stem's 5 columns, rows 10-89.
+    EXPECT_EQ(s->stage.x0(), 158);
     EXPECT_EQ(s->stage.y0(), 10);
     const ConstLabelView m = s->stage.mask();
+    EXPECT_EQ(m.width(), 5);
     EXPECT_EQ(m.height(), 80);
-    EXPECT_EQ(m.at(160 - s->stage.x0(), 0), 1);
-    EXPECT_EQ(m.at(163 - s->stage.x0(), 0), 0);
+    for (int y = 0; y < m.height(); ++y) {
+        for (int x = 0; x < m.width(); ++x) ASSERT_EQ(m.at(x, y), 1) << x << "," << y;
+    }
 
     // The same bunch with a break in its stem (rows 40-45): the longer lower section is kept.
     scene.fill(158, 40, 162, 45, kLabelBackground);
@@ -148,8 +152,10 @@ TEST(StemCloseStemMask, BrokenStemOfOneModelMaskKeepsTheLongestSection) {
     EXPECT_EQ(stats->cutRow, 90);
     EXPECT_EQ(stats->pieces, 2u);
     EXPECT_EQ(stats->keptPixels, 5u * 48u);
-    EXPECT_EQ(s->stage.mask().at(100, 20 - s->stage.y0()), 0);
-    EXPECT_EQ(s->stage.mask().at(100, 50 - s->stage.y0()), 1);
+    EXPECT_EQ(s->stage.y0(), 42);  // the lower section's box
+    EXPECT_EQ(s->stage.x0(), 98);
+    EXPECT_EQ(s->stage.mask().height(), 48);
+    EXPECT_EQ(s->stage.mask().at(2, 8), 1);
 
     // The fork at the top of the bunch: nothing above it.
     auto top = OwnMask::box(200, 200, 90, 10, 110, 20);
@@ -360,6 +366,18 @@ TEST(StemClosePipeline, ReportsEachNotFoundReasonAsAFlag) {
         ASSERT_TRUE(r.has_value());
         EXPECT_EQ(r->flags & kStemCloseFailures, kStemCloseNoDepth);
         EXPECT_STREQ(stemCloseFailure(r->flags), "no depth on the main bifurcate stem");
+    }
+    {
+        // A stem taller than the configured stem box: no line, said so.
+        const CloseScene scene = twoBunches();
+        StemCloseParams small;
+        small.maxStemHeight_px = 50;
+        auto p = pipelineFor(scene, small);
+        auto r = runOn(*p, scene);
+        ASSERT_TRUE(r.has_value());
+        EXPECT_EQ(r->flags & kStemCloseFailures, kStemCloseTooLarge);
+        EXPECT_TRUE(r->lineStats.tooLarge);
+        EXPECT_STREQ(stemCloseFailure(r->flags), "stem larger than the configured stem box");
     }
     {
         // Depth beyond the close-shot working range (the far survey's distance) is no depth here.

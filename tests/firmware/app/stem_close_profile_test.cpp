@@ -54,6 +54,8 @@ TEST(StemCloseProfile, IsRegisteredNeedsLabelsAndHasTheSectionsDefaults) {
     EXPECT_EQ(fromSection.grid.scale, defaults.grid.scale);
     EXPECT_EQ(fromSection.centreRule, defaults.centreRule);
     EXPECT_EQ(fromSection.stemMask.minPixels, defaults.stemMask.minPixels);
+    EXPECT_EQ(fromSection.maxStemWidth_px, defaults.maxStemWidth_px);
+    EXPECT_EQ(fromSection.maxStemHeight_px, defaults.maxStemHeight_px);
     EXPECT_EQ(fromSection.line.burrs.maxSpurLength, defaults.line.burrs.maxSpurLength);
     EXPECT_EQ(fromSection.line.prune, defaults.line.prune);
     EXPECT_EQ(fromSection.line.minSupport, defaults.line.minSupport);
