@@ -5,15 +5,18 @@ namespace pickline::morphology {
 Status ConnectedComponents::configure(const ComponentParams& params, int maxWidth, int maxHeight,
                                       Arena& arena) noexcept {
     if (maxWidth <= 0 || maxHeight <= 0 || maxWidth > 16384 || maxHeight > 16384) {
-        return PICKLINE_FAIL(ErrorCode::kInvalidArgument,
-                             "connected components: largest image %dx%d must be 1..16384 on each side",
-                             maxWidth, maxHeight);
+        return PICKLINE_FAIL(
+            ErrorCode::kInvalidArgument,
+            "connected components: largest image %dx%d must be 1..16384 on each side", maxWidth,
+            maxHeight);
     }
     if (params.maxComponents < 1 || params.maxComponents >= kDropped) {
-        return PICKLINE_FAIL(ErrorCode::kOutOfRange, "connected components: maxComponents %u must be 1..%u",
+        return PICKLINE_FAIL(ErrorCode::kOutOfRange,
+                             "connected components: maxComponents %u must be 1..%u",
                              params.maxComponents, static_cast<unsigned>(kDropped) - 1u);
     }
-    const std::size_t pixels = static_cast<std::size_t>(maxWidth) * static_cast<std::size_t>(maxHeight);
+    const std::size_t pixels =
+        static_cast<std::size_t>(maxWidth) * static_cast<std::size_t>(maxHeight);
     auto labels = arena.allocate<std::uint16_t>(pixels, "connected_components.labels");
     if (!labels) return std::unexpected(labels.error());
     auto queue = arena.allocate<std::uint32_t>(pixels, "connected_components.queue");
@@ -37,7 +40,8 @@ void ConnectedComponents::flood(ConstLabelView image, const LabelSet& set, int s
     const auto uw = static_cast<std::uint32_t>(w);
     std::uint32_t head = 0;
     std::uint32_t tail = 0;
-    const std::uint32_t start = static_cast<std::uint32_t>(sy) * uw + static_cast<std::uint32_t>(sx);
+    const std::uint32_t start =
+        static_cast<std::uint32_t>(sy) * uw + static_cast<std::uint32_t>(sx);
     labels_.at(sx, sy) = value;
     queue_[tail++] = start;
     c = Component{sx, sy, sx, sy, 0, 0.0, 0.0, start};
@@ -61,7 +65,8 @@ void ConnectedComponents::flood(ConstLabelView image, const LabelSet& set, int s
             for (int nx = xa; nx <= xb; ++nx) {
                 if (out[nx] != 0 || !set.member[row[nx]]) continue;
                 out[nx] = value;
-                queue_[tail++] = static_cast<std::uint32_t>(ny) * uw + static_cast<std::uint32_t>(nx);
+                queue_[tail++] =
+                    static_cast<std::uint32_t>(ny) * uw + static_cast<std::uint32_t>(nx);
             }
         }
     }
@@ -75,14 +80,17 @@ void ConnectedComponents::mark(std::uint32_t pixels, std::uint16_t value) noexce
     }
 }
 
-Expected<ComponentStats> ConnectedComponents::process(ConstLabelView image, const LabelSet& set) noexcept {
+Expected<ComponentStats> ConnectedComponents::process(ConstLabelView image,
+                                                      const LabelSet& set) noexcept {
     if (labelStorage_.empty()) {
-        return PICKLINE_FAIL(ErrorCode::kInternal, "connected components: process before configure");
+        return PICKLINE_FAIL(ErrorCode::kInternal,
+                             "connected components: process before configure");
     }
     if (image.empty() || image.width() > maxWidth_ || image.height() > maxHeight_) {
-        return PICKLINE_FAIL(ErrorCode::kFormat,
-                             "connected components: image %dx%d is empty or larger than the configured %dx%d",
-                             image.width(), image.height(), maxWidth_, maxHeight_);
+        return PICKLINE_FAIL(
+            ErrorCode::kFormat,
+            "connected components: image %dx%d is empty or larger than the configured %dx%d",
+            image.width(), image.height(), maxWidth_, maxHeight_);
     }
     const int w = image.width();
     const int h = image.height();

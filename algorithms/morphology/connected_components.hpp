@@ -57,10 +57,10 @@ struct ComponentParams {
 };
 
 struct ComponentStats {
-    std::uint32_t components = 0;     // kept
-    std::uint32_t droppedSmall = 0;   // components below minArea
+    std::uint32_t components = 0;       // kept
+    std::uint32_t droppedSmall = 0;     // components below minArea
     std::uint32_t droppedOverflow = 0;  // components beyond maxComponents
-    std::uint32_t memberPixels = 0;   // pixels in the set
+    std::uint32_t memberPixels = 0;     // pixels in the set
 };
 
 class ConnectedComponents {

@@ -23,28 +23,28 @@
 namespace pickline::segmentation {
 
 struct InstanceMask {
-    int x0 = 0, y0 = 0;                     // colour pixel of mask's (0, 0): the box's top left
-    ImageView<const std::uint16_t> mask;    // the box, width() x height()
-    std::uint16_t value = 1;                // mask value of this instance's pixels
-    std::uint32_t area = 0;                 // pixels
-    float centreX_px = 0.0f;                // mask centre: the mean of its pixel coordinates
+    int x0 = 0, y0 = 0;                   // colour pixel of mask's (0, 0): the box's top left
+    ImageView<const std::uint16_t> mask;  // the box, width() x height()
+    std::uint16_t value = 1;              // mask value of this instance's pixels
+    std::uint32_t area = 0;               // pixels
+    float centreX_px = 0.0f;              // mask centre: the mean of its pixel coordinates
     float centreY_px = 0.0f;
-    float score = 1.0f;                     // the model's confidence; 1 for a label map
+    float score = 1.0f;  // the model's confidence; 1 for a label map
 
     bool contains(int x, int y) const noexcept {
         const int mx = x - x0;
         const int my = y - y0;
         return mask.contains(mx, my) && mask.at(mx, my) == value;
     }
-    int x1() const noexcept { return x0 + mask.width() - 1; }   // inclusive
+    int x1() const noexcept { return x0 + mask.width() - 1; }  // inclusive
     int y1() const noexcept { return y0 + mask.height() - 1; }
 };
 
 // One frame's instances; spans into the source's memory.
 struct Instances {
     std::span<const InstanceMask> bunches;
-    std::span<const InstanceMask> forks;   // bifurcate stems
-    std::uint32_t dropped = 0;             // instances the source had no room for or found too small
+    std::span<const InstanceMask> forks;  // bifurcate stems
+    std::uint32_t dropped = 0;            // instances the source had no room for or found too small
 };
 
 class InstanceSource {

@@ -18,7 +18,8 @@ Status LabelInstances::configure(int colourWidth, int colourHeight, Arena& arena
     return {};
 }
 
-std::uint32_t LabelInstances::fill(const morphology::ConnectedComponents& cc, std::span<InstanceMask> out) noexcept {
+std::uint32_t LabelInstances::fill(const morphology::ConnectedComponents& cc,
+                                   std::span<InstanceMask> out) noexcept {
     const ImageView<const std::uint16_t> labels = cc.labels();
     const auto comps = cc.components();
     for (std::size_t k = 0; k < comps.size(); ++k) {
@@ -38,11 +39,13 @@ std::uint32_t LabelInstances::fill(const morphology::ConnectedComponents& cc, st
 }
 
 Expected<Instances> LabelInstances::process(ConstColourView, ConstLabelView labels) noexcept {
-    if (bunches_.empty()) return PICKLINE_FAIL(ErrorCode::kInternal, "label instances: process before configure");
+    if (bunches_.empty())
+        return PICKLINE_FAIL(ErrorCode::kInternal, "label instances: process before configure");
     if (labels.empty()) {
-        return PICKLINE_FAIL(ErrorCode::kInvalidArgument,
-                             "label instances need a label map with the bunch and bifurcate-stem classes "
-                             "(a segmenter, or --segmenter truth on a close-view replay)");
+        return PICKLINE_FAIL(
+            ErrorCode::kInvalidArgument,
+            "label instances need a label map with the bunch and bifurcate-stem classes "
+            "(a segmenter, or --segmenter truth on a close-view replay)");
     }
     PICKLINE_TRY(checkSize(labels, width_, height_, "label map"));
     auto b = bunchComponents_.process(labels, params_.bunchLabels);

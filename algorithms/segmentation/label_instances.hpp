@@ -17,12 +17,14 @@
 namespace pickline::segmentation {
 
 struct LabelInstancesParams {
-    morphology::LabelSet bunchLabels = morphology::LabelSet::of({kLabelBunch, kLabelStemBifurcation});
+    morphology::LabelSet bunchLabels =
+        morphology::LabelSet::of({kLabelBunch, kLabelStemBifurcation});
     morphology::LabelSet forkLabels = morphology::LabelSet::of({kLabelStemBifurcation});
     std::uint32_t maxBunches = 32;
     std::uint32_t maxForks = 64;
-    // Pipeline choices (the paper's Mask R-CNN has its own score threshold): at about 100 mm a bunch
-    // is tens of thousands of pixels and a bifurcate stem hundreds; smaller pieces are label noise.
+    // Pipeline choices (the paper's Mask R-CNN has its own score threshold): at about 100 mm a
+    // bunch is tens of thousands of pixels and a bifurcate stem hundreds; smaller pieces are label
+    // noise.
     std::uint32_t minBunchArea = 200;
     std::uint32_t minForkArea = 20;
 };
@@ -31,13 +33,16 @@ class LabelInstances final : public InstanceSource {
 public:
     explicit LabelInstances(const LabelInstancesParams& params = {}) noexcept : params_(params) {}
 
-    const char* description() const noexcept override { return "label map: 8-connected components"; }
+    const char* description() const noexcept override {
+        return "label map: 8-connected components";
+    }
     Status configure(int colourWidth, int colourHeight, Arena& arena) noexcept override;
     // `labels` must be the configured size; `colour` is not read.
     Expected<Instances> process(ConstColourView colour, ConstLabelView labels) noexcept override;
 
 private:
-    static std::uint32_t fill(const morphology::ConnectedComponents& cc, std::span<InstanceMask> out) noexcept;
+    static std::uint32_t fill(const morphology::ConnectedComponents& cc,
+                              std::span<InstanceMask> out) noexcept;
 
     LabelInstancesParams params_;
     int width_ = 0, height_ = 0;

@@ -13,8 +13,9 @@ int centreBunch(std::span<const segmentation::InstanceMask> bunches, float cx_px
         const double dx = static_cast<double>(b.centreX_px) - static_cast<double>(cx_px);
         const double dy = static_cast<double>(b.centreY_px) - static_cast<double>(cy_px);
         const double d = rule == CentreRule::kCentreLine ? dx * dx : dx * dx + dy * dy;
-        const bool better = best < 0 || d < bestDistance ||
-                            (d == bestDistance && b.area > bunches[static_cast<std::size_t>(best)].area);
+        const bool better =
+            best < 0 || d < bestDistance ||
+            (d == bestDistance && b.area > bunches[static_cast<std::size_t>(best)].area);
         if (better) {
             best = static_cast<int>(i);
             bestDistance = d;
@@ -32,7 +33,8 @@ ForkChoice mainFork(const segmentation::InstanceMask& bunch,
         const int y = static_cast<int>(std::lround(f.centreY_px));
         if (!bunch.contains(x, y)) continue;
         ++choice.inside;
-        if (choice.fork < 0 || f.centreY_px < forks[static_cast<std::size_t>(choice.fork)].centreY_px) {
+        if (choice.fork < 0 ||
+            f.centreY_px < forks[static_cast<std::size_t>(choice.fork)].centreY_px) {
             choice.fork = static_cast<int>(i);
         }
     }

@@ -1,5 +1,5 @@
-// Which bunch and which bifurcate stem the close shot works on (litchi long/close paper Sec. 2.5 and
-// Sec. 3.3.3 steps 2-4):
+// Which bunch and which bifurcate stem the close shot works on (litchi long/close paper Sec. 2.5
+// and Sec. 3.3.3 steps 2-4):
 //   bunch       the one whose mask centre is nearest the image centre (Sec. 2.5), or nearest the
 //               vertical centre line of the screen (Sec. 3.3.3 step 2). The centre line is the
 //               default: the survey's viewpoint puts the camera square in front of the bunch and
@@ -30,8 +30,8 @@ int centreBunch(std::span<const segmentation::InstanceMask> bunches, float cx_px
                 CentreRule rule) noexcept;
 
 struct ForkChoice {
-    int fork = -1;                  // index of the main bifurcate stem, -1: none inside the bunch
-    std::uint32_t inside = 0;       // bifurcate stems whose centre lies in the bunch
+    int fork = -1;             // index of the main bifurcate stem, -1: none inside the bunch
+    std::uint32_t inside = 0;  // bifurcate stems whose centre lies in the bunch
 };
 
 ForkChoice mainFork(const segmentation::InstanceMask& bunch,

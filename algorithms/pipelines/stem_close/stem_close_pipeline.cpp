@@ -18,14 +18,16 @@ const char* stemCloseFailure(std::uint16_t flags) noexcept {
 }
 
 Status StemClosePipeline::configure(const StemCloseParams& params, const CameraModel& depthCamera,
-                                    const CameraModel& colourCamera, const RigidTransform& colourFromDepth,
-                                    Arena& arena) noexcept {
+                                    const CameraModel& colourCamera,
+                                    const RigidTransform& colourFromDepth, Arena& arena) noexcept {
     if (!(params.referenceWindow > 0.0f && params.referenceWindow <= 1.0f)) {
-        return PICKLINE_FAIL(ErrorCode::kOutOfRange, "stem close: referenceWindow %g must be in (0, 1]",
+        return PICKLINE_FAIL(ErrorCode::kOutOfRange,
+                             "stem close: referenceWindow %g must be in (0, 1]",
                              static_cast<double>(params.referenceWindow));
     }
     if (params.minDepthSamples < 1 || params.maxWindowCells < params.minDepthSamples) {
-        return PICKLINE_FAIL(ErrorCode::kOutOfRange, "stem close: minDepthSamples %u must be 1..maxWindowCells (%u)",
+        return PICKLINE_FAIL(ErrorCode::kOutOfRange,
+                             "stem close: minDepthSamples %u must be 1..maxWindowCells (%u)",
                              params.minDepthSamples, params.maxWindowCells);
     }
     PICKLINE_TRY(colourCamera.validate("stem close: colour camera"));
@@ -40,8 +42,8 @@ Status StemClosePipeline::configure(const StemCloseParams& params, const CameraM
         return PICKLINE_FAIL(ErrorCode::kOutOfRange, "stem close: stem box %dx%d must be positive",
                              params.maxStemWidth_px, params.maxStemHeight_px);
     }
-    PICKLINE_TRY(line_.configure(params.line, std::min(w, params.maxStemWidth_px), std::min(h, params.maxStemHeight_px),
-                                 arena));
+    PICKLINE_TRY(line_.configure(params.line, std::min(w, params.maxStemWidth_px),
+                                 std::min(h, params.maxStemHeight_px), arena));
     auto window = arena.allocate<float>(params.maxWindowCells, "stem_close.reference_window");
     if (!window) return std::unexpected(window.error());
     window_ = *window;
@@ -51,31 +53,41 @@ Status StemClosePipeline::configure(const StemCloseParams& params, const CameraM
     return {};
 }
 
-float StemClosePipeline::referenceDepth(const segmentation::InstanceMask& fork, std::uint32_t& samples) noexcept {
+float StemClosePipeline::referenceDepth(const segmentation::InstanceMask& fork,
+                                        std::uint32_t& samples) noexcept {
     samples = 0;
     const int s = grid_.scale();
     const float halfW = 0.5f * params_.referenceWindow * static_cast<float>(fork.mask.width());
     const float halfH = 0.5f * params_.referenceWindow * static_cast<float>(fork.mask.height());
     const float fs = static_cast<float>(s);
     // Cells whose colour pixels [g s, (g + 1) s) meet the window; at least the centre's cell.
-    const int gx0 = std::max(0, static_cast<int>(std::floor((fork.centreX_px + 0.5f - halfW) / fs)));
-    const int gy0 = std::max(0, static_cast<int>(std::floor((fork.centreY_px + 0.5f - halfH) / fs)));
-    const int gx1 = std::min(grid_.width() - 1,
-                             std::max(gx0, static_cast<int>(std::ceil((fork.centreX_px + 0.5f + halfW) / fs)) - 1));
-    const int gy1 = std::min(grid_.height() - 1,
-                             std::max(gy0, static_cast<int>(std::ceil((fork.centreY_px + 0.5f + halfH) / fs)) - 1));
+    const int gx0 =
+        std::max(0, static_cast<int>(std::floor((fork.centreX_px + 0.5f - halfW) / fs)));
+    const int gy0 =
+        std::max(0, static_cast<int>(std::floor((fork.centreY_px + 0.5f - halfH) / fs)));
+    const int gx1 = std::min(
+        grid_.width() - 1,
+        std::max(gx0, static_cast<int>(std::ceil((fork.centreX_px + 0.5f + halfW) / fs)) - 1));
+    const int gy1 = std::min(
+        grid_.height() - 1,
+        std::max(gy0, static_cast<int>(std::ceil((fork.centreY_px + 0.5f + halfH) / fs)) - 1));
     if (gx1 < gx0 || gy1 < gy0) return 0.0f;
-    const std::size_t cells = static_cast<std::size_t>(gx1 - gx0 + 1) * static_cast<std::size_t>(gy1 - gy0 + 1);
+    const std::size_t cells =
+        static_cast<std::size_t>(gx1 - gx0 + 1) * static_cast<std::size_t>(gy1 - gy0 + 1);
     int step = 1;
-    while (cells / (static_cast<std::size_t>(step) * static_cast<std::size_t>(step)) > window_.size()) ++step;
+    while (cells / (static_cast<std::size_t>(step) * static_cast<std::size_t>(step)) >
+           window_.size())
+        ++step;
     std::size_t n = 0;
     const auto gw = static_cast<std::uint32_t>(grid_.width());
     for (int gy = gy0; gy <= gy1; gy += step) {
         for (int gx = gx0; gx <= gx1 && n < window_.size(); gx += step) {
             // A cell counts when the colour pixel at its middle is on the fork.
             if (!fork.contains(gx * s + s / 2, gy * s + s / 2)) continue;
-            const std::uint32_t cell = static_cast<std::uint32_t>(gy) * gw + static_cast<std::uint32_t>(gx);
-            if (grid_.sampleInCell(cell) == registration::ColourGridRegistration::kNoSample) continue;
+            const std::uint32_t cell =
+                static_cast<std::uint32_t>(gy) * gw + static_cast<std::uint32_t>(gx);
+            if (grid_.sampleInCell(cell) == registration::ColourGridRegistration::kNoSample)
+                continue;
             window_[n++] = grid_.sampleZInCell(cell);
         }
     }
@@ -84,9 +96,11 @@ float StemClosePipeline::referenceDepth(const segmentation::InstanceMask& fork, 
     return detection::medianOf(window_.data(), n);
 }
 
-Expected<StemCloseResult> StemClosePipeline::process(ConstDepthView depth, const segmentation::Instances& instances,
+Expected<StemCloseResult> StemClosePipeline::process(ConstDepthView depth,
+                                                     const segmentation::Instances& instances,
                                                      const StageHooks& hooks) noexcept {
-    if (window_.empty()) return PICKLINE_FAIL(ErrorCode::kInternal, "stem close: process before configure");
+    if (window_.empty())
+        return PICKLINE_FAIL(ErrorCode::kInternal, "stem close: process before configure");
     StemCloseResult r;
     r.bunches = static_cast<std::uint32_t>(instances.bunches.size());
     r.forks = static_cast<std::uint32_t>(instances.forks.size());
@@ -100,7 +114,8 @@ Expected<StemCloseResult> StemClosePipeline::process(ConstDepthView depth, const
             r.flags |= kStemCloseNoBunch;
             return r;
         }
-        const ForkChoice f = mainFork(instances.bunches[static_cast<std::size_t>(r.bunch)], instances.forks);
+        const ForkChoice f =
+            mainFork(instances.bunches[static_cast<std::size_t>(r.bunch)], instances.forks);
         r.fork = f.fork;
         r.forksInside = f.inside;
         if (r.fork < 0) {
@@ -123,7 +138,8 @@ Expected<StemCloseResult> StemClosePipeline::process(ConstDepthView depth, const
         auto reg = registration_.process(depth, ConstLabelView{});
         if (!reg) return std::unexpected(reg.error());
         r.registration = *reg;
-        auto g = grid_.processDepth(registration_.xyz(), registration_.colourPixels(), registration_.colourZ());
+        auto g = grid_.processDepth(registration_.xyz(), registration_.colourPixels(),
+                                    registration_.colourZ());
         if (!g) return std::unexpected(g.error());
     }
     {
@@ -133,7 +149,8 @@ Expected<StemCloseResult> StemClosePipeline::process(ConstDepthView depth, const
         if (!(r.referenceZ_mm > 0.0f)) {
             r.flags |= kStemCloseNoDepth;
         } else {
-            const Eigen::Vector3d c = colour_.backproject(fork.centreX_px, fork.centreY_px, r.referenceZ_mm);
+            const Eigen::Vector3d c =
+                colour_.backproject(fork.centreX_px, fork.centreY_px, r.referenceZ_mm);
             r.reference_mm = depthFromColour_.apply(c).cast<float>();
         }
     }
@@ -141,8 +158,8 @@ Expected<StemCloseResult> StemClosePipeline::process(ConstDepthView depth, const
     {
         HookedStage stage(hooks, "line");
         PickingLine line;
-        auto l = line_.process(stemMask_.mask(), stemMask_.x0(), stemMask_.y0(), colour_, r.referenceZ_mm, line,
-                               r.image);
+        auto l = line_.process(stemMask_.mask(), stemMask_.x0(), stemMask_.y0(), colour_,
+                               r.referenceZ_mm, line, r.image);
         if (!l) return std::unexpected(l.error());
         r.lineStats = *l;
         if (l->tooLarge) {
@@ -157,7 +174,8 @@ Expected<StemCloseResult> StemClosePipeline::process(ConstDepthView depth, const
         r.line.p0_mm = depthFromColour_.apply(line.p0_mm.cast<double>()).cast<float>();
         r.line.p1_mm = depthFromColour_.apply(line.p1_mm.cast<double>()).cast<float>();
         r.line.pickingPoint_mm = r.line.p0_mm;
-        r.line.direction = depthFromColour_.rotate(line.direction.cast<double>()).normalized().cast<float>();
+        r.line.direction =
+            depthFromColour_.rotate(line.direction.cast<double>()).normalized().cast<float>();
     }
     return r;
 }

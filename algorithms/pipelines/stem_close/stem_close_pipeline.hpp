@@ -18,7 +18,8 @@
 // Output, depth camera frame (REPLAY-FORMAT.md): the line (p0 = top = picking point, p1 = lower
 // end, direction p0 -> p1) and the reference point, in a fixed result. What was not found is a
 // flag of the result (no bunch, no fork inside it, empty stem mask, no depth at the fork, a stem
-// larger than the configured box, no line from the skeleton), never an error: errors are kept for input of the wrong shape.
+// larger than the configured box, no line from the skeleton), never an error: errors are kept for
+// input of the wrong shape.
 //
 // configure() carves every buffer; process() never allocates.
 #pragma once
@@ -48,8 +49,8 @@ struct StemCloseParams {
     // Working range of the close shot: the camera stands about 100 mm in front of the bunch's box
     // (Sec. 3.3.3), so the stem and forks are 100-300 mm away. Pipeline choice around the paper's
     // figure (the far survey's 550-1200 mm range would see nothing).
-    registration::RegistrationParams registration{.minDepth_mm = 60.0, .maxDepth_mm = 600.0,
-                                                  .gatherLabels = false};
+    registration::RegistrationParams registration{
+        .minDepth_mm = 60.0, .maxDepth_mm = 600.0, .gatherLabels = false};
     // Colour pixels per cell of the registered depth; 2 keeps tens of cells on a fork at 100 mm.
     registration::ColourGridParams grid{.scale = 2};
     CentreRule centreRule = CentreRule::kCentreLine;
@@ -71,19 +72,19 @@ struct StemCloseParams {
 };
 
 enum StemCloseFlags : std::uint16_t {
-    kStemCloseNoBunch = 1u << 0,       // no bunch instance
-    kStemCloseNoFork = 1u << 1,        // no bifurcate stem with its centre inside the bunch
-    kStemCloseEmptyStem = 1u << 2,     // nothing (or a sliver) of the bunch above the main fork
-    kStemCloseNoDepth = 1u << 3,       // too few valid depths on the main fork
-    kStemCloseNoLine = 1u << 4,        // the skeleton gave no line (too short, no spread)
-    kStemCloseBroken = 1u << 5,        // note: the stem mask was in pieces; the largest was used
-    kStemCloseDropped = 1u << 6,       // note: the instance source dropped instances
-    kStemCloseTooLarge = 1u << 7,      // the stem's box exceeds maxStemWidth_px x maxStemHeight_px
+    kStemCloseNoBunch = 1u << 0,    // no bunch instance
+    kStemCloseNoFork = 1u << 1,     // no bifurcate stem with its centre inside the bunch
+    kStemCloseEmptyStem = 1u << 2,  // nothing (or a sliver) of the bunch above the main fork
+    kStemCloseNoDepth = 1u << 3,    // too few valid depths on the main fork
+    kStemCloseNoLine = 1u << 4,     // the skeleton gave no line (too short, no spread)
+    kStemCloseBroken = 1u << 5,     // note: the stem mask was in pieces; the largest was used
+    kStemCloseDropped = 1u << 6,    // note: the instance source dropped instances
+    kStemCloseTooLarge = 1u << 7,   // the stem's box exceeds maxStemWidth_px x maxStemHeight_px
 };
 // The flags that mean "no line".
-inline constexpr std::uint16_t kStemCloseFailures =
-    kStemCloseNoBunch | kStemCloseNoFork | kStemCloseEmptyStem | kStemCloseNoDepth | kStemCloseNoLine |
-    kStemCloseTooLarge;
+inline constexpr std::uint16_t kStemCloseFailures = kStemCloseNoBunch | kStemCloseNoFork |
+                                                    kStemCloseEmptyStem | kStemCloseNoDepth |
+                                                    kStemCloseNoLine | kStemCloseTooLarge;
 
 // The names of the failure flags set in `flags`, for messages: "no bunch", "no fork inside the
 // bunch", ...; the first failure only ("" when none).
@@ -93,22 +94,22 @@ struct StemCloseResult {
     std::uint16_t flags = 0;
     bool found() const noexcept { return (flags & kStemCloseFailures) == 0; }
 
-    std::uint32_t bunches = 0;        // instances given
+    std::uint32_t bunches = 0;  // instances given
     std::uint32_t forks = 0;
-    int bunch = -1;                   // index of the chosen bunch among the instances, -1: none
-    int fork = -1;                    // index of the main fork, -1: none
-    std::uint32_t forksInside = 0;    // bifurcate stems inside the bunch
+    int bunch = -1;                 // index of the chosen bunch among the instances, -1: none
+    int fork = -1;                  // index of the main fork, -1: none
+    std::uint32_t forksInside = 0;  // bifurcate stems inside the bunch
 
     // Depth reference point: the main fork's centre (pixels) at the median depth of its samples.
     Eigen::Vector2f reference_px = Eigen::Vector2f::Zero();
-    float referenceZ_mm = 0.0f;       // colour-frame z; 0: none
+    float referenceZ_mm = 0.0f;  // colour-frame z; 0: none
     std::uint32_t depthSamples = 0;
     Eigen::Vector3f reference_mm = Eigen::Vector3f::Zero();  // depth camera frame
 
     StemMaskStats stemMask;
     StemLineStats lineStats;
-    PickingLine line;                 // depth camera frame; valid when found()
-    StemLine2d image;                 // the line's ends in the colour image, pixels
+    PickingLine line;  // depth camera frame; valid when found()
+    StemLine2d image;  // the line's ends in the colour image, pixels
 
     registration::RegistrationStats registration;
 };
@@ -120,7 +121,8 @@ public:
                      Arena& arena) noexcept;
 
     // depth: the depth camera's image; instances: masks in the colour image (colour camera size).
-    Expected<StemCloseResult> process(ConstDepthView depth, const segmentation::Instances& instances,
+    Expected<StemCloseResult> process(ConstDepthView depth,
+                                      const segmentation::Instances& instances,
                                       const StageHooks& hooks = {}) noexcept;
 
     // Of the last process() that reached these stages: the stem mask (its box at stemX0/Y0) and

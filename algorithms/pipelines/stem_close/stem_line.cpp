@@ -2,9 +2,11 @@
 
 namespace pickline::pipelines {
 
-Status StemLine::configure(const StemLineParams& params, int maxWidth, int maxHeight, Arena& arena) noexcept {
+Status StemLine::configure(const StemLineParams& params, int maxWidth, int maxHeight,
+                           Arena& arena) noexcept {
     if (params.minSupport < 2 || params.maxPathPixels < params.minSupport) {
-        return PICKLINE_FAIL(ErrorCode::kOutOfRange, "stem line: minSupport %u must be 2..maxPathPixels (%u)",
+        return PICKLINE_FAIL(ErrorCode::kOutOfRange,
+                             "stem line: minSupport %u must be 2..maxPathPixels (%u)",
                              params.minSupport, params.maxPathPixels);
     }
     PICKLINE_TRY(thinning_.configure(params.thinning, maxWidth, maxHeight, arena));
@@ -15,7 +17,8 @@ Status StemLine::configure(const StemLineParams& params, int maxWidth, int maxHe
     pca.maxClusters = 1;
     PICKLINE_TRY(pca_.configure(pca, arena));
     auto storage = arena.allocate<std::uint8_t>(
-        static_cast<std::size_t>(maxWidth) * static_cast<std::size_t>(maxHeight), "stem_line.skeleton");
+        static_cast<std::size_t>(maxWidth) * static_cast<std::size_t>(maxHeight),
+        "stem_line.skeleton");
     if (!storage) return std::unexpected(storage.error());
     auto points = PointCloud::create(arena, params.maxPathPixels, "stem_line.points");
     if (!points) return std::unexpected(points.error());
@@ -30,12 +33,16 @@ Status StemLine::configure(const StemLineParams& params, int maxWidth, int maxHe
     return {};
 }
 
-Expected<StemLineStats> StemLine::process(ConstLabelView stem, int x0, int y0, const CameraModel& colour, float z_mm,
-                                          PickingLine& line, StemLine2d& image) noexcept {
-    if (storage_.empty()) return PICKLINE_FAIL(ErrorCode::kInternal, "stem line: process before configure");
-    if (stem.empty()) return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "stem line: empty stem mask");
+Expected<StemLineStats> StemLine::process(ConstLabelView stem, int x0, int y0,
+                                          const CameraModel& colour, float z_mm, PickingLine& line,
+                                          StemLine2d& image) noexcept {
+    if (storage_.empty())
+        return PICKLINE_FAIL(ErrorCode::kInternal, "stem line: process before configure");
+    if (stem.empty())
+        return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "stem line: empty stem mask");
     if (!(z_mm > 0.0f)) {
-        return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "stem line: reference depth %g mm is not positive",
+        return PICKLINE_FAIL(ErrorCode::kInvalidArgument,
+                             "stem line: reference depth %g mm is not positive",
                              static_cast<double>(z_mm));
     }
     StemLineStats stats;
@@ -56,8 +63,10 @@ Expected<StemLineStats> StemLine::process(ConstLabelView stem, int x0, int y0, c
             if (row[x] == 0) continue;
             ++stats.skeletonPixels;
             const Eigen::Vector3d p = colour.backproject(x0 + x, y0 + y, z);
-            const auto pixel = static_cast<std::uint32_t>((y0 + y) * colour.intrinsics.width + x0 + x);
-            if (!points_.push(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), pixel)) {
+            const auto pixel =
+                static_cast<std::uint32_t>((y0 + y) * colour.intrinsics.width + x0 + x);
+            if (!points_.push(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                              static_cast<float>(p.z()), pixel)) {
                 ++stats.overflow;
             }
         }

@@ -48,7 +48,8 @@ struct StemLineParams {
     bool prune = true;
     // A line needs this many path pixels (and points spread along it).
     std::uint32_t minSupport = 10;
-    std::uint32_t maxPathPixels = 16384;  // points lifted; more are counted, the line uses the first
+    std::uint32_t maxPathPixels =
+        16384;  // points lifted; more are counted, the line uses the first
 };
 
 struct StemLineStats {
@@ -66,15 +67,16 @@ struct StemLine2d {
 
 class StemLine {
 public:
-    Status configure(const StemLineParams& params, int maxWidth, int maxHeight, Arena& arena) noexcept;
+    Status configure(const StemLineParams& params, int maxWidth, int maxHeight,
+                     Arena& arena) noexcept;
 
     // maxWidth x maxHeight: the largest stem box it takes (the buffers of thinning, burr removal
     // and pruning are sized by it); a larger one gives stats.tooLarge and no line.
     // stem: 0/1 mask whose (0, 0) is colour pixel (x0, y0); colour: the colour camera; z_mm: the
     // reference depth along the colour camera's z. Writes `line` (colour camera frame, see above)
     // and `image` when stats.fitted.
-    Expected<StemLineStats> process(ConstLabelView stem, int x0, int y0, const CameraModel& colour, float z_mm,
-                                    PickingLine& line, StemLine2d& image) noexcept;
+    Expected<StemLineStats> process(ConstLabelView stem, int x0, int y0, const CameraModel& colour,
+                                    float z_mm, PickingLine& line, StemLine2d& image) noexcept;
 
     // The path of the last process(), over the stem mask's box (0/1).
     ConstLabelView skeleton() const noexcept { return skeleton_; }

@@ -17,7 +17,8 @@ int topRow(const segmentation::InstanceMask& fork) noexcept {
 
 }  // namespace
 
-Status StemMask::configure(const StemMaskParams& params, int maxWidth, int maxHeight, Arena& arena) noexcept {
+Status StemMask::configure(const StemMaskParams& params, int maxWidth, int maxHeight,
+                           Arena& arena) noexcept {
     if (params.minPixels < 1) {
         return PICKLINE_FAIL(ErrorCode::kOutOfRange, "stem mask: minPixels must be at least 1");
     }
@@ -34,7 +35,8 @@ Status StemMask::configure(const StemMaskParams& params, int maxWidth, int maxHe
 
 Expected<StemMaskStats> StemMask::process(const segmentation::InstanceMask& bunch,
                                           const segmentation::InstanceMask& fork) noexcept {
-    if (storage_.empty()) return PICKLINE_FAIL(ErrorCode::kInternal, "stem mask: process before configure");
+    if (storage_.empty())
+        return PICKLINE_FAIL(ErrorCode::kInternal, "stem mask: process before configure");
     StemMaskStats stats;
     stats.cutRow = topRow(fork);
     x0_ = bunch.x0;
@@ -42,7 +44,8 @@ Expected<StemMaskStats> StemMask::process(const segmentation::InstanceMask& bunc
     const int w = bunch.mask.width();
     const int h = stats.cutRow - bunch.y0;
     if (w > maxWidth_ || bunch.mask.height() > maxHeight_) {
-        return PICKLINE_FAIL(ErrorCode::kFormat, "stem mask: bunch box %dx%d is larger than the configured %dx%d", w,
+        return PICKLINE_FAIL(ErrorCode::kFormat,
+                             "stem mask: bunch box %dx%d is larger than the configured %dx%d", w,
                              bunch.mask.height(), maxWidth_, maxHeight_);
     }
     if (h <= 0 || w <= 0) {
@@ -73,8 +76,9 @@ Expected<StemMaskStats> StemMask::process(const segmentation::InstanceMask& bunc
         const double dx = pieces[k].centreX() - fx;
         const double dy = pieces[k].centreY() - fy;
         const double d = dx * dx + dy * dy;
-        const bool better = best < 0 || pieces[k].area > pieces[static_cast<std::size_t>(best)].area ||
-                            (pieces[k].area == pieces[static_cast<std::size_t>(best)].area && d < bestDistance);
+        const bool better =
+            best < 0 || pieces[k].area > pieces[static_cast<std::size_t>(best)].area ||
+            (pieces[k].area == pieces[static_cast<std::size_t>(best)].area && d < bestDistance);
         if (better) {
             best = static_cast<int>(k);
             bestDistance = d;
@@ -91,7 +95,8 @@ Expected<StemMaskStats> StemMask::process(const segmentation::InstanceMask& bunc
     if (best >= 0) {
         // The kept piece's own box: the stages after it work on no more than the stem.
         const morphology::Component& c = pieces[static_cast<std::size_t>(best)];
-        mask_ = LabelView::unchecked(&mask_.at(c.x0, c.y0), c.x1 - c.x0 + 1, c.y1 - c.y0 + 1, mask_.strideBytes());
+        mask_ = LabelView::unchecked(&mask_.at(c.x0, c.y0), c.x1 - c.x0 + 1, c.y1 - c.y0 + 1,
+                                     mask_.strideBytes());
         x0_ += c.x0;
         y0_ += c.y0;
         stats.keptPixels = c.area;

@@ -9,7 +9,8 @@
 // centre is nearest the top centre of the fork. Pieces are counted so that the caller can flag it.
 //
 // Output: a 0/1 mask of the kept piece over its own bounding box, whose (0, 0) is colour pixel
-// (x0(), y0()); the stages after it work on no more than the stem. configure() carves the box buffer and the labelling; process() never allocates.
+// (x0(), y0()); the stages after it work on no more than the stem. configure() carves the box
+// buffer and the labelling; process() never allocates.
 #pragma once
 
 #include <cstdint>
@@ -40,7 +41,8 @@ struct StemMaskStats {
 
 class StemMask {
 public:
-    Status configure(const StemMaskParams& params, int maxWidth, int maxHeight, Arena& arena) noexcept;
+    Status configure(const StemMaskParams& params, int maxWidth, int maxHeight,
+                     Arena& arena) noexcept;
 
     // bunch, fork: colour-image instances (the fork inside the bunch). Fills mask().
     Expected<StemMaskStats> process(const segmentation::InstanceMask& bunch,

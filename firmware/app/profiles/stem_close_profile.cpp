@@ -8,8 +8,12 @@ namespace pickline {
 
 namespace {
 
-void beginStage(void* timer, const char* stage) { static_cast<StageTimer*>(timer)->begin(stage); }
-void endStage(void* timer) { static_cast<StageTimer*>(timer)->end(); }
+void beginStage(void* timer, const char* stage) {
+    static_cast<StageTimer*>(timer)->begin(stage);
+}
+void endStage(void* timer) {
+    static_cast<StageTimer*>(timer)->end();
+}
 
 }  // namespace
 
@@ -20,12 +24,13 @@ Status StemCloseProfile::configure(const Config&, const Calibration& calibration
                                calibration.colourFromDepth, arena);
 }
 
-Status StemCloseProfile::process(const RgbdFrame& frame, ConstLabelView labels, FrameTargets& targets,
-                                 StageTimer& timer) noexcept {
+Status StemCloseProfile::process(const RgbdFrame& frame, ConstLabelView labels,
+                                 FrameTargets& targets, StageTimer& timer) noexcept {
     if (labels.empty()) {
-        return PICKLINE_FAIL(ErrorCode::kInvalidArgument,
-                             "stem_close needs a label map with the bunch (4) and bifurcate-stem (5) classes "
-                             "and this frame has none");
+        return PICKLINE_FAIL(
+            ErrorCode::kInvalidArgument,
+            "stem_close needs a label map with the bunch (4) and bifurcate-stem (5) classes "
+            "and this frame has none");
     }
     timer.begin("instances");
     auto instances = source_.process(frame.colour, labels);
@@ -35,21 +40,26 @@ Status StemCloseProfile::process(const RgbdFrame& frame, ConstLabelView labels, 
     auto result = pipeline_.process(frame.depth, *instances, hooks);
     if (!result) return std::unexpected(result.error());
     result_ = *result;
-    const char* notes = (result_.flags & pipelines::kStemCloseBroken) ? ", stem mask in pieces: the largest used" : "";
+    const char* notes = (result_.flags & pipelines::kStemCloseBroken)
+                            ? ", stem mask in pieces: the largest used"
+                            : "";
     if (!result_.found()) {
         std::snprintf(targets.summary, sizeof targets.summary,
-                      "no stem line: %s (%u bunches, %u bifurcate stems, %u inside the bunch, %u depth samples)",
-                      pipelines::stemCloseFailure(result_.flags), result_.bunches, result_.forks, result_.forksInside,
-                      result_.depthSamples);
+                      "no stem line: %s (%u bunches, %u bifurcate stems, %u inside the bunch, %u "
+                      "depth samples)",
+                      pipelines::stemCloseFailure(result_.flags), result_.bunches, result_.forks,
+                      result_.forksInside, result_.depthSamples);
         return {};
     }
     targets.lines.push(result_.line);
     std::snprintf(targets.summary, sizeof targets.summary,
-                  "stem line %u px, picking point (%.0f, %.0f) px at %.1f mm, %u of %u bifurcate stems inside the "
+                  "stem line %u px, picking point (%.0f, %.0f) px at %.1f mm, %u of %u bifurcate "
+                  "stems inside the "
                   "bunch%s",
                   result_.line.support, static_cast<double>(result_.image.top_px.x()),
-                  static_cast<double>(result_.image.top_px.y()), static_cast<double>(result_.referenceZ_mm),
-                  result_.forksInside, result_.forks, notes);
+                  static_cast<double>(result_.image.top_px.y()),
+                  static_cast<double>(result_.referenceZ_mm), result_.forksInside, result_.forks,
+                  notes);
     return {};
 }
 
@@ -63,8 +73,9 @@ std::string StemCloseProfile::details() const {
                   "    instances: %s (bunch = classes 4+5, bifurcate stem = class 5)\n"
                   "    working range %.0f-%.0f mm, bunch nearest the %s\n",
                   source_.description(), settings_.minDepth_mm, settings_.maxDepth_mm,
-                  settings_.centreRule == pipelines::CentreRule::kCentreLine ? "vertical centre line"
-                                                                            : "image centre");
+                  settings_.centreRule == pipelines::CentreRule::kCentreLine
+                      ? "vertical centre line"
+                      : "image centre");
     return line;
 }
 

@@ -64,7 +64,10 @@ TEST(ConnectedComponents, MatchesTheRelaxationDefinitionOnRandomMaps) {
     const LabelSet set = LabelSet::of({4, 5});
     for (int round = 0; round < 20; ++round) {
         std::vector<std::uint8_t> img(kCcW * kCcH);
-        for (auto& v : img) v = static_cast<std::uint8_t>(rng.below(100) < static_cast<std::uint32_t>(30 + round) ? 4 + rng.below(2) : rng.below(4));
+        for (auto& v : img)
+            v = static_cast<std::uint8_t>(rng.below(100) < static_cast<std::uint32_t>(30 + round)
+                                              ? 4 + rng.below(2)
+                                              : rng.below(4));
         auto stats = l->cc.process(ConstLabelView::packed(img.data(), kCcW, kCcH), set);
         ASSERT_TRUE(stats.has_value());
         const auto ref = relaxationLabels(img, kCcW, kCcH, set);
@@ -93,10 +96,12 @@ TEST(ConnectedComponents, MatchesTheRelaxationDefinitionOnRandomMaps) {
         EXPECT_EQ(toOurs.size(), stats->components);
         // Numbered by first pixel in raster order, which is the reference's smallest index.
         const auto comps = l->cc.components();
-        for (std::size_t k = 0; k + 1 < comps.size(); ++k) EXPECT_LT(comps[k].firstPixel, comps[k + 1].firstPixel);
+        for (std::size_t k = 0; k + 1 < comps.size(); ++k)
+            EXPECT_LT(comps[k].firstPixel, comps[k + 1].firstPixel);
         for (std::size_t k = 0; k < comps.size(); ++k) {
             EXPECT_EQ(comps[k].area, area[k + 1]);
-            EXPECT_EQ(toRef[static_cast<std::uint16_t>(k + 1)], static_cast<std::int64_t>(comps[k].firstPixel));
+            EXPECT_EQ(toRef[static_cast<std::uint16_t>(k + 1)],
+                      static_cast<std::int64_t>(comps[k].firstPixel));
         }
     }
 }
@@ -135,14 +140,15 @@ TEST(ConnectedComponents, DropsSmallAndOverflowingComponentsAndCountsThem) {
     const int starts[5] = {0, 2, 6, 12, 16};
     const int lengths[5] = {1, 3, 5, 3, 1};
     for (int k = 0; k < 5; ++k) {
-        for (int i = 0; i < lengths[k]; ++i) img[static_cast<std::size_t>(kCcW + starts[k] + i)] = 9;
+        for (int i = 0; i < lengths[k]; ++i)
+            img[static_cast<std::size_t>(kCcW + starts[k] + i)] = 9;
     }
     auto l = labelledWith({.maxComponents = 2, .minArea = 2}, kCcW, kCcH);
     auto stats = l->cc.process(ConstLabelView::packed(img.data(), kCcW, kCcH), LabelSet::of({9}));
     ASSERT_TRUE(stats.has_value());
-    EXPECT_EQ(stats->components, 2u);        // the runs of 3 and 5
-    EXPECT_EQ(stats->droppedSmall, 1u);      // the first single pixel (the table had room)
-    EXPECT_EQ(stats->droppedOverflow, 2u);   // the second run of 3 and the last pixel
+    EXPECT_EQ(stats->components, 2u);       // the runs of 3 and 5
+    EXPECT_EQ(stats->droppedSmall, 1u);     // the first single pixel (the table had room)
+    EXPECT_EQ(stats->droppedOverflow, 2u);  // the second run of 3 and the last pixel
     EXPECT_EQ(stats->memberPixels, 13u);
     EXPECT_EQ(l->cc.components()[0].area, 3u);
     EXPECT_EQ(l->cc.components()[1].area, 5u);
@@ -166,7 +172,8 @@ TEST(ConnectedComponents, ReadsAStridedViewAndRefusesALargerOne) {
     EXPECT_EQ(l->cc.components()[0].y1, 3);
     auto big = l->cc.process(ConstLabelView::packed(img.data(), kCcW, kCcH), LabelSet::nonZero());
     ASSERT_FALSE(big.has_value());
-    EXPECT_NE(std::string(big.error().message()).find("larger than the configured 6x6"), std::string::npos);
+    EXPECT_NE(std::string(big.error().message()).find("larger than the configured 6x6"),
+              std::string::npos);
 }
 
 TEST(ConnectedComponents, AllocatesNothingPerFrame) {
@@ -175,10 +182,13 @@ TEST(ConnectedComponents, AllocatesNothingPerFrame) {
     Random rng(3);
     for (auto& v : img) v = static_cast<std::uint8_t>(rng.below(2));
     auto l = labelledWith({}, kCcW, kCcH);
-    ASSERT_TRUE(l->cc.process(ConstLabelView::packed(img.data(), kCcW, kCcH), LabelSet::nonZero()).has_value());
+    ASSERT_TRUE(l->cc.process(ConstLabelView::packed(img.data(), kCcW, kCcH), LabelSet::nonZero())
+                    .has_value());
     test::AllocationGuard guard;
     for (int i = 0; i < 50; ++i) {
-        ASSERT_TRUE(l->cc.process(ConstLabelView::packed(img.data(), kCcW, kCcH), LabelSet::nonZero()).has_value());
+        ASSERT_TRUE(
+            l->cc.process(ConstLabelView::packed(img.data(), kCcW, kCcH), LabelSet::nonZero())
+                .has_value());
     }
     EXPECT_EQ(guard.total(), 0u);
 }

@@ -1,11 +1,12 @@
 // Google Benchmark of the close shot on a synthetic 1280x720 close view (D435i-like: colour
 // 1280x720 at f = 910 px, depth 848x480 at f = 425 px): the centre bunch 150 mm away with a 24 px
-// stem above a 121 px bifurcate stem and a fruit disc of 220 px radius, a neighbour bunch, a wall at
-// 450 mm. Cases: the instance split of the label map, the pipeline after it, and the whole shot
+// stem above a 121 px bifurcate stem and a fruit disc of 220 px radius, a neighbour bunch, a wall
+// at 450 mm. Cases: the instance split of the label map, the pipeline after it, and the whole shot
 // (both); with --dnn-model MODEL also that segmenter on the 1280x720 colour image, so that a shot
 // with segmentation is the sum (the demo model has no bunch / bifurcate-stem classes: its time
 // stands for a segmenter of that input size, its labels are not used).
-// Run: build/<dir>/tests/algorithms/pipelines/pickline_stem_close_bench [--dnn-model models/seg/demo-seg.onnx]
+// Run: build/<dir>/tests/algorithms/pipelines/pickline_stem_close_bench [--dnn-model
+// models/seg/demo-seg.onnx]
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -45,13 +46,16 @@ struct Shot {
         pipelines::StemClosePipeline probe;
         if (auto s = probeSource.configure(1280, 720, sizing); !s) die("instances", s.error());
         sourceBytes = sizing.used();
-        if (auto s = probe.configure({}, scene.depth, scene.colour, scene.colourFromDepth, sizing); !s) {
+        if (auto s = probe.configure({}, scene.depth, scene.colour, scene.colourFromDepth, sizing);
+            !s) {
             die("stem_close", s.error());
         }
         pipelineBytes = sizing.used() - sourceBytes;
         arena = std::move(*Arena::create(sizing.used()));
         if (auto s = source.configure(1280, 720, arena); !s) die("instances", s.error());
-        if (auto s = pipeline.configure({}, scene.depth, scene.colour, scene.colourFromDepth, arena); !s) {
+        if (auto s =
+                pipeline.configure({}, scene.depth, scene.colour, scene.colourFromDepth, arena);
+            !s) {
             die("stem_close", s.error());
         }
     }
@@ -134,11 +138,15 @@ int main(int argc, char** argv) {
         rest.push_back(argv[i]);
     }
     int n = static_cast<int>(rest.size());
-    benchmark::RegisterBenchmark("stem_close/instances/1280x720", pickline::instances)->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark("stem_close/pipeline/1280x720", pickline::pipelineOnly)->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark("stem_close/shot/1280x720", pickline::wholeShot)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("stem_close/instances/1280x720", pickline::instances)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("stem_close/pipeline/1280x720", pickline::pipelineOnly)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("stem_close/shot/1280x720", pickline::wholeShot)
+        ->Unit(benchmark::kMillisecond);
     if (!model.empty()) {
-        benchmark::RegisterBenchmark("dnn_segment/1280x720", pickline::dnnSegment, model)->Unit(benchmark::kMillisecond);
+        benchmark::RegisterBenchmark("dnn_segment/1280x720", pickline::dnnSegment, model)
+            ->Unit(benchmark::kMillisecond);
     }
     benchmark::Initialize(&n, rest.data());
     benchmark::RunSpecifiedBenchmarks();

@@ -62,8 +62,10 @@ struct CloseScene {
     // widths around (cx, forkY), fruits as a disc below it joined by a neck.
     void bunch(int cx, int top, int forkY, int stemWidth, int forkHalf, int fruitRadius) {
         fill(cx - stemWidth / 2, top, cx + (stemWidth - 1) / 2, forkY - forkHalf - 1, kLabelBunch);
-        fill(cx - forkHalf, forkY - forkHalf, cx + forkHalf, forkY + forkHalf, kLabelStemBifurcation);
-        fill(cx - forkHalf, forkY + forkHalf + 1, cx + forkHalf, forkY + forkHalf + 12, kLabelBunch);
+        fill(cx - forkHalf, forkY - forkHalf, cx + forkHalf, forkY + forkHalf,
+             kLabelStemBifurcation);
+        fill(cx - forkHalf, forkY + forkHalf + 1, cx + forkHalf, forkY + forkHalf + 12,
+             kLabelBunch);
         disc(cx, forkY + forkHalf + 12 + fruitRadius, fruitRadius, kLabelBunch);
     }
 
@@ -94,8 +96,12 @@ struct CloseScene {
         }
     }
 
-    ConstLabelView labelView() const { return ConstLabelView::packed(labels.data(), colourWidth, colourHeight); }
-    ConstDepthView depthView() const { return ConstDepthView::packed(depthImage.data(), depthWidth, depthHeight); }
+    ConstLabelView labelView() const {
+        return ConstLabelView::packed(labels.data(), colourWidth, colourHeight);
+    }
+    ConstDepthView depthView() const {
+        return ConstDepthView::packed(depthImage.data(), depthWidth, depthHeight);
+    }
     // A colour pixel at the object depth, in the depth camera frame.
     Eigen::Vector3d pointAt(double x_px, double y_px, double z_mm) const {
         return colourFromDepth.inverse().apply(colour.backproject(x_px, y_px, z_mm));

@@ -64,17 +64,19 @@ TEST(StemCloseSelection, CentreLineAndImageCentreRulesChooseTheirBunch) {
     const InstanceMask bunches[2] = {a->instance(), b->instance()};
     EXPECT_EQ(centreBunch(bunches, 159.5f, 119.5f, CentreRule::kCentreLine), 0);
     EXPECT_EQ(centreBunch(bunches, 159.5f, 119.5f, CentreRule::kImageCentre), 1);
-    EXPECT_EQ(centreBunch(std::span<const InstanceMask>{}, 159.5f, 119.5f, CentreRule::kCentreLine), -1);
+    EXPECT_EQ(centreBunch(std::span<const InstanceMask>{}, 159.5f, 119.5f, CentreRule::kCentreLine),
+              -1);
 }
 
 TEST(StemCloseSelection, KeepsForksCentredInsideTheBunchAndTakesTheUppermost) {
     auto bunch = OwnMask::box(320, 240, 100, 50, 220, 200);
-    auto low = OwnMask::box(320, 240, 150, 150, 170, 160);     // inside, lower
-    auto high = OwnMask::box(320, 240, 150, 80, 170, 90);      // inside, uppermost
-    auto outside = OwnMask::box(320, 240, 240, 20, 260, 30);   // higher still, outside the bunch
-    auto straddle = OwnMask::box(320, 240, 90, 40, 104, 70);   // overlaps, centre (97, 55) outside
+    auto low = OwnMask::box(320, 240, 150, 150, 170, 160);    // inside, lower
+    auto high = OwnMask::box(320, 240, 150, 80, 170, 90);     // inside, uppermost
+    auto outside = OwnMask::box(320, 240, 240, 20, 260, 30);  // higher still, outside the bunch
+    auto straddle = OwnMask::box(320, 240, 90, 40, 104, 70);  // overlaps, centre (97, 55) outside
     const InstanceMask b = bunch->instance();
-    const InstanceMask forks[4] = {low->instance(), outside->instance(), high->instance(), straddle->instance()};
+    const InstanceMask forks[4] = {low->instance(), outside->instance(), high->instance(),
+                                   straddle->instance()};
     const ForkChoice c = mainFork(b, forks);
     EXPECT_EQ(c.fork, 2);
     EXPECT_EQ(c.inside, 2u);
@@ -142,7 +144,7 @@ TEST(StemCloseStemMask, TakesTheBunchAboveTheForkAndTheLargestPiece) {
 
 TEST(StemCloseStemMask, BrokenStemOfOneModelMaskKeepsTheLongestSection) {
     // A model's bunch mask may hold a stem cut in two (the paper's "intermittent" case).
-    auto bunch = OwnMask::box(200, 200, 98, 10, 102, 35);   // upper section, 26 rows
+    auto bunch = OwnMask::box(200, 200, 98, 10, 102, 35);  // upper section, 26 rows
     bunch->add(98, 42, 102, 89);                           // lower section, 48 rows
     bunch->add(80, 90, 120, 180);                          // fruits around the fork
     auto fork = OwnMask::box(200, 200, 90, 90, 110, 105);
@@ -196,12 +198,15 @@ TEST(StemCloseStemLine, ASlantedStemGivesItsLineAtTheReferenceDepthWithTheTopFir
     auto s = lineStage(kBw, kBh);
     PickingLine line;
     StemLine2d image;
-    auto stats = s->stage.process(ConstLabelView::packed(mask.data(), kBw, kBh), 100, 50, colour, 180.0f, line, image);
+    auto stats = s->stage.process(ConstLabelView::packed(mask.data(), kBw, kBh), 100, 50, colour,
+                                  180.0f, line, image);
     ASSERT_TRUE(stats.has_value()) << stats.error().message();
     ASSERT_TRUE(stats->fitted);
     EXPECT_GT(stats->skeletonPixels, 90u);
     // The ends on the band's centre line, within the thinning's shortening (half the width).
-    const auto onCentre = [](const Eigen::Vector2f& p) { return 140.0 + 0.3 * (static_cast<double>(p.y()) - 60.0); };
+    const auto onCentre = [](const Eigen::Vector2f& p) {
+        return 140.0 + 0.3 * (static_cast<double>(p.y()) - 60.0);
+    };
     EXPECT_NEAR(image.top_px.x(), onCentre(image.top_px), 1.0);
     EXPECT_NEAR(image.bottom_px.x(), onCentre(image.bottom_px), 1.0);
     EXPECT_NEAR(image.top_px.y(), 60.0, 4.0);
@@ -225,10 +230,12 @@ TEST(StemCloseStemLine, TooFewPixelsGiveNoLineAndABadDepthAnError) {
     auto s = lineStage(20, 20);
     PickingLine line;
     StemLine2d image;
-    auto stats = s->stage.process(ConstLabelView::packed(mask.data(), 20, 20), 0, 0, colour, 150.0f, line, image);
+    auto stats = s->stage.process(ConstLabelView::packed(mask.data(), 20, 20), 0, 0, colour, 150.0f,
+                                  line, image);
     ASSERT_TRUE(stats.has_value());
     EXPECT_FALSE(stats->fitted);
-    auto bad = s->stage.process(ConstLabelView::packed(mask.data(), 20, 20), 0, 0, colour, 0.0f, line, image);
+    auto bad = s->stage.process(ConstLabelView::packed(mask.data(), 20, 20), 0, 0, colour, 0.0f,
+                                line, image);
     EXPECT_FALSE(bad.has_value());
 }
 
@@ -245,11 +252,15 @@ std::unique_ptr<Pipeline> pipelineFor(const CloseScene& scene, const StemClosePa
     segmentation::LabelInstances probeSource;
     StemClosePipeline probe;
     EXPECT_TRUE(probeSource.configure(scene.colourWidth, scene.colourHeight, sizing).has_value());
-    const Status st = probe.configure(params, scene.depth, scene.colour, scene.colourFromDepth, sizing);
+    const Status st =
+        probe.configure(params, scene.depth, scene.colour, scene.colourFromDepth, sizing);
     EXPECT_TRUE(st.has_value()) << (st ? "" : st.error().message());
-    auto p = std::make_unique<Pipeline>(Pipeline{std::move(*Arena::create(sizing.used())), segmentation::LabelInstances(), {}});
+    auto p = std::make_unique<Pipeline>(
+        Pipeline{std::move(*Arena::create(sizing.used())), segmentation::LabelInstances(), {}});
     EXPECT_TRUE(p->source.configure(scene.colourWidth, scene.colourHeight, p->arena).has_value());
-    EXPECT_TRUE(p->pipeline.configure(params, scene.depth, scene.colour, scene.colourFromDepth, p->arena).has_value());
+    EXPECT_TRUE(
+        p->pipeline.configure(params, scene.depth, scene.colour, scene.colourFromDepth, p->arena)
+            .has_value());
     EXPECT_EQ(p->arena.used(), sizing.used());
     return p;
 }
@@ -283,7 +294,7 @@ TEST(StemClosePipeline, FindsTheCentreBunchsStemLinePickingPointAndReference) {
     EXPECT_EQ(r->forksInside, 2u);
     EXPECT_FLOAT_EQ(r->reference_px.x(), 160.0f);
     EXPECT_FLOAT_EQ(r->reference_px.y(), 100.0f);  // the upper fork, not the one in the fruits
-    EXPECT_NEAR(r->referenceZ_mm, 150.0f, 0.5f);    // the fork's samples, not the wall past its edges
+    EXPECT_NEAR(r->referenceZ_mm, 150.0f, 0.5f);  // the fork's samples, not the wall past its edges
     EXPECT_GT(r->depthSamples, 10u);
     EXPECT_EQ(r->flags & kStemCloseBroken, 0);
     // The line: x = 160 to a pixel, its top within the thinning's shortening of the stem's top.
@@ -433,8 +444,9 @@ TEST(StemClosePipeline, RefusesADepthImageOfTheWrongSize) {
     auto p = pipelineFor(scene);
     auto inst = p->source.process(ConstColourView{}, scene.labelView());
     ASSERT_TRUE(inst.has_value());
-    auto r = p->pipeline.process(ConstDepthView::packed(scene.depthImage.data(), scene.depthWidth - 2, scene.depthHeight),
-                                 *inst);
+    auto r = p->pipeline.process(
+        ConstDepthView::packed(scene.depthImage.data(), scene.depthWidth - 2, scene.depthHeight),
+        *inst);
     EXPECT_FALSE(r.has_value());
 }
 

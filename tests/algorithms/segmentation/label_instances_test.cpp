@@ -21,7 +21,8 @@ std::unique_ptr<Source> sourceWith(const LabelInstancesParams& params) {
     Arena sizing = Arena::sizing();
     LabelInstances probe(params);
     EXPECT_TRUE(probe.configure(kLiW, kLiH, sizing).has_value());
-    auto s = std::make_unique<Source>(Source{std::move(*Arena::create(sizing.used())), LabelInstances(params)});
+    auto s = std::make_unique<Source>(
+        Source{std::move(*Arena::create(sizing.used())), LabelInstances(params)});
     EXPECT_TRUE(s->source.configure(kLiW, kLiH, s->arena).has_value());
     return s;
 }
@@ -34,16 +35,17 @@ void box(std::vector<std::uint8_t>& labels, int x0, int y0, int x1, int y1, std:
 
 TEST(LabelInstances, SplitsBunchesWithTheirForksAndForksApart) {
     std::vector<std::uint8_t> labels(kLiW * kLiH, kLabelBackground);
-    box(labels, 2, 2, 11, 21, kLabelBunch);               // bunch A, 10 x 20
-    box(labels, 4, 8, 9, 11, kLabelStemBifurcation);      // its fork, 6 x 4, inside A
-    box(labels, 20, 5, 35, 25, kLabelBunch);              // bunch B
-    box(labels, 26, 5, 29, 8, kLabelStemBifurcation);     // fork on B's top edge
-    box(labels, 37, 0, 39, 1, kLabelFruit);               // another class: ignored
+    box(labels, 2, 2, 11, 21, kLabelBunch);            // bunch A, 10 x 20
+    box(labels, 4, 8, 9, 11, kLabelStemBifurcation);   // its fork, 6 x 4, inside A
+    box(labels, 20, 5, 35, 25, kLabelBunch);           // bunch B
+    box(labels, 26, 5, 29, 8, kLabelStemBifurcation);  // fork on B's top edge
+    box(labels, 37, 0, 39, 1, kLabelFruit);            // another class: ignored
     LabelInstancesParams params;
     params.minBunchArea = 10;
     params.minForkArea = 4;
     auto s = sourceWith(params);
-    auto inst = s->source.process(ConstColourView{}, ConstLabelView::packed(labels.data(), kLiW, kLiH));
+    auto inst =
+        s->source.process(ConstColourView{}, ConstLabelView::packed(labels.data(), kLiW, kLiH));
     ASSERT_TRUE(inst.has_value()) << inst.error().message();
     ASSERT_EQ(inst->bunches.size(), 2u);
     ASSERT_EQ(inst->forks.size(), 2u);
@@ -75,10 +77,11 @@ TEST(LabelInstances, SplitsBunchesWithTheirForksAndForksApart) {
 TEST(LabelInstances, DropsSmallPiecesAndRefusesAMissingOrWrongSizedMap) {
     std::vector<std::uint8_t> labels(kLiW * kLiH, kLabelBackground);
     box(labels, 2, 2, 11, 21, kLabelBunch);
-    box(labels, 30, 3, 31, 3, kLabelBunch);             // 2 px: noise
+    box(labels, 30, 3, 31, 3, kLabelBunch);              // 2 px: noise
     box(labels, 30, 20, 30, 20, kLabelStemBifurcation);  // 1 px: a bunch and a fork too small
     auto s = sourceWith({});
-    auto inst = s->source.process(ConstColourView{}, ConstLabelView::packed(labels.data(), kLiW, kLiH));
+    auto inst =
+        s->source.process(ConstColourView{}, ConstLabelView::packed(labels.data(), kLiW, kLiH));
     ASSERT_TRUE(inst.has_value());
     EXPECT_EQ(inst->bunches.size(), 1u);
     EXPECT_EQ(inst->forks.size(), 0u);
@@ -87,9 +90,11 @@ TEST(LabelInstances, DropsSmallPiecesAndRefusesAMissingOrWrongSizedMap) {
     auto none = s->source.process(ConstColourView{}, ConstLabelView{});
     ASSERT_FALSE(none.has_value());
     EXPECT_NE(std::string(none.error().message()).find("need a label map"), std::string::npos);
-    auto wrong = s->source.process(ConstColourView{}, ConstLabelView::packed(labels.data(), kLiW - 1, kLiH));
+    auto wrong =
+        s->source.process(ConstColourView{}, ConstLabelView::packed(labels.data(), kLiW - 1, kLiH));
     ASSERT_FALSE(wrong.has_value());
-    EXPECT_NE(std::string(wrong.error().message()).find("label map 40x30 expected, got 39x30"), std::string::npos);
+    EXPECT_NE(std::string(wrong.error().message()).find("label map 40x30 expected, got 39x30"),
+              std::string::npos);
 }
 
 TEST(LabelInstances, AllocatesNothingPerFrame) {
@@ -100,7 +105,8 @@ TEST(LabelInstances, AllocatesNothingPerFrame) {
     const auto view = ConstLabelView::packed(labels.data(), kLiW, kLiH);
     ASSERT_TRUE(s->source.process(ConstColourView{}, view).has_value());
     test::AllocationGuard guard;
-    for (int i = 0; i < 100; ++i) ASSERT_TRUE(s->source.process(ConstColourView{}, view).has_value());
+    for (int i = 0; i < 100; ++i)
+        ASSERT_TRUE(s->source.process(ConstColourView{}, view).has_value());
     EXPECT_EQ(guard.total(), 0u);
 }
 

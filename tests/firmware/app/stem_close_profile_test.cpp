@@ -8,8 +8,8 @@
 #include "firmware/app/profile_registry.hpp"
 #include "firmware/app/profiles/stem_close_profile.hpp"
 #include "tests/algorithms/pipelines/stem_close_scene.hpp"
-#include "tests/support/files.hpp"
 #include "tests/support/alloc_guard.hpp"
+#include "tests/support/files.hpp"
 
 namespace pickline {
 namespace {
@@ -29,12 +29,14 @@ struct StemCloseRun {
     FrameTargets targets;
 };
 
-std::unique_ptr<StemCloseRun> configuredRun(StemCloseProfile& profile, const Calibration& calibration) {
+std::unique_ptr<StemCloseRun> configuredRun(StemCloseProfile& profile,
+                                            const Calibration& calibration) {
     Config config;
     Arena sizing = Arena::sizing();
     const Status s = profile.configure(config, calibration, sizing);
     EXPECT_TRUE(s.has_value()) << s.error().message();
-    auto run = std::make_unique<StemCloseRun>(StemCloseRun{std::move(*Arena::create(sizing.used() + (1 << 16))), {}});
+    auto run = std::make_unique<StemCloseRun>(
+        StemCloseRun{std::move(*Arena::create(sizing.used() + (1 << 16))), {}});
     EXPECT_TRUE(profile.configure(config, calibration, run->arena).has_value());
     EXPECT_TRUE(run->targets.lines.configure(4, run->arena, "targets.lines").has_value());
     return run;
@@ -74,7 +76,8 @@ TEST(StemCloseProfile, TheHostReplayConfigurationSelectsItWithItsSection) {
     ProfileSettings settings;
     settings.stemClose.minDepth_mm = 1.0;  // overwritten by the file
     const std::vector<SectionBinding> sections = bindProfileSections(settings);
-    auto config = loadConfig(test::sourcePath("board/host-replay/stem-close.toml").c_str(), sections);
+    auto config =
+        loadConfig(test::sourcePath("board/host-replay/stem-close.toml").c_str(), sections);
     ASSERT_TRUE(config.has_value()) << config.error().message();
     EXPECT_EQ(config->pipeline.profile, "stem_close");
     EXPECT_EQ(settings.stemClose.minDepth_mm, 60.0);
@@ -119,7 +122,8 @@ TEST(StemCloseProfile, GivesTheStemLineOfASyntheticFrameAndSaysWhyWhenThereIsNon
     // A frame without bunches: no line, the reason in the summary, not an error.
     std::vector<std::uint8_t> nothing(320 * 240, kLabelBackground);
     run->targets.clear();
-    const Status none = profile.process(frame, ConstLabelView::packed(nothing.data(), 320, 240), run->targets, timer);
+    const Status none = profile.process(frame, ConstLabelView::packed(nothing.data(), 320, 240),
+                                        run->targets, timer);
     ASSERT_TRUE(none.has_value());
     EXPECT_EQ(run->targets.lines.size(), 0u);
     EXPECT_THAT(std::string(run->targets.summary), HasSubstr("no stem line: no bunch"));
