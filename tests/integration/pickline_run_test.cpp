@@ -358,6 +358,76 @@ TEST_F(PicklineRunTest, SurveyOverASerialLinkAnswersWithTheBunchList) {
     EXPECT_NE(r.out.find("3 frames captured, 1 processed"), std::string::npos) << r.out;
 }
 
+// The two-stage protocol through the real binary: SURVEY, then CLOSE_SHOT of a bunch of that
+// survey (answered by stem_close, FRAME naming the survey and the bunch), and of a bunch the
+// survey did not send (refused at once with FAULT unknown_bunch).
+TEST_F(PicklineRunTest, CloseShotOverASerialLinkNamesTheSurveysBunch) {
+    spec_.frames = 4;
+    writeScene();
+    PtyController ctl;
+    ASSERT_FALSE(ctl.slaveName.empty());
+    const std::string model = test::sourcePath("tests/data/detection/tiny_det.onnx");
+    test::writeTextFile(config_, "[pipeline]\nprofile = \"inspect\"\nsegmenter = \"truth\"\n"
+                                 "[link]\nkind = \"serial\"\nserial_device = \"" + ctl.slaveName +
+                                     "\"\nheartbeat_ms = 50\nprofiles = \"bunch_survey,stem_close\"\n"
+                                     "[bunch_survey]\ndetector_model = \"" + model + "\"\n"
+                                     "[trigger]\nmode = \"command\"\n");
+    const pid_t pid = start({"--config", config_, "--replay", replay_});
+    ASSERT_GT(pid, 0);
+    ASSERT_TRUE(ctl.readUntil([&] { return ctl.count(PL_MSG_HEARTBEAT) > 0; }, 10000));
+    ctl.command(PL_CMD_SURVEY, 51);
+    std::size_t bunchCount = 0;
+    bool surveyed = ctl.readUntil(
+        [&] {
+            for (const pl_message& m : ctl.received) {
+                if (m.type == PL_MSG_FRAME) {
+                    bunchCount = m.u.frame.bunch_count;
+                    return ctl.count(PL_MSG_BUNCH) >= bunchCount;
+                }
+            }
+            return false;
+        },
+        10000);
+    ASSERT_TRUE(surveyed);
+    ASSERT_GT(bunchCount, 0u);
+    ctl.command(PL_CMD_CLOSE_SHOT, 52, 0, 1);                                          // bunch 0 of survey 1
+    ctl.command(PL_CMD_CLOSE_SHOT, 53, static_cast<std::uint8_t>(bunchCount), 1);      // past the list
+    const bool answered = ctl.readUntil([&] { return ctl.count(PL_MSG_FRAME) >= 2 && ctl.count(PL_MSG_ACK) >= 3; },
+                                        10000);
+    ctl.readUntil([] { return false; }, 200);
+    ASSERT_EQ(::kill(pid, SIGTERM), 0);
+    const RunResult r = finish(pid);
+    ASSERT_TRUE(answered) << r.out << r.err;
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    std::vector<pl_ack> acks;
+    std::vector<pl_frame> frames;
+    bool unknownBunch = false;
+    for (const pl_message& m : ctl.received) {
+        if (m.type == PL_MSG_ACK) acks.push_back(m.u.ack);
+        if (m.type == PL_MSG_FRAME) frames.push_back(m.u.frame);
+        if (m.type == PL_MSG_FAULT && m.u.fault.code == PL_FAULT_UNKNOWN_BUNCH && m.u.fault.active == 1 &&
+            m.u.fault.detail == 1) {
+            unknownBunch = true;
+        }
+    }
+    ASSERT_EQ(acks.size(), 3u);
+    EXPECT_EQ(acks[1].token, 52);
+    EXPECT_EQ(acks[1].result, PL_ACK_OK);
+    EXPECT_EQ(acks[2].token, 53);
+    EXPECT_EQ(acks[2].result, PL_ACK_BAD_ARGUMENT);
+    EXPECT_TRUE(unknownBunch);
+    ASSERT_EQ(frames.size(), 2u);  // the survey's and the one close shot's
+    EXPECT_EQ(frames[1].profile, PL_PROFILE_STEM_CLOSE);
+    EXPECT_EQ(frames[1].status, PL_FRAME_OK) << r.out;
+    EXPECT_EQ(frames[1].survey_id, 1);
+    EXPECT_EQ(frames[1].bunch_index, 0);
+    EXPECT_NE(r.out.find("CLOSE_SHOT of bunch " + std::to_string(bunchCount) +
+                         " of survey 1 refused: the last survey sent is 1 with " + std::to_string(bunchCount) +
+                         " bunches"),
+              std::string::npos)
+        << r.out;
+}
+
 TEST_F(PicklineRunTest, CheckPrintsTheSurveyDetectorAndItsCard) {
     spec_.frames = 1;
     writeScene();
