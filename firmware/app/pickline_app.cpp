@@ -277,7 +277,7 @@ void printStartup(const Program& p) {
     const Config& c = p.config;
     const double mib = 1.0 / (1024.0 * 1024.0);
     std::printf("pickline: configuration %s\n", c.sourceName.c_str());
-    std::printf("  profile %s, segmenter %s, working range %.0f-%.0f mm\n", p.profile->name(),
+    std::printf("  profile %s, segmenter %s, [registration] range %.0f-%.0f mm\n", p.profile->name(),
                 segmenterName(c.pipeline.segmenter), c.registration.minDepth_mm, c.registration.maxDepth_mm);
     std::printf("  limits: colour %dx%d, depth %dx%d, ring %d slots, %d lines, %d fruits, %d clusters\n",
                 c.limits.maxColourWidth, c.limits.maxColourHeight, c.limits.maxDepthWidth,
