@@ -3,12 +3,14 @@
 add_library(pickline_scenegen STATIC
   background.cpp
   citrus_scene.cpp
+  close_labels.cpp
   depth_faults.cpp
   fixed_trig.cpp
   frame_renderer.cpp
   ground_truth.cpp
   guava_scene.cpp
   lighting.cpp
+  litchi_close_scene.cpp
   litchi_scene.cpp
   pca_line.cpp
   ray_caster.cpp

@@ -5,6 +5,7 @@
 
 #include "algorithms/core/random.hpp"
 #include "tools/scenegen/background.hpp"
+#include "tools/scenegen/close_labels.hpp"
 #include "tools/scenegen/lighting.hpp"
 #include "tools/scenegen/scene_builder.hpp"
 
@@ -68,6 +69,7 @@ void shadeColour(const SceneParams& params, const SensorRig& rig, RenderedFrame&
     f.colour.assign(n, Rgb8{0, 0, 0});
     f.labels.assign(n, 0);
     f.instances = s.object;
+    f.surfaceObjects = s.object;
     f.colourZ_mm.assign(s.z_mm.begin(), s.z_mm.end());
     for (int v = 0; v < s.height; ++v) {
         for (int u = 0; u < s.width; ++u) {
@@ -83,6 +85,10 @@ void shadeColour(const SceneParams& params, const SensorRig& rig, RenderedFrame&
             const double grain = noise > 0.0 ? smallNoise(random) * noise : 0.0;
             f.colour[i] = {toByte(c.r + grain), toByte(c.g + grain), toByte(c.b + grain)};
         }
+    }
+    if (params.view == View::kClose) {
+        labelCloseView(f.scene, rig.colour, rig.trueColourFromDepth, f.surfaceObjects, f.colourZ_mm, f.labels,
+                       f.instances);
     }
 }
 
@@ -107,7 +113,7 @@ RenderedFrame renderFrame(const SceneParams& params, const SensorRig& rig, std::
     Random depthRandom(frameSeed(seed, frameIndex, kDepthStream));
     applyDepthFaults(f.depthSurface, f.scene, rig.depth, params, params.faults, depthRandom, f.depth_mm, f.depthFault);
 
-    f.truth = computeTruth(frameIndex, f.scene, rig.colour, rig.trueColourFromDepth, f.instances);
+    f.truth = computeTruth(frameIndex, f.scene, rig.colour, rig.trueColourFromDepth, f.surfaceObjects);
     return f;
 }
 

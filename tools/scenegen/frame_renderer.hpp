@@ -21,7 +21,9 @@ struct RenderedFrame {
     // Colour camera resolution.
     std::vector<Rgb8> colour;
     std::vector<std::uint8_t> labels;      // labels.png classes
-    std::vector<std::uint16_t> instances;  // object id, 0 = none
+    std::vector<std::uint16_t> instances;  // object id, 0 = none (close view: bunch and fork ids)
+    std::vector<std::uint16_t> surfaceObjects;  // the object each pixel shows (= instances but in the
+                                                // close view, whose labels are drawn over it)
     std::vector<float> colourZ_mm;         // z of the surface each colour pixel shows (sky: 1e30)
     // Depth camera resolution.
     std::vector<std::uint16_t> depth_mm;   // what the sensor reports, 0 = none

@@ -60,11 +60,11 @@ bool colourPixelOf(const CameraModel& colour, const Pose& colourFromDepth, Vec3 
 }
 
 FrameTruth computeTruth(int frame, const Scene& scene, const CameraModel& colour, const Pose& colourFromDepth,
-                        const std::vector<std::uint16_t>& instances) {
+                        const std::vector<std::uint16_t>& objects) {
     FrameTruth truth;
     truth.frame = frame;
     std::vector<std::int64_t> pixels(scene.objects.size() + 1, 0);
-    for (std::uint16_t id : instances) {
+    for (std::uint16_t id : objects) {
         if (id > 0 && id <= scene.objects.size()) ++pixels[id];
     }
     const int width = colour.intrinsics.width;
@@ -73,7 +73,10 @@ FrameTruth computeTruth(int frame, const Scene& scene, const CameraModel& colour
         t.id = o.id;
         t.kind = o.kind;
         t.visiblePx = pixels[static_cast<std::size_t>(o.id)];
-        if (o.kind == ObjectKind::kBunch) {
+        if (o.kind == ObjectKind::kStemBifurcation) {
+            t.centre_mm = o.centre_mm;
+            t.bunch = o.bunch;
+        } else if (o.kind == ObjectKind::kBunch) {
             t.fruits = o.fruits;
             t.boxMin_mm = o.boxMin_mm;
             t.boxMax_mm = o.boxMax_mm;
@@ -96,7 +99,7 @@ FrameTruth computeTruth(int frame, const Scene& scene, const CameraModel& colour
                 if (!colourPixelOf(colour, colourFromDepth, p, u, v)) continue;
                 const std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(width) +
                                       static_cast<std::size_t>(u);
-                if (instances[i] != o.id) continue;
+                if (objects[i] != o.id) continue;
                 t.visibleCentreline.push_back(p);
                 firstVisible = std::min(firstVisible, s);
                 lastVisible = std::max(lastVisible, s);
@@ -104,6 +107,10 @@ FrameTruth computeTruth(int frame, const Scene& scene, const CameraModel& colour
             // A hidden branch keeps the line of its whole centreline, so every branch has one.
             t.line = t.visibleCentreline.empty() ? pcaLine(samples)
                                                  : visibleLine(t.visibleCentreline, samples, firstVisible, lastVisible);
+            if (o.pickOnVisibleStem && !samples.empty()) {
+                const std::size_t top = t.visibleCentreline.empty() ? 0 : firstVisible;
+                t.pickingPoint_mm = samples[(top + samples.size() - 1) / 2];
+            }
         }
         truth.objects.push_back(std::move(t));
     }

@@ -31,10 +31,12 @@ struct ObjectTruth {
     double radius_mm = 0.0;
     int branch = 0;
     Vec3 pose;
-    // Bunches (far view).
+    // Bunches (far and close views).
     Vec3 boxMin_mm;
     Vec3 boxMax_mm;
     Vec3 approach_mm;
+    // Stem bifurcations (close view): centre_mm is the junction; the bunch id.
+    int bunch = 0;
 };
 
 struct FrameTruth {
@@ -62,9 +64,12 @@ std::vector<Vec3> resampleCentreline(const std::vector<Vec3>& centreline);
 // The colour pixel (rounded) that a depth-frame point falls on; false when outside the image.
 bool colourPixelOf(const CameraModel& colour, const Pose& colourFromDepth, Vec3 p_mm, int& u, int& v);
 
-// `instances` is the colour camera's instance map; `colourFromDepth` the pose it was rendered with.
+// `objects` is the object each colour pixel shows (the instance map, except in the close view,
+// whose instance map shows bunches and forks); `colourFromDepth` the pose it was rendered with.
+// Close-view fruit-bearing stems (pickOnVisibleStem) get their picking point on the centreline half
+// way between the main fork (the centreline's lower end) and the uppermost visible sample.
 FrameTruth computeTruth(int frame, const Scene& scene, const CameraModel& colour, const Pose& colourFromDepth,
-                        const std::vector<std::uint16_t>& instances);
+                        const std::vector<std::uint16_t>& objects);
 
 // truth.json text: keys as REPLAY-FORMAT.md, millimetres rounded to 0.01, poses to 1e-4.
 std::string truthJson(const FrameTruth& truth);

@@ -17,7 +17,8 @@ using namespace pickline::scenegen;
 constexpr const char* kUsage =
     "usage: pickline-scenegen --crop litchi|guava|citrus --sensor kinect-v2|d435i --seed N --frames N\n"
     "                         --out DIR [--scene FILE.toml] [--light sunny|overcast|backlit]\n"
-    "                         [--view canopy|far] [--no-faults] [--quiet]\n";
+    "                         [--view canopy|far|close] [--no-faults] [--quiet]\n"
+    "       (--view close is litchi on the d435i, which it takes without --sensor)\n";
 
 struct Options {
     std::optional<Crop> crop;

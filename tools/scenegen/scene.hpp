@@ -10,7 +10,7 @@
 
 namespace pickline::scenegen {
 
-enum class ObjectKind : std::uint8_t { kBranch, kFruit, kBunch };
+enum class ObjectKind : std::uint8_t { kBranch, kFruit, kBunch, kStemBifurcation };
 
 // A truth object (REPLAY-FORMAT.md, truth.json). Leaves are not objects: their pixels carry the
 // leaf label and instance 0.
@@ -29,6 +29,18 @@ struct SceneObject {
     Vec3 boxMin_mm;                    // bunches (far view): axis-aligned box around its fruits
     Vec3 boxMax_mm;
     Vec3 approach_mm;                  // bunches: where a close shot of the bunch is taken from
+    // Close view. Branches and fruits: the bunch they belong to (0 = none); its pixels are labelled
+    // bunch (4) with the bunch's instance id. Forks: their bunch; `branch` is the bunch's stem.
+    int bunch = 0;
+    // Fruit-bearing stems of the close view: the picking point is chosen on the visible part of the
+    // centreline when the truth is measured (ground_truth.cpp), not when the scene is built.
+    bool pickOnVisibleStem = false;
+    // Forks (close view): centre_mm is the junction; the parent stem from the junction upwards and
+    // each daughter from the junction downwards, as far as the labelled quadrilateral reaches
+    // (close_labels.hpp); forkRadius_mm is the parent stem's radius there.
+    std::vector<Vec3> forkParent;
+    std::vector<std::vector<Vec3>> forkDaughters;
+    double forkRadius_mm = 0.0;
 };
 
 struct Sphere {

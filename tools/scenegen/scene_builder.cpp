@@ -158,6 +158,12 @@ int SceneBuilder::addBunch(int branch) {
     return o.id;
 }
 
+int SceneBuilder::addObject(SceneObject object) {
+    object.id = static_cast<int>(scene_.objects.size()) + 1;
+    scene_.objects.push_back(std::move(object));
+    return scene_.objects.back().id;
+}
+
 void SceneBuilder::addStalk(Vec3 a_mm, Vec3 b_mm, double radius_mm, int branch, int material) {
     scene_.capsules.push_back({a_mm, b_mm, radius_mm, branch, material});
 }
@@ -262,7 +268,13 @@ Scene buildScene(const SceneParams& params, FieldOfView fov, Random& random) {
     scene.backgroundSeed = random.next();
     SceneBuilder builder(scene, params, fov, random);
     switch (params.crop) {
-        case Crop::kLitchi: buildLitchi(builder); break;
+        case Crop::kLitchi:
+            if (params.view == View::kClose) {
+                buildLitchiClose(builder);
+            } else {
+                buildLitchi(builder);
+            }
+            break;
         case Crop::kGuava: buildGuava(builder); break;
         case Crop::kCitrus: buildCitrus(builder); break;
     }

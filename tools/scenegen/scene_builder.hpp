@@ -59,6 +59,8 @@ public:
     // A bunch object (far view) around the fruits of fruit-bearing `branch`; it has no pixels of its
     // own. Returns its id.
     int addBunch(int branch);
+    // Any other truth object (close view forks): its id is assigned here. Returns the id.
+    int addObject(SceneObject object);
     // A thin stalk capsule drawn as part of object `branch`, not part of its centreline.
     void addStalk(Vec3 a_mm, Vec3 b_mm, double radius_mm, int branch, int material);
     void addLeaf(Vec3 centre_mm, Vec3 normal, double length_mm, double width_mm, int material);
@@ -89,6 +91,8 @@ private:
 void buildLitchi(SceneBuilder& builder);
 void buildGuava(SceneBuilder& builder);
 void buildCitrus(SceneBuilder& builder);
+// The litchi close shot (litchi_close_scene.cpp): one bunch in front of the camera, neighbours in part.
+void buildLitchiClose(SceneBuilder& builder);
 // Main branches crossing the view (shared by all crops); returns their ids.
 std::vector<int> addMainBranches(SceneBuilder& builder);
 

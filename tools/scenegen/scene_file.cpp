@@ -139,7 +139,8 @@ TableReader section(const toml::table& root, const char* name) { return {root[na
 
 Status readScene(const toml::table& root, SceneParams& p) {
     const TableReader t = section(root, "scene");
-    PICKLINE_TRY(t.keysWithin({"crop", "sensor", "light", "view", "distance_mm", "colour_noise", "frame_interval_us"}));
+    PICKLINE_TRY(t.keysWithin({"crop", "sensor", "light", "view", "distance_mm", "close_aim_error_mm", "colour_noise",
+                               "frame_interval_us"}));
     std::optional<std::string> light;
     PICKLINE_TRY(t.text("light", light));
     if (light) {
@@ -148,6 +149,7 @@ Status readScene(const toml::table& root, SceneParams& p) {
         p.light = *l;
     }
     PICKLINE_TRY(t.range("distance_mm", p.distance_mm));
+    PICKLINE_TRY(t.number("close_aim_error_mm", p.closeAimError_mm));
     PICKLINE_TRY(t.number("colour_noise", p.colourNoise));
     return t.integer64("frame_interval_us", p.frameInterval_us);
 }
@@ -258,11 +260,13 @@ Expected<SceneParams> parseSceneText(const std::string& text, const std::string&
     if (auto s = checkTables(root); !s) return fail(s.error());
     const Expected<Crop> c = choose(crop, root, "crop", &parseCrop);
     if (!c) return fail(c.error());
-    const Expected<SensorKind> k = choose(sensor, root, "sensor", &parseSensor);
-    if (!k) return fail(k.error());
     Expected<View> v = View::kCanopy;
     if (view || root["scene"]["view"]) v = choose(view, root, "view", &parseView);
     if (!v) return fail(v.error());
+    // The close shot is the D435i's (litchi long/close paper): it needs no --sensor.
+    if (!sensor && !root["scene"]["sensor"] && *v == View::kClose) sensor = SensorKind::kD435i;
+    const Expected<SensorKind> k = choose(sensor, root, "sensor", &parseSensor);
+    if (!k) return fail(k.error());
     SceneParams p = defaultSceneParams(*c, *k, *v);
     if (auto s = readScene(root, p); !s) return fail(s.error());
     if (auto s = readObjects(root, p); !s) return fail(s.error());
@@ -274,6 +278,7 @@ Expected<SceneParams> parseSceneText(const std::string& text, const std::string&
 Expected<SceneParams> loadSceneParams(const std::string& path, std::optional<Crop> crop,
                                       std::optional<SensorKind> sensor, std::optional<View> view) {
     if (path.empty()) {
+        if (!sensor && view == View::kClose) sensor = SensorKind::kD435i;
         if (!crop || !sensor) {
             return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "without a scene file both --crop and --sensor are needed");
         }

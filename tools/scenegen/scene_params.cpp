@@ -32,18 +32,16 @@ const char* viewName(View view) noexcept {
     switch (view) {
         case View::kCanopy: return "canopy";
         case View::kFar: return "far";
+        case View::kClose: return "close";
     }
     return "?";
 }
 
 Expected<View> parseView(const std::string& text) {
-    for (View v : {View::kCanopy, View::kFar}) {
+    for (View v : {View::kCanopy, View::kFar, View::kClose}) {
         if (text == viewName(v)) return v;
     }
-    if (text == "close") {
-        return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "view 'close' is not rendered yet: use canopy or far");
-    }
-    return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "view '%s' unknown: use canopy or far", text.c_str());
+    return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "view '%s' unknown: use canopy, far or close", text.c_str());
 }
 
 Expected<Crop> parseCrop(const std::string& text) {
@@ -139,6 +137,30 @@ void applyCitrus(SceneParams& p) {
     p.leafColour = {35.0, 80.0, 30.0};
 }
 
+// Litchi long/close paper Sec. 3.3.3: the D435i 100 mm from the bunch's smallest enclosing box,
+// level with its top surface; the fruit-bearing stem in the upper part of the frame, some fruits
+// below it. One main bunch and up to two neighbours in part.
+void applyClose(SceneParams& p) {
+    p.distance_mm = {90.0, 115.0};   // the standoff, 100 mm, give or take the survey's box error
+    p.closeAimError_mm = 10.0;       // hand-eye error under 6 mm (Table 1) plus the box's error
+    p.backgroundDepth_mm = 900.0;    // the rest of the tree behind the bunch
+    p.skyShare = 0.15;
+    p.clusters = {1, 3};             // the main bunch and 0-2 neighbours
+    p.fruitsPerCluster = {5, 20};
+    p.twigRadius_mm = {1.2, 2.5};    // fruit-bearing stem 2.4-5 mm thick
+    p.twigLength_mm = {80.0, 140.0}; // stem above the main fork: it leaves the top of the frame
+    p.twigCurl = 0.15;
+    p.fruitlessTwigs = 2;            // behind the bunch
+    p.mainBranches = 0;              // out of view above
+    p.leaves = 30;
+    // D400 series datasheet: the minimum depth (min-Z) falls with the depth resolution, about
+    // 280 mm at 1280x720 and 105 mm at 424x240. The close shot uses 424x240 so that the stem,
+    // 120-170 mm away, has depth; the front of the nearest fruits (about 100 mm) has none.
+    p.depthWidth = 424;
+    p.depthHeight = 240;
+    p.fault.minRange_mm = 105.0;
+}
+
 }  // namespace
 
 SceneParams defaultSceneParams(Crop crop, SensorKind sensor, View view) {
@@ -158,6 +180,7 @@ SceneParams defaultSceneParams(Crop crop, SensorKind sensor, View view) {
         p.fruitlessTwigs = 10;
     }
     applySensorFaults(sensor, p.fault);
+    if (view == View::kClose) applyClose(p);
     return p;
 }
 
@@ -211,12 +234,18 @@ Status checkSizes(const SceneParams& p) {
 }  // namespace
 
 Status validateSceneParams(const SceneParams& p) {
-    if (p.view == View::kFar && p.crop != Crop::kLitchi) {
-        return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "view far is rendered for litchi only, not %s",
-                             cropName(p.crop));
+    if (p.view != View::kCanopy && p.crop != Crop::kLitchi) {
+        return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "view %s is rendered for litchi only, not %s",
+                             viewName(p.view), cropName(p.crop));
     }
+    if (p.view == View::kClose && p.sensor != SensorKind::kD435i) {
+        return PICKLINE_FAIL(ErrorCode::kInvalidArgument,
+                             "view close is rendered for the d435i only: the %s measures no depth at 100 mm",
+                             sensorName(p.sensor));
+    }
+    PICKLINE_TRY(checkValue(p.closeAimError_mm, 0.0, 100.0, "close_aim_error_mm"));
     PICKLINE_TRY(checkSizes(p));
-    PICKLINE_TRY(checkRange(p.distance_mm, 100.0, 5000.0, "distance_mm"));
+    PICKLINE_TRY(checkRange(p.distance_mm, 50.0, 5000.0, "distance_mm"));
     PICKLINE_TRY(checkValue(p.backgroundDepth_mm, p.distance_mm.hi + 100.0, 20000.0,
                             "background_depth_mm (beyond distance_mm)"));
     PICKLINE_TRY(checkValue(p.skyShare, 0.0, 1.0, "sky_share"));

@@ -14,8 +14,9 @@ enum class Crop : std::uint8_t { kLitchi, kGuava, kCitrus };
 enum class SensorKind : std::uint8_t { kKinectV2, kD435i };
 enum class Light : std::uint8_t { kSunny, kOvercast, kBacklit };
 // canopy: 0.5-1.2 m (litchi branch, guava and citrus papers); far: the litchi long-range survey of
-// bunches at 0.8-1.4 m, with bunch boxes in the truth (REPLAY-FORMAT.md, manifest view).
-enum class View : std::uint8_t { kCanopy, kFar };
+// bunches at 0.8-1.4 m, with bunch boxes in the truth; close: the litchi close shot about 100 mm
+// from one bunch, with bunch and bifurcate-stem labels (REPLAY-FORMAT.md, manifest view).
+enum class View : std::uint8_t { kCanopy, kFar, kClose };
 
 const char* cropName(Crop crop) noexcept;
 const char* sensorName(SensorKind sensor) noexcept;
@@ -72,7 +73,10 @@ struct SceneParams {
     int depthHeight = 0;
 
     Range distance_mm{550.0, 1100.0};  // where the fruit sits along z (litchi paper Sec. II-A: camera
-                                       // 500-800 mm from the tree; working range 550-1200 mm)
+                                       // 500-800 mm from the tree; working range 550-1200 mm); close
+                                       // view: z of the main bunch's box front (the standoff)
+    double closeAimError_mm = 10.0;    // close view: how far (each of x and y) the camera misses the
+                                       // viewpoint level with the box's top, centred on it
     double backgroundDepth_mm = 2600.0;  // far canopy behind the tree
     double skyShare = 0.25;              // fraction of the background that is open sky
 

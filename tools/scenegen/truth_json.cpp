@@ -56,10 +56,20 @@ nlohmann::ordered_json bunchJson(const ObjectTruth& t) {
     return o;
 }
 
+nlohmann::ordered_json stemBifurcationJson(const ObjectTruth& t) {
+    nlohmann::ordered_json o;
+    o["id"] = t.id;
+    o["kind"] = "stem_bifurcation";
+    o["centre_mm"] = point(t.centre_mm);
+    o["bunch"] = t.bunch;
+    return o;
+}
+
 nlohmann::ordered_json objectJson(const ObjectTruth& t) {
     switch (t.kind) {
         case ObjectKind::kFruit: return fruitJson(t);
         case ObjectKind::kBunch: return bunchJson(t);
+        case ObjectKind::kStemBifurcation: return stemBifurcationJson(t);
         case ObjectKind::kBranch: break;
     }
     return branchJson(t);

@@ -92,7 +92,8 @@ TEST(SceneFile, TheViewPicksItsDefaultsBeforeTheFileOverrides) {
     ASSERT_TRUE(p.has_value());
     EXPECT_EQ(p->view, View::kCanopy);
     EXPECT_EQ(p->distance_mm.lo, 550.0);
-    EXPECT_THAT(errorOf("[scene]\nview = \"close\"\n"), HasSubstr("view 'close' is not rendered yet"));
+    EXPECT_THAT(errorOf("[scene]\nview = \"close\"\n"), HasSubstr("view close is rendered for the d435i only"));
+    EXPECT_THAT(errorOf("[scene]\nview = \"near\"\n"), HasSubstr("view 'near' unknown: use canopy, far or close"));
     const auto g = parseSceneText("", "t.toml", Crop::kGuava, SensorKind::kD435i, View::kFar);
     ASSERT_FALSE(g.has_value());
     EXPECT_THAT(g.error().message(), HasSubstr("view far is rendered for litchi only"));
