@@ -8,6 +8,7 @@ endif()
 
 add_library(pickline_evaluation STATIC
   assignment.cpp
+  close_shot_metrics.cpp
   dataset.cpp
   detection_counts.cpp
   evaluate_cli.cpp

@@ -27,6 +27,11 @@ folder with the papers' metrics, prints a table, and writes every figure as JSON
   --max-line-distance-mm D     line gate, default 40
   --max-centre-distance-mm D   fruit gate; default: each true fruit's radius
   --skip-missing-frames        score only the truth frames the targets file names
+  --close-max-pick-mm D        close shot (view close): picking point within D mm of the
+                               true stem segment, default 10
+  --close-max-angle-deg A      close shot: line within A degrees of the true stem, default 25
+  --close-min-coverage C       close shot: "too short" below this share of the stem, default 0.6
+  --close-max-overhang-mm D    close shot: "too long" past an end of the stem by D, default 5
   --help                       this text
 
 Matching, per frame, one to one: predictions are assigned to the visible truth (visible_px > 0)
@@ -38,6 +43,11 @@ false positives); all others are false positives, so a duplicate of a found obje
 positive. precision = TP / (predictions - ignored), undefined ("-", null) with no predictions;
 recall = TP / visible truth, undefined with no truth. A frame with status "error" or with no
 targets line has all its truth missed (unless --skip-missing-frames for the latter).
+
+Close shot (folders with view "close", litchi long/close paper Sec. 3.3.3): each frame's first
+line against the fruit-bearing stem of the bunch nearest the optical axis, in the paper's
+categories: correct, too long or short, intermittent (successes) and offset, not found
+(failures); docs/evaluation.md has the rule.
 )";
 
 struct Arguments {
@@ -85,6 +95,22 @@ std::string parseArguments(int argc, const char* const* argv, Arguments& a) {
             a.profile = value;
         } else if (flag == "--max-line-distance-mm") {
             if (!parseDistance(value, a.options.maxLineDistance_mm)) {
+                return flag + ": '" + value + "' is not a positive number of mm";
+            }
+        } else if (flag == "--close-max-pick-mm") {
+            if (!parseDistance(value, a.options.closeShot.maxPickDistance_mm)) {
+                return flag + ": '" + value + "' is not a positive number of mm";
+            }
+        } else if (flag == "--close-max-angle-deg") {
+            if (!parseDistance(value, a.options.closeShot.maxAngle_deg) || a.options.closeShot.maxAngle_deg > 90.0) {
+                return flag + ": '" + value + "' is not an angle in (0, 90] degrees";
+            }
+        } else if (flag == "--close-min-coverage") {
+            if (!parseDistance(value, a.options.closeShot.minCoverage) || a.options.closeShot.minCoverage > 1.0) {
+                return flag + ": '" + value + "' is not a share in (0, 1]";
+            }
+        } else if (flag == "--close-max-overhang-mm") {
+            if (!parseDistance(value, a.options.closeShot.maxOverhang_mm)) {
                 return flag + ": '" + value + "' is not a positive number of mm";
             }
         } else if (flag == "--max-centre-distance-mm") {

@@ -26,6 +26,8 @@ Expected<EvaluationReport> evaluateTargets(const Dataset& truth,
     }
     LineScorer lines(options.maxLineDistance_mm);
     FruitScorer fruits(options.maxCentreDistance_mm);
+    const bool closeView = truth.manifest.view == "close";
+    CloseShotScorer closeShot(options.closeShot);
     for (const DatasetFrame& frame : truth.frames) {
         if (!frame.truth) continue;
         ++report.frames.truthFrames;
@@ -43,7 +45,9 @@ Expected<EvaluationReport> evaluateTargets(const Dataset& truth,
         ++report.frames.scored;
         lines.addFrame(*frame.truth, predicted);
         fruits.addFrame(*frame.truth, predicted);
+        if (closeView) closeShot.addFrame(*frame.truth, predicted);
     }
+    if (closeView) report.closeShot = closeShot.report();
     report.lines = lines.report();
     report.fruits = fruits.report();
     report.timing = timingFromTargets(targets);

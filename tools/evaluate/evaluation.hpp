@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "algorithms/core/error.hpp"
+#include "tools/evaluate/close_shot_metrics.hpp"
 #include "tools/evaluate/dataset.hpp"
 #include "tools/evaluate/fruit_metrics.hpp"
 #include "tools/evaluate/line_metrics.hpp"
@@ -27,6 +28,8 @@ struct EvaluationOptions {
     // Score only the truth frames the targets file names (e.g. the firmware ran --frames N);
     // otherwise a truth frame with no targets line has all its truth missed.
     bool skipMissingFrames = false;
+    // The close-shot success rule, applied to folders whose manifest says view "close".
+    CloseShotOptions closeShot;
 };
 
 struct FrameAccounting {
@@ -49,6 +52,7 @@ struct EvaluationReport {
     FrameAccounting frames;
     LineReport lines;
     FruitReport fruits;
+    std::optional<CloseShotReport> closeShot;  // view "close" folders only
     std::optional<SegmentationReport> segmentation;
     std::string segmentationNote;  // why there is none, or what was left out
     TimingReport timing;

@@ -80,6 +80,41 @@ json fruits(const FruitReport& r) {
     return out;
 }
 
+json closeShot(const CloseShotReport& r) {
+    json counts = json::object();
+    for (int c = 0; c < kCloseShotCategories; ++c) {
+        counts[closeShotCategoryName(static_cast<CloseShotCategory>(c))] = r.counts[c];
+    }
+    json frames = json::array();
+    for (const CloseShotResult& s : r.results) {
+        frames.push_back({{"frame", s.frame},
+                          {"category", closeShotCategoryName(s.category)},
+                          {"success", closeShotSuccess(s.category)},
+                          {"bunch", s.bunchId},
+                          {"stem", s.stemId},
+                          {"main_fork", s.mainForkId ? json(*s.mainForkId) : json(nullptr)},
+                          {"prediction", s.predictionId ? json(*s.predictionId) : json(nullptr)},
+                          {"angle_deg", optionalNumber(s.angle_deg)},
+                          {"pick_distance_mm", optionalNumber(s.pickDistance_mm)},
+                          {"coverage", optionalNumber(s.coverage)},
+                          {"overhang_mm", optionalNumber(s.overhang_mm)}});
+    }
+    const CloseShotOptions& o = r.options;
+    return {{"max_pick_distance_mm", o.maxPickDistance_mm},
+            {"max_angle_deg", o.maxAngle_deg},
+            {"min_coverage", o.minCoverage},
+            {"max_overhang_mm", o.maxOverhang_mm},
+            {"scored", r.scored},
+            {"without_stem", r.withoutStem},
+            {"hidden_stem", r.hiddenStem},
+            {"successes", r.successes},
+            {"success_rate", number(r.successRate())},
+            {"categories", std::move(counts)},
+            {"angle_deg", summary(r.angle_deg)},
+            {"pick_distance_mm", summary(r.pickDistance_mm)},
+            {"frames", std::move(frames)}};
+}
+
 json segmentation(const SegmentationReport& r) {
     json iou = json::object();
     for (int c = 0; c < kLabelCount; ++c) {
@@ -149,6 +184,7 @@ nlohmann::json reportToJson(const EvaluationReport& report) {
     out["frame_errors"] = std::move(errors);
     out["lines"] = lines(report.lines);
     out["fruits"] = fruits(report.fruits);
+    out["close_shot"] = report.closeShot ? closeShot(*report.closeShot) : json(nullptr);
     out["segmentation"] = report.segmentation ? segmentation(*report.segmentation) : json(nullptr);
     out["segmentation_note"] = report.segmentationNote;
     out["timing"] = timing(report.timing);

@@ -49,6 +49,21 @@ void lineSection(std::string& out, const LineReport& r) {
     medianRow(out, "picking-point error", r.pickingPointError_mm, "mm");
 }
 
+void closeShotSection(std::string& out, const CloseShotReport& r) {
+    const CloseShotOptions& o = r.options;
+    add(out, "\nclose shot  (litchi long/close Sec. 3.3.3: pick within %.1f mm of the true stem, angle within "
+        "%.1f deg; too short below %.0f %% coverage, too long past %.1f mm)\n",
+        o.maxPickDistance_mm, o.maxAngle_deg, 100.0 * o.minCoverage, o.maxOverhang_mm);
+    add(out, "  frames %zu  success %zu  success rate %s  (no stem in truth %zu, stem hidden %zu)\n", r.scored,
+        r.successes, fixed(r.successRate(), 4).c_str(), r.withoutStem, r.hiddenStem);
+    add(out, "  correct %zu  too long or short %zu  intermittent %zu  | offset %zu  not found %zu\n",
+        r.count(CloseShotCategory::kCorrect), r.count(CloseShotCategory::kTooLongOrShort),
+        r.count(CloseShotCategory::kIntermittent), r.count(CloseShotCategory::kOffset),
+        r.count(CloseShotCategory::kNotFound));
+    medianRow(out, "angle error", r.angle_deg, "deg");
+    medianRow(out, "picking point to true stem", r.pickDistance_mm, "mm");
+}
+
 void fruitSection(std::string& out, const FruitReport& r) {
     if (r.gate_mm > 0.0) {
         add(out, "\nfruits  (gate %.1f mm centre distance)\n", r.gate_mm);
@@ -126,6 +141,7 @@ std::string formatReportTable(const EvaluationReport& report) {
         add(out, "  frame %lld failed: %s\n", static_cast<long long>(e.frame), e.message.c_str());
     }
     lineSection(out, report.lines);
+    if (report.closeShot) closeShotSection(out, *report.closeShot);
     fruitSection(out, report.fruits);
     segmentationSection(out, report);
     timingSection(out, report);

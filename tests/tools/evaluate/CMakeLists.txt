@@ -2,6 +2,7 @@ if(TARGET pickline::evaluation)
   pickline_test(pickline_evaluation_tests
     SOURCES
       assignment_test.cpp
+      close_shot_metrics_test.cpp
       replay_folder.cpp
       evaluate_cli_test.cpp
       fruit_metrics_test.cpp
