@@ -1,5 +1,6 @@
 pickline_test(pickline_scenegen_tests
   SOURCES
+    close_view_test.cpp
     determinism_test.cpp
     ground_truth_test.cpp
     stalk_stub_lines_test.cpp

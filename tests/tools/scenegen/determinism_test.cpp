@@ -17,19 +17,24 @@ struct Case {
     Crop crop;
     SensorKind sensor;
     Light light;
+    View view = View::kCanopy;
 };
 
 constexpr Case kCases[] = {
     {Crop::kLitchi, SensorKind::kKinectV2, Light::kSunny},  {Crop::kLitchi, SensorKind::kD435i, Light::kOvercast},
     {Crop::kGuava, SensorKind::kKinectV2, Light::kBacklit}, {Crop::kGuava, SensorKind::kD435i, Light::kSunny},
     {Crop::kCitrus, SensorKind::kKinectV2, Light::kOvercast}, {Crop::kCitrus, SensorKind::kD435i, Light::kBacklit},
+    {Crop::kLitchi, SensorKind::kD435i, Light::kSunny, View::kClose},
 };
 
-std::string caseName(const Case& c) { return std::string(cropName(c.crop)) + "-" + sensorName(c.sensor); }
+std::string caseName(const Case& c) {
+    const std::string name = std::string(cropName(c.crop)) + "-" + sensorName(c.sensor);
+    return c.view == View::kCanopy ? name : name + "-" + viewName(c.view);
+}
 
 // Hash of every file of a two-frame sequence, keyed by case and relative path.
 std::map<std::string, std::uint64_t> renderAndHash(const Case& c, const std::string& dir) {
-    SceneParams p = test::smallParams(c.crop, c.sensor);
+    SceneParams p = test::smallParams(c.crop, c.sensor, c.view);
     p.light = c.light;
     const Status s = writeReplay(p, 2024, 2, dir);
     EXPECT_TRUE(s.has_value()) << (s ? "" : s.error().message());

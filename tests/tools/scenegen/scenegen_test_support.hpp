@@ -18,8 +18,8 @@ namespace pickline::scenegen::test {
 
 // The crop's defaults at a small resolution with the sensors' aspect ratios, so a frame renders in
 // milliseconds.
-inline SceneParams smallParams(Crop crop, SensorKind sensor) {
-    SceneParams p = defaultSceneParams(crop, sensor);
+inline SceneParams smallParams(Crop crop, SensorKind sensor, View view = View::kCanopy) {
+    SceneParams p = defaultSceneParams(crop, sensor, view);
     p.colourWidth = 192;
     p.colourHeight = 108;
     if (sensor == SensorKind::kKinectV2) {
