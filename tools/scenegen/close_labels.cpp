@@ -25,9 +25,17 @@ struct Box {
     int u0, v0, u1, v1;  // inclusive
 };
 
-// Fills the holes of bunch `bunch` in `instances`: non-bunch pixels inside its bounding box that
-// no 4-connected path of non-bunch pixels joins to the box's border (so the bunch's 8-connected
-// region is hole-free). Pixels of other bunches stay.
+// True for the pixels of bunch `bunch`'s mask: its own and those of its forks.
+bool inBunchMask(const Scene& scene, int bunch, std::uint16_t instance) {
+    if (instance == bunch) return true;
+    if (instance == 0) return false;
+    const SceneObject& o = scene.objects[instance - 1u];
+    return o.kind == ObjectKind::kStemBifurcation && o.bunch == bunch;
+}
+
+// Fills the holes of bunch `bunch`'s mask in `instances`: pixels inside its bounding box that no
+// 4-connected path of pixels outside the mask joins to the box's border (so the 8-connected mask
+// is hole-free) become the bunch's. Pixels of other bunches and their forks stay.
 void fillHoles(const Scene& scene, int bunch, Box box, int width, std::vector<std::uint8_t>& labels,
                std::vector<std::uint16_t>& instances) {
     const int w = box.u1 - box.u0 + 1;
@@ -37,7 +45,7 @@ void fillHoles(const Scene& scene, int bunch, Box box, int width, std::vector<st
     auto local = [&](int u, int v) { return static_cast<std::size_t>(v - box.v0) * static_cast<std::size_t>(w) + static_cast<std::size_t>(u - box.u0); };
     std::vector<std::pair<int, int>> stack;  // explicit stack: no recursion
     auto seed = [&](int u, int v) {
-        if (instances[at(u, v)] == bunch || outside[local(u, v)] != 0) return;
+        if (inBunchMask(scene, bunch, instances[at(u, v)]) || outside[local(u, v)] != 0) return;
         outside[local(u, v)] = 1;
         stack.emplace_back(u, v);
     };
@@ -60,26 +68,27 @@ void fillHoles(const Scene& scene, int bunch, Box box, int width, std::vector<st
     for (int v = box.v0; v <= box.v1; ++v) {
         for (int u = box.u0; u <= box.u1; ++u) {
             const std::size_t i = at(u, v);
-            if (instances[i] == bunch || outside[local(u, v)] != 0) continue;
+            if (inBunchMask(scene, bunch, instances[i]) || outside[local(u, v)] != 0) continue;
             const std::uint16_t shown = instances[i];
-            if (shown > 0 && scene.objects[shown - 1u].kind == ObjectKind::kBunch) continue;  // another bunch
+            if (shown > 0 && scene.objects[shown - 1u].kind != ObjectKind::kBranch) continue;  // another bunch
             labels[i] = kLabelBunch;
             instances[i] = static_cast<std::uint16_t>(bunch);
         }
     }
 }
 
-void labelBunches(const Scene& scene, int width, int height, const std::vector<std::uint16_t>& objects,
-                  std::vector<std::uint8_t>& labels, std::vector<std::uint16_t>& instances) {
+// Fills the holes of every bunch's mask (its pixels and its forks'), each within its bounding box
+// grown by a pixel.
+void fillBunchHoles(const Scene& scene, int width, int height, std::vector<std::uint8_t>& labels,
+                    std::vector<std::uint16_t>& instances) {
     std::vector<Box> boxes(scene.objects.size() + 1, Box{width, height, -1, -1});
     for (int v = 0; v < height; ++v) {
         for (int u = 0; u < width; ++u) {
-            const std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(width) + static_cast<std::size_t>(u);
-            if (objects[i] == 0) continue;
-            const int bunch = scene.objects[objects[i] - 1u].bunch;
+            const std::uint16_t id = instances[static_cast<std::size_t>(v) * static_cast<std::size_t>(width) + static_cast<std::size_t>(u)];
+            if (id == 0) continue;
+            const SceneObject& o = scene.objects[id - 1u];
+            const int bunch = o.kind == ObjectKind::kBunch ? o.id : o.kind == ObjectKind::kStemBifurcation ? o.bunch : 0;
             if (bunch == 0) continue;
-            labels[i] = kLabelBunch;
-            instances[i] = static_cast<std::uint16_t>(bunch);
             Box& b = boxes[static_cast<std::size_t>(bunch)];
             b = {std::min(b.u0, u), std::min(b.v0, v), std::max(b.u1, u), std::max(b.v1, v)};
         }
@@ -91,6 +100,18 @@ void labelBunches(const Scene& scene, int width, int height, const std::vector<s
         b = {std::max(0, b.u0 - 1), std::max(0, b.v0 - 1), std::min(width - 1, b.u1 + 1), std::min(height - 1, b.v1 + 1)};
         fillHoles(scene, o.id, b, width, labels, instances);
     }
+}
+
+void labelBunches(const Scene& scene, int width, int height, const std::vector<std::uint16_t>& objects,
+                  std::vector<std::uint8_t>& labels, std::vector<std::uint16_t>& instances) {
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+        if (objects[i] == 0) continue;
+        const int bunch = scene.objects[objects[i] - 1u].bunch;
+        if (bunch == 0) continue;
+        labels[i] = kLabelBunch;
+        instances[i] = static_cast<std::uint16_t>(bunch);
+    }
+    fillBunchHoles(scene, width, height, labels, instances);
 }
 
 void labelFork(const SceneObject& fork, const CameraModel& colour, const Pose& colourFromDepth,
@@ -171,6 +192,8 @@ void labelCloseView(const Scene& scene, const CameraModel& colour, const Pose& c
     for (auto it = scene.objects.rbegin(); it != scene.objects.rend(); ++it) {
         if (it->kind == ObjectKind::kStemBifurcation) labelFork(*it, colour, colourFromDepth, objects, colourZ_mm, labels, instances);
     }
+    // A fork's quadrilateral may close a gap between two stems: the mask stays hole-free.
+    fillBunchHoles(scene, colour.intrinsics.width, colour.intrinsics.height, labels, instances);
 }
 
 }  // namespace pickline::scenegen

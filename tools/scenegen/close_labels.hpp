@@ -14,7 +14,8 @@
 //   junction pixel shows its stem and the rectangle reaches at least kMinForkReach_px up the
 //   parent (the paper left individuals too small to label unlabelled). Lower forks are drawn
 //   first, so the main fork of the centre bunch is complete where rectangles overlap.
-//   Instance: the fork's id.
+//   Instance: the fork's id. Where a rectangle closes a gap between two stems, the enclosed
+//   pixels become the bunch's, so the whole mask (below) stays hole-free.
 //
 // A bunch's whole mask, as the paper labels it, is therefore its label-4 pixels together with the
 // label-5 pixels of its forks.

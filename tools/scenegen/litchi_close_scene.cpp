@@ -24,7 +24,7 @@ constexpr double kPedicelRadius_mm = 0.7;   // litchi pedicels are about 1.5 mm 
 constexpr double kStemStep_mm = 2.0;        // centreline sample spacing of the stems
 constexpr double kMinStalkRadius_mm = 0.6;
 // Length of a stem piece by level (1 = bifurcate stems from the main fork), mm.
-constexpr Range kPieceLength_mm[kMaxForkLevels] = {{20.0, 40.0}, {14.0, 26.0}, {10.0, 18.0}};
+constexpr Range kPieceLength_mm[kMaxForkLevels] = {{16.0, 32.0}, {12.0, 24.0}, {10.0, 18.0}};
 // The labelled fork quadrilateral (close_labels.hpp) reaches this far down each daughter: 2.5
 // parent radii, at least 4 mm; up the parent it reaches twice as far (area 1:2, paper Sec. 3.3.1).
 constexpr double kForkDaughterReach_mm = 4.0;
@@ -150,26 +150,39 @@ void growPieces(SceneBuilder& b, BunchShape& s, int target) {
     }
 }
 
+// A fruit of radius r on a pedicel from `attach`, hanging along `hang`: the pedicel lengthens and
+// swings until the fruit finds room, as in a crowded bunch. False when it finds none.
+bool placeFruit(SceneBuilder& b, BunchShape& s, int piece, Vec3 attach, Vec3 hang, double r) {
+    for (int attempt = 0; attempt < 12; ++attempt) {
+        const double pedicel = 2.0 + 3.0 * (attempt % 4);
+        const Vec3 swing = attempt < 4 ? Vec3{} : randomPerpendicular(b.random(), hang) * 0.6;
+        const Vec3 d = normalised(hang + swing);
+        const Vec3 c = attach + d * (r + pedicel);
+        if (!fruitFits(s, piece, c, r)) continue;
+        s.fruits.push_back({c, r, attach});
+        return true;
+    }
+    return false;
+}
+
+// Every stalk tip carries a fruit; stems that fork also carry one part way along, hanging outwards,
+// so the top fruits reach up near the main fork as in a real bunch (and the box's top with them).
 void placeFruits(SceneBuilder& b, BunchShape& s) {
     const SceneParams& p = b.params();
+    const Vec3 fork = s.stem.back();
     for (std::size_t i = 0; i < s.pieces.size(); ++i) {
         const StemPiece& piece = s.pieces[i];
-        if (piece.split) continue;
+        const int self = static_cast<int>(i);
         const double r = drawIn(b.random(), p.fruitRadius_mm);
-        const Vec3 tip = piece.line.back();
-        const Vec3 hang = normalised(endDirection(piece.line) + Vec3{0.0, 0.6, 0.0});
-        // The pedicel lengthens and swings until the fruit finds room, as in a crowded bunch.
-        bool placed = false;
-        for (int attempt = 0; attempt < 12 && !placed; ++attempt) {
-            const double pedicel = 2.0 + 3.0 * (attempt % 4);
-            const Vec3 swing = attempt < 4 ? Vec3{} : randomPerpendicular(b.random(), hang) * 0.6;
-            const Vec3 d = normalised(hang + swing);
-            const Vec3 c = tip + d * (r + pedicel);
-            if (!fruitFits(s, static_cast<int>(i), c, r)) continue;
-            s.fruits.push_back({c, r, tip});
-            placed = true;
+        if (piece.split) {
+            const Vec3 mid = piece.line[piece.line.size() / 2];
+            const Vec3 out = mid - fork;
+            const Vec3 hang = normalised(Vec3{out.x, 0.0, out.z} + Vec3{0.0, 0.5 * norm(out), 0.0});
+            placeFruit(b, s, self, mid, hang, r);
+            continue;
         }
-        s.pieces[i].bare = !placed;
+        const Vec3 hang = normalised(endDirection(piece.line) + Vec3{0.0, 0.6, 0.0});
+        s.pieces[i].bare = !placeFruit(b, s, self, piece.line.back(), hang, r);
     }
 }
 
