@@ -3,9 +3,11 @@
 #include "tools/evaluate/close_shot_metrics.hpp"
 
 #include <cmath>
+#include <fstream>
 #include <numbers>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "tests/tools/evaluate/builders.hpp"
 #include "tools/evaluate/evaluate_cli.hpp"
@@ -198,15 +200,29 @@ TEST(CloseShot, EvaluatorScoresCloseFoldersOnly) {
                          R"({ "frame": 1, "t_us": 1, "status": "ok", "lines": [] })"
                          "\n");
         const test::CliResult r = test::runCli(runEvaluate, {"--truth", folder.dir(), "--targets", folder.path("t.jsonl"),
-                                                             "--close-max-angle-deg", "20"});
+                                                             "--close-max-angle-deg", "20", "--json", folder.path("r.json")});
         ASSERT_EQ(r.status, 0) << r.err;
+        std::ifstream in(folder.path("r.json"));
+        const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+        ASSERT_FALSE(j.is_discarded());
         if (std::string(view) == "close") {
+            const nlohmann::json& c = j["close_shot"];
+            EXPECT_EQ(c["max_angle_deg"], 20.0);
+            EXPECT_EQ(c["scored"], 2);
+            EXPECT_EQ(c["success_rate"], 0.5);
+            EXPECT_EQ(c["categories"]["correct"], 1);
+            EXPECT_EQ(c["categories"]["not_found"], 1);
+            EXPECT_EQ(c["frames"][0]["main_fork"], 4);
+            EXPECT_EQ(c["frames"][0]["stem"], 1);
+            EXPECT_EQ(c["frames"][1]["category"], "not_found");
+            EXPECT_TRUE(c["frames"][1]["angle_deg"].is_null());
             EXPECT_NE(r.out.find("close shot  (litchi long/close Sec. 3.3.3: pick within 10.0 mm of the true stem, "
                                  "angle within 20.0 deg"), std::string::npos) << r.out;
             EXPECT_NE(r.out.find("frames 2  success 1  success rate 0.5000"), std::string::npos) << r.out;
             EXPECT_NE(r.out.find("correct 1  too long or short 0  intermittent 0  | offset 0  not found 1"),
                       std::string::npos) << r.out;
         } else {
+            EXPECT_TRUE(j["close_shot"].is_null());
             EXPECT_EQ(r.out.find("close shot"), std::string::npos) << r.out;
         }
     }
