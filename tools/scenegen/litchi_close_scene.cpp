@@ -2,7 +2,8 @@
 // one bunch's smallest enclosing box, level with its top surface, so that the fruit-bearing stem
 // runs through the upper part of the frame and the top fruits fill the lower part. Each bunch hangs
 // from its fruit-bearing stem, which splits at the main fork into bifurcate stems; those split again
-// into stalks, and each stalk's tip carries a fruit on a short pedicel. Parts of up to two
+// into stalks; each stalk's tip carries a fruit on a short pedicel, and each stem that forks one
+// more part way along. Parts of up to two
 // neighbouring bunches show at the sides; leaves and fruitless twigs lie behind.
 //
 // A bunch is grown in its own frame with the main fork at the origin (y down), then moved to its
@@ -36,7 +37,8 @@ struct StemPiece {
     int level = 1;
     int parent = -1;         // index of the piece it grows from; -1: the fruit-bearing stem
     bool split = false;      // ends in a fork
-    bool bare = false;       // carries no fruit: left out of the scene
+    bool carries = false;    // a fruit hangs from it part way along (stems that fork)
+    bool bare = false;       // leads to no fruit: left out of the scene
 };
 
 struct ForkShape {
@@ -178,7 +180,7 @@ void placeFruits(SceneBuilder& b, BunchShape& s) {
             const Vec3 mid = piece.line[piece.line.size() / 2];
             const Vec3 out = mid - fork;
             const Vec3 hang = normalised(Vec3{out.x, 0.0, out.z} + Vec3{0.0, 0.5 * norm(out), 0.0});
-            placeFruit(b, s, self, mid, hang, r);
+            s.pieces[i].carries = placeFruit(b, s, self, mid, hang, r);
             continue;
         }
         const Vec3 hang = normalised(endDirection(piece.line) + Vec3{0.0, 0.6, 0.0});
@@ -186,14 +188,15 @@ void placeFruits(SceneBuilder& b, BunchShape& s) {
     }
 }
 
-// Stalks left without fruit are dropped, deepest first; a fork left with one daughter is no fork.
-// The main fork stays, where the fruit-bearing stem ends.
+// Stalks that lead to no fruit are dropped, deepest first; a fork left with fewer than two
+// daughters is no fork. The main fork stays, where the fruit-bearing stem ends.
 void pruneBare(BunchShape& s) {
     for (std::size_t f = s.forks.size(); f-- > 1;) {
         ForkShape& fork = s.forks[f];
         int live = 0;
         for (int d : fork.daughters) live += s.pieces[static_cast<std::size_t>(d)].bare ? 0 : 1;
-        if (live == 0) s.pieces[static_cast<std::size_t>(fork.parent)].bare = true;
+        StemPiece& parent = s.pieces[static_cast<std::size_t>(fork.parent)];
+        if (live == 0 && !parent.carries) parent.bare = true;
         if (live < 2) fork.daughters.clear();
     }
     std::vector<ForkShape> kept;
