@@ -202,6 +202,33 @@ TEST(CloseView, MainForkIsUppermostAndTheStemRisesAboveIt) {
     }
 }
 
+// Every fruit hangs on a pedicel from a stem that is drawn: none floats where a stalk was dropped.
+TEST(CloseView, EveryFruitHangsFromADrawnStalk) {
+    // Geometry only: many seeds, built without rendering.
+    const SceneParams params = defaultSceneParams(Crop::kLitchi, SensorKind::kD435i, View::kClose);
+    for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+        Random random(seed);
+        const Scene scene = buildScene(params, FieldOfView{0.69, 0.39}, random);
+        int fruits = 0;
+        for (const SceneObject& o : scene.objects) {
+            if (o.kind != ObjectKind::kFruit) continue;
+            ++fruits;
+            const Capsule* pedicel = nullptr;
+            for (const Capsule& k : scene.capsules) {
+                if (k.object == o.branch && norm(k.b_mm - (o.centre_mm - o.pose * (0.9 * o.fruitRadius_mm))) < 1e-9) pedicel = &k;
+            }
+            ASSERT_NE(pedicel, nullptr) << "seed " << seed << " fruit " << o.id << " has no pedicel";
+            bool attached = false;
+            for (const Capsule& k : scene.capsules) {
+                if (&k == pedicel || k.object != o.branch) continue;
+                attached = attached || norm(k.a_mm - pedicel->a_mm) < 1e-9 || norm(k.b_mm - pedicel->a_mm) < 1e-9;
+            }
+            EXPECT_TRUE(attached) << "seed " << seed << " fruit " << o.id << " hangs from nothing";
+        }
+        EXPECT_GT(fruits, 0) << "seed " << seed;
+    }
+}
+
 TEST(CloseView, CameraSitsAtTheMainBunchsViewpoint) {
     for (std::uint64_t seed : kSeeds) {
         const Close c = render(seed);
