@@ -82,15 +82,15 @@ protected:
         RunResult r;
         int status = 0;
         if (::waitpid(pid, &status, 0) == pid && WIFEXITED(status)) r.exitCode = WEXITSTATUS(status);
-        r.out = test::readTextFile(dir_.file("stdout.txt"));
-        r.err = test::readTextFile(dir_.file("stderr.txt"));
+        r.out = test::readFile(dir_.file("stdout.txt"));
+        r.err = test::readFile(dir_.file("stderr.txt"));
         return r;
     }
     RunResult run(const std::vector<std::string>& args) { return finish(start(args)); }
 
     std::vector<Json> targets(const std::string& path) {
         std::vector<Json> lines;
-        std::istringstream in(test::readTextFile(path));
+        std::istringstream in(test::readFile(path));
         for (std::string l; std::getline(in, l);) {
             Json j = Json::parse(l, nullptr, false);
             EXPECT_FALSE(j.is_discarded()) << l;
@@ -138,7 +138,7 @@ TEST_F(PicklineRunTest, GoodSceneGivesOneOkLinePerFrameAndAProfile) {
             EXPECT_TRUE(j["stage_us"].contains(stage)) << stage;
         }
     }
-    const Json prof = Json::parse(test::readTextFile(p), nullptr, false);
+    const Json prof = Json::parse(test::readFile(p), nullptr, false);
     ASSERT_FALSE(prof.is_discarded());
     EXPECT_EQ(prof["frames"]["captured"], 6);
     EXPECT_EQ(prof["frames"]["processed"], 6);
@@ -156,7 +156,7 @@ TEST_F(PicklineRunTest, GoodSceneGivesOneOkLinePerFrameAndAProfile) {
 TEST_F(PicklineRunTest, CorruptFrameInTheMiddleIsAnErrorLineAndTheRestAreOk) {
     spec_.frames = 7;
     writeScene();
-    const std::string colour = test::readTextFile(framePath(3, "colour"));
+    const std::string colour = test::readFile(framePath(3, "colour"));
     test::writeTextFile(framePath(3, "colour"), colour.substr(0, colour.size() - 30));  // truncated
     const std::string t = dir_.file("targets.jsonl");
     const std::string p = dir_.file("profile.json");
@@ -177,7 +177,7 @@ TEST_F(PicklineRunTest, CorruptFrameInTheMiddleIsAnErrorLineAndTheRestAreOk) {
         }
     }
     EXPECT_NE(r.out.find("frame 3 error: frame 3: "), std::string::npos) << r.out;
-    const Json prof = Json::parse(test::readTextFile(p), nullptr, false);
+    const Json prof = Json::parse(test::readFile(p), nullptr, false);
     EXPECT_EQ(prof["frames"]["errors"], 1);
     EXPECT_EQ(prof["frames"]["processed"], 7);
 }
@@ -532,7 +532,7 @@ TEST_F(PicklineRunTest, SigtermEndsALoopingRunCleanlyWithTheSummary) {
     const RunResult r = finish(pid);
     ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
     EXPECT_NE(r.out.find("stopped by SIGTERM"), std::string::npos) << r.out;
-    const Json prof = Json::parse(test::readTextFile(p), nullptr, false);
+    const Json prof = Json::parse(test::readFile(p), nullptr, false);
     ASSERT_FALSE(prof.is_discarded());
     const auto lines = targets(t);
     EXPECT_GE(lines.size(), 3u);
@@ -581,7 +581,7 @@ TEST_F(PicklineRunTest, StartUpErrorsExitWithOneAndSayWhy) {
     };
     const std::string future = dir_.file("future");
     test::writeReplayFixture(future, spec_);
-    std::string m = test::readTextFile(future + "/manifest.json");
+    std::string m = test::readFile(future + "/manifest.json");
     m.replace(m.find("\"version\": 1"), 12, "\"version\": 2");
     test::writeTextFile(future + "/manifest.json", m);
     const Case cases[] = {
@@ -609,7 +609,7 @@ TEST_F(PicklineRunTest, OutputFilesGetTheirFoldersMade) {
     const RunResult r = run({"--config", config_, "--replay", replay_, "--targets-out", t, "--profile-out", p});
     ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
     EXPECT_EQ(targets(t).size(), 2u);
-    const std::string profile = test::readTextFile(p);
+    const std::string profile = test::readFile(p);
     EXPECT_NE(profile.find("\"stages\""), std::string::npos) << profile;
 }
 
@@ -660,7 +660,7 @@ TEST_F(PicklineRunTest, DnnModelOrCardProblemsExitWithOneAndSayWhy) {
     const std::string corrupt = dir_.file("tiny_seg.onnx");
     std::filesystem::copy_file(testModel("tiny_seg.onnx"), corrupt);
     std::filesystem::copy_file(testModel("tiny_seg.card.toml"), dir_.file("tiny_seg.card.toml"));
-    std::string bytes = test::readTextFile(corrupt);
+    std::string bytes = test::readFile(corrupt);
     bytes[bytes.size() - 9] = static_cast<char>(bytes[bytes.size() - 9] ^ 1);
     test::writeTextFile(corrupt, bytes);
     struct Case {
@@ -758,7 +758,7 @@ TEST_F(WaitForFixTest, CorruptGmmModelIsReportedUntilReplaced) {
     test::writeTextFile(model, "not a gmm file\n\x01\x02");
     const std::string cfg = "[pipeline]\nprofile = \"litchi_branch\"\nsegmenter = \"gmm\"\n[gmm]\npath = \"" + model +
                             "\"\n";
-    holdThenFix(cfg, PL_FAULT_MODEL, model, test::readTextFile(models), "not a pickline GMM file");
+    holdThenFix(cfg, PL_FAULT_MODEL, model, test::readFile(models), "not a pickline GMM file");
 }
 
 TEST_F(WaitForFixTest, CorruptSvmModelIsReportedUntilReplaced) {
@@ -767,7 +767,7 @@ TEST_F(WaitForFixTest, CorruptSvmModelIsReportedUntilReplaced) {
     test::writeTextFile(model, "svm 3\ngamma nan\n");
     const std::string cfg = "[pipeline]\nprofile = \"citrus_fruit\"\nsegmenter = \"truth\"\n[citrus_fruit]\nsvm_path = \"" +
                             model + "\"\n";
-    holdThenFix(cfg, PL_FAULT_MODEL, model, test::readTextFile(models), "citrus-svm.txt");
+    holdThenFix(cfg, PL_FAULT_MODEL, model, test::readFile(models), "citrus-svm.txt");
 }
 
 TEST_F(PicklineRunTest, WithoutWaitForFixABadConfigurationStillExitsWithOne) {
@@ -787,7 +787,7 @@ TEST_F(PicklineRunTest, InjectedFaultsAreAllReportedAndTheRunCompletes) {
                              "--candump-out", log, "--inject-faults", "11", "--fault-rate", "0.1"});
     ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
     EXPECT_NE(r.out.find("faults injected on purpose: seed 11"), std::string::npos) << r.out;
-    const Json prof = Json::parse(test::readTextFile(p), nullptr, false);
+    const Json prof = Json::parse(test::readFile(p), nullptr, false);
     ASSERT_FALSE(prof.is_discarded());
     EXPECT_EQ(prof["frames"]["captured"], 300);
     EXPECT_EQ(prof["frames"]["processed"], 300);

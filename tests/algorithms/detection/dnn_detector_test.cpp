@@ -91,7 +91,7 @@ TEST(DnnDetector, OutputEqualsPyTorchsAndDecodesToTheReferenceDetections) {
 
     // The script's numpy decoder, at the card's thresholds; the image is the input size, so the
     // letterbox is the identity.
-    std::istringstream expected(test::readTextFile(kData + "tiny_det_expected.txt"));
+    std::istringstream expected(test::readFile(kData + "tiny_det_expected.txt"));
     std::string line;
     std::size_t n = 0;
     while (std::getline(expected, line)) {
@@ -152,7 +152,7 @@ TEST(DnnDetector, CardMismatchesAreRefusedAtLoad) {
     test::TempDir dir;
     const auto copyWith = [&](const std::string& from, const std::string& to) {
         std::filesystem::copy_file(kModel, dir.file("tiny_det.onnx"), std::filesystem::copy_options::overwrite_existing);
-        std::string card = test::readTextFile(kData + "tiny_det.card.toml");
+        std::string card = test::readFile(kData + "tiny_det.card.toml");
         const std::size_t at = card.find(from);
         EXPECT_NE(at, std::string::npos) << from;
         if (at != std::string::npos) card.replace(at, from.size(), to);

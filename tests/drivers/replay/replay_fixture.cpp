@@ -125,11 +125,4 @@ void writeTextFile(const std::string& path, const std::string& text) {
     ASSERT_TRUE(out.good()) << path;
 }
 
-std::string readTextFile(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
 }  // namespace pickline::test

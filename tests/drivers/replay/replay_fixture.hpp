@@ -6,6 +6,7 @@
 #include <string>
 
 #include "drivers/replay/replay_format.hpp"
+#include "tests/support/files.hpp"  // readFile
 
 namespace pickline::test {
 
@@ -43,6 +44,5 @@ ReplayManifest writeReplayFixture(const std::string& dir, const ReplayFixtureSpe
 Calibration fixtureCalibration(const ReplayFixtureSpec& spec);
 
 void writeTextFile(const std::string& path, const std::string& text);
-std::string readTextFile(const std::string& path);
 
 }  // namespace pickline::test

@@ -10,7 +10,7 @@
 namespace pickline {
 namespace {
 
-using test::readTextFile;
+using test::readFile;
 using test::TempDir;
 using test::writeTextFile;
 using Json = nlohmann::ordered_json;
@@ -22,7 +22,7 @@ protected:
     // Rewrites manifest.json (or calibration.json) after `edit` changed its parsed form.
     template <typename Edit>
     void editJson(const std::string& name, Edit edit) {
-        Json j = Json::parse(readTextFile(dir_.file(name)));
+        Json j = Json::parse(readFile(dir_.file(name)));
         edit(j);
         writeTextFile(dir_.file(name), j.dump(2));
     }
@@ -62,7 +62,7 @@ TEST_F(ReplayFormatTest, ManifestRoundTrips) {
 }
 
 TEST_F(ReplayFormatTest, ManifestTextKeepsTheDocumentedKeyOrderAndOmitsAbsentTruth) {
-    const std::string text = readTextFile(dir_.file("manifest.json"));
+    const std::string text = readFile(dir_.file("manifest.json"));
     EXPECT_EQ(text.rfind("{\n  \"format\": \"pickline-replay\",\n  \"version\": 1,\n  \"crop\": \"litchi\"", 0), 0u)
         << text;
     EXPECT_EQ(text.find("\"truth\""), std::string::npos);
@@ -151,7 +151,7 @@ const ManifestCase kManifestCases[] = {
 };
 
 TEST_F(ReplayFormatTest, EveryBadManifestKeyIsNamed) {
-    const std::string good = readTextFile(dir_.file("manifest.json"));
+    const std::string good = readFile(dir_.file("manifest.json"));
     for (const ManifestCase& c : kManifestCases) {
         SCOPED_TRACE(c.name);
         writeTextFile(dir_.file("manifest.json"), good);
@@ -185,7 +185,7 @@ const CalibrationCase kCalibrationCases[] = {
 };
 
 TEST_F(ReplayFormatTest, EveryBadCalibrationKeyIsNamed) {
-    const std::string good = readTextFile(dir_.file("calibration.json"));
+    const std::string good = readFile(dir_.file("calibration.json"));
     for (const CalibrationCase& c : kCalibrationCases) {
         SCOPED_TRACE(c.name);
         writeTextFile(dir_.file("calibration.json"), good);

@@ -156,12 +156,12 @@ struct BadFileCase {
 
 void removeFile(const std::string& p) { std::filesystem::remove(p); }
 void corrupt(const std::string& p) {
-    std::string s = test::readTextFile(p);
+    std::string s = test::readFile(p);
     for (std::size_t i = 40; i < s.size() - 12; ++i) s[i] = static_cast<char>(s[i] ^ 0x5a);
     test::writeTextFile(p, s);
 }
 void truncateFile(const std::string& p) {
-    const std::string s = test::readTextFile(p);
+    const std::string s = test::readFile(p);
     test::writeTextFile(p, s.substr(0, s.size() / 2));
 }
 void garbage(const std::string& p) { test::writeTextFile(p, "this is not a PNG file at all"); }

@@ -138,7 +138,7 @@ protected:
         EXPECT_NE(text.find("pickline: fault " + name + " ("), std::string::npos) << text;
         EXPECT_NE(text.find("pickline: fault " + name + " cleared"), std::string::npos) << text;
     }
-    std::string console() { return test::readTextFile(dir_.file("console.txt")); }
+    std::string console() { return test::readFile(dir_.file("console.txt")); }
 
     test::TempDir dir_;
     test::ReplayFixtureSpec spec_;

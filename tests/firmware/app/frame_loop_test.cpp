@@ -61,7 +61,7 @@ protected:
     }
     std::vector<std::string> targetLines() {
         std::vector<std::string> lines;
-        std::istringstream in(test::readTextFile(dir_.file("targets.jsonl")));
+        std::istringstream in(test::readFile(dir_.file("targets.jsonl")));
         for (std::string l; std::getline(in, l);) lines.push_back(l);
         return lines;
     }
@@ -103,7 +103,7 @@ TEST_F(FrameLoopTest, EveryFrameGetsALineAndAConsoleReport) {
         EXPECT_NE(lines[static_cast<std::size_t>(f)].find("\"depth_stats\": "), std::string::npos);
         EXPECT_NE(lines[static_cast<std::size_t>(f)].find("\"label_histogram\": "), std::string::npos);
     }
-    const std::string console = test::readTextFile(dir_.file("console.txt"));
+    const std::string console = test::readFile(dir_.file("console.txt"));
     EXPECT_NE(console.find("frame 4 ok: depth valid"), std::string::npos) << console;
     EXPECT_NE(console.find("| labels background"), std::string::npos) << console;
     EXPECT_NE(console.find("total"), std::string::npos);

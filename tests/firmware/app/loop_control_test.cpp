@@ -150,7 +150,7 @@ protected:
         while (loop_->processStep()) ++n;
         return n;
     }
-    std::string console() { return test::readTextFile(dir_.file("console.txt")); }
+    std::string console() { return test::readFile(dir_.file("console.txt")); }
 
     test::TempDir dir_;
     test::ReplayFixtureSpec spec_;

@@ -51,7 +51,7 @@ protected:
         options_.poll_ms = 1;
     }
     void TearDown() override { ::close(consoleFd_); }
-    std::string console() { return test::readTextFile(dir_.file("console.txt")); }
+    std::string console() { return test::readFile(dir_.file("console.txt")); }
 
     test::TempDir dir_;
     test::FakeLink link_;

@@ -82,7 +82,7 @@ std::unique_ptr<Configured> loadConfigured(const std::string& model, int w, int 
 std::string copyWithCard(const test::TempDir& dir, const std::vector<std::pair<std::string, std::string>>& edits,
                          const std::string& name = "tiny_seg") {
     std::filesystem::copy_file(kModel, dir.file(name + ".onnx"));
-    std::string card = test::readTextFile(kData + "tiny_seg.card.toml");
+    std::string card = test::readFile(kData + "tiny_seg.card.toml");
     for (const auto& [from, to] : edits) {
         const std::size_t at = card.find(from);
         EXPECT_NE(at, std::string::npos) << from;
@@ -341,7 +341,7 @@ TEST(DnnSegmenter, MissingOrCorruptFilesAreRefusedAtLoad) {
     test::TempDir dir;
     EXPECT_THAT(loadError(dir.file("none.onnx")), HasSubstr("none.card.toml: cannot open the model card"));
     // The card without its model.
-    std::string card = test::readTextFile(kData + "tiny_seg.card.toml");
+    std::string card = test::readFile(kData + "tiny_seg.card.toml");
     card.replace(card.find("tiny_seg.onnx"), 13, "lonely.onnx");
     test::writeTextFile(dir.file("lonely.card.toml"), card);
     EXPECT_THAT(loadError(dir.file("lonely.onnx")), HasSubstr("lonely.onnx: cannot open the model file"));
