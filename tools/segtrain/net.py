@@ -50,15 +50,16 @@ def parameter_count(model):
     return sum(p.numel() for p in model.parameters())
 
 
-def export_onnx(model, width, height, path, opset=11):
+def export_onnx(model, width, height, path, opset=11, output_name="logits"):
     """Writes the model (eval mode, batch norm folded into the convolutions) as ONNX for OpenCV
-    dnn: input "input" [1, 3, height, width], output "logits" [1, classes, height, width]."""
+    dnn: input "input" [1, 3, height, width], output `output_name` (the segmenter's "logits"
+    [1, classes, height, width]; tools/dettrain exports its detector through it too)."""
     import io
     import onnx
     model = model.eval().to(memory_format=torch.contiguous_format)
     buf = io.BytesIO()
     torch.onnx.export(model, torch.zeros(1, 3, height, width), buf, opset_version=opset,
-                      input_names=["input"], output_names=["logits"], do_constant_folding=True)
+                      input_names=["input"], output_names=[output_name], do_constant_folding=True)
     proto = onnx.load_from_string(buf.getvalue())
     _inline_identity_initializers(proto.graph)
     onnx.checker.check_model(proto)
