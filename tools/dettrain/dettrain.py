@@ -197,7 +197,7 @@ def cmd_train(args):
     if args.val:
         val = [f for f in boxes.far_frames(args.val[0])][:args.val_frames]
 
-    model = DetNet(args.width, args.height)
+    model = DetNet(args.width, args.height, tuple(int(v) for v in args.widths.split(",")))
     print("parameters %d" % parameter_count(model), flush=True)
     total = args.epochs * args.steps_per_epoch
     opt = torch.optim.AdamW(model.parameters(), lr=args.lr, weight_decay=args.weight_decay)
@@ -388,7 +388,8 @@ def main():
     t.add_argument("--width", type=int, default=detcard.WIDTH, help="network input width (multiple of 8)")
     t.add_argument("--height", type=int, default=detcard.HEIGHT, help="network input height (multiple of 8)")
     t.add_argument("--floor", type=int, default=boxes.VISIBLE_FLOOR, help="visible px of a truth fruit")
-    t.add_argument("--epochs", type=int, default=30)
+    t.add_argument("--widths", default="12,24,48", help="channels at strides 2, 4 and 8")
+    t.add_argument("--epochs", type=int, default=32)
     t.add_argument("--steps-per-epoch", type=int, default=100)
     t.add_argument("--batch", type=int, default=12, help="windows per step")
     t.add_argument("--crop", type=int, default=160, help="window side (multiple of 8)")
