@@ -189,8 +189,8 @@ def match_frame(det, truth_boxes, ignored, iou=0.5):
     """Greedy matching in score order, as VOC and COCO do: each detection takes the unmatched
     truth box it overlaps most at IoU >= iou; a detection that matches none may instead match an
     ignored box (then it is dropped). Returns (scores, is_tp) of the detections kept, and the
-    number of truth boxes. `det` [k, >= 5] in score order."""
-    det = np.asarray(det, np.float64).reshape(-1, det.shape[-1] if np.ndim(det) == 2 else 6)
+    number of truth boxes. `det` [k, 6] (decode's rows) in score order."""
+    det = np.asarray(det, np.float64).reshape(-1, 6)
     ov = iou_matrix(det[:, :4], truth_boxes)
     ov_ign = iou_matrix(det[:, :4], ignored)
     taken = np.zeros(len(truth_boxes), bool)

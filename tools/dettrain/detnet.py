@@ -7,13 +7,14 @@ one cell; one head at stride 4 (128x72 cells) gives every fruit a cell of its ow
 suffices because the sizes span a factor of three only. The backbone goes down to stride 8 for
 context (receptive field about 40 input px, two fruits across) and comes back to stride 4 by an
 upsampled 1x1 projection added to the stride-4 features, a one-level FPN. Plain 3x3 convolutions
-with batch norm (folded at export) and ReLU: about 210 M multiply-adds per frame, 30 k parameters.
+with batch norm (folded at export) and ReLU: about 207 M multiply-adds per frame, 46 k parameters
+(widths 12, 24, 48).
 
 The head is YOLOv5's Detect as exported: s = sigmoid(conv), centre = (2 s_xy - 0.5 + cell) *
 stride, size = (2 s_wh)^2 * anchor, objectness and class score s, so the ONNX output is
 [1, 9216, 6] (cx, cy, w, h in input pixels, objectness, class score), what the firmware's YOLOv5
-decoder reads. The decoding is written channels first with scalar products and one constant of the head's shape,
-then reshaped and transposed to rows, which OpenCV 4.6 dnn imports.
+decoder reads. The decoding is written channels first with scalar products and one constant of
+the head's shape, then reshaped and transposed to rows, which OpenCV 4.6 dnn imports.
 """
 import torch
 from torch import nn
@@ -41,8 +42,8 @@ class Detect(nn.Module):
         yv, xv = torch.meshgrid(torch.arange(self.ny), torch.arange(self.nx), indexing="ij")
         grid = torch.stack([xv.float() - 0.5, yv.float() - 0.5])[None] * STRIDE
         self.register_buffer("grid", grid)
-        # Objectness starts rare (YOLOv5's prior bias: about 8 objects per 640 px image at this
-        # cell count would be far too many here; a litchi covers about 1 cell in 60).
+        # Objectness starts near the share of cells that hold a fruit (about 1 in 100 in a far
+        # view; sigmoid(-4) = 0.018), the kind of prior YOLOv5 sets with log(8 / cells).
         with torch.no_grad():
             self.conv.bias[4] = -4.0
 

@@ -93,12 +93,10 @@ def frame_targets(truth_boxes, ignored, card, colour_w, colour_h, stride):
     return obj, box
 
 
-def load_set(folders, card, stride, floor, limit=None):
+def load_set(folders, card, stride, floor):
     images, objs, bxs, names = [], [], [], []
     for folder in folders:
-        for n, (name, colour, truth, inst) in enumerate(boxes.far_frames(folder)):
-            if limit is not None and n >= limit:
-                break
+        for name, colour, truth, inst in boxes.far_frames(folder):
             keep, ignore = boxes.fruit_boxes(truth, inst, floor)
             h, w = colour.shape[:2]
             obj, box = frame_targets(keep, ignore, card, w, h, stride)
