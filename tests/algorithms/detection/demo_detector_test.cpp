@@ -25,8 +25,8 @@ constexpr std::int64_t kVisibleFloor = 100;  // tools/dettrain/boxes.py VISIBLE_
 constexpr std::uint64_t kSeed = 4243;
 // Floors well under what the model measures on these frames (printed by the test; figures in
 // models/det/README.md), far over what a broken model or card gives (none found).
-constexpr double kRecallFloor = 0.6;     // measured 0.833 (150 of 180)
-constexpr double kPrecisionFloor = 0.6;  // measured 0.785 (150 of 191)
+constexpr double kRecallFloor = 0.6;     // measured 0.856 (154 of 180)
+constexpr double kPrecisionFloor = 0.6;  // measured 0.824 (154 of 187)
 
 struct Box {
     float x0, y0, x1, y1;
