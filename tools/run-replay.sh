@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # The main job: the firmware on the bundled replay scenes (scenes/*), no hardware needed.
-# For each scene: pickline runs the crop's profile on every frame and sends its targets to the
+# With no arguments it also renders two small litchi scenes of the long/close-range strategy with
+# the scene generator (a far survey view and close shots, build/replay/scenes/) and runs the
+# survey (bunch_survey) and close-shot (stem_close) profiles on them.
+# For each scene: pickline runs the crop's (and view's) profile on every frame and sends its targets to the
 # end-effector controller's side over a pseudo-terminal, where pickline-monitor prints them
 # decoded; the evaluator scores the targets against the scene's ground truth; the overlay draws
 # the first frame's predictions (red) and truth (yellow) into a PNG.
@@ -12,26 +15,43 @@ cd "$(dirname "$0")/.."
 
 tools/setup/install-deps.sh host
 cmake --preset host-release >/dev/null
-cmake --build --preset host-release --target pickline pickline-evaluate pickline-overlay pickline-monitor
+cmake --build --preset host-release --target pickline pickline-evaluate pickline-overlay pickline-monitor \
+  pickline-scenegen
 
 bin=build/host-release
 out=build/replay
 mkdir -p "$out"
 scenes=("$@")
-[ ${#scenes[@]} -eq 0 ] && scenes=(scenes/*/)
+if [ ${#scenes[@]} -eq 0 ]; then
+  scenes=(scenes/*/)
+  # The long/close-range views, rendered here rather than bundled (deterministic per seed).
+  mkdir -p "$out/scenes"
+  "$bin/tools/scenegen/pickline-scenegen" --crop litchi --view far --sensor d435i --seed 8901 --frames 2 \
+    --out "$out/scenes/litchi-far-d435i" --quiet
+  "$bin/tools/scenegen/pickline-scenegen" --crop litchi --view close --seed 9501 --frames 4 \
+    --out "$out/scenes/litchi-close-d435i" --quiet
+  scenes+=("$out/scenes/litchi-far-d435i" "$out/scenes/litchi-close-d435i")
+fi
 
+# crop view -> profile
 profile_for() {
-  case "$1" in
-    litchi) echo litchi_branch ;;
-    guava) echo guava_pose ;;
-    citrus) echo citrus_fruit ;;
+  case "$1 $2" in
+    "litchi far") echo bunch_survey ;;
+    "litchi close") echo stem_close ;;
+    litchi*) echo litchi_branch ;;
+    guava*) echo guava_pose ;;
+    citrus*) echo citrus_fruit ;;
     *) echo inspect ;;
   esac
 }
 
-# The crop's own host configuration when there is one (its working range and parameters).
+# The profile's own host configuration when there is one (its working range and parameters).
 config_for() {
-  if [ -f "board/host-replay/$1.toml" ]; then echo "board/host-replay/$1.toml"; else echo board/host-replay/pickline.toml; fi
+  case "$1 $2" in
+    "litchi far") echo board/host-replay/bunch_survey.toml ;;
+    "litchi close") echo board/host-replay/stem-close.toml ;;
+    *) if [ -f "board/host-replay/$1.toml" ]; then echo "board/host-replay/$1.toml"; else echo board/host-replay/pickline.toml; fi ;;
+  esac
 }
 
 for scene in "${scenes[@]}"; do
@@ -39,10 +59,11 @@ for scene in "${scenes[@]}"; do
   [ -f "$scene/manifest.json" ] || { echo "run-replay: $scene has no manifest.json" >&2; exit 1; }
   name=$(basename "$scene")
   crop=$(sed -n 's/.*"crop": *"\([a-z]*\)".*/\1/p' "$scene/manifest.json" | head -1)
-  profile=$(profile_for "$crop")
-  config=$(config_for "$crop")
+  view=$(sed -n 's/.*"view": *"\([a-z]*\)".*/\1/p' "$scene/manifest.json" | head -1)
+  profile=$(profile_for "$crop" "${view:-canopy}")
+  config=$(config_for "$crop" "${view:-canopy}")
   echo
-  echo "=== $name: crop $crop, profile $profile, $config"
+  echo "=== $name: crop $crop, view ${view:-canopy}, profile $profile, $config"
 
   # The controller's end of the serial link: a pty pair, the monitor on one side.
   socat "pty,raw,echo=0,link=$out/$name.pty-pickline" "pty,raw,echo=0,link=$out/$name.pty-controller" \
@@ -73,7 +94,7 @@ for scene in "${scenes[@]}"; do
   echo "--- overlay of frame 0: $out/$name.overlay.png"
   # Litchi and guava need twigs as well as fruit: the same profile again from the DNN segmenter's
   # labels (colour -> labels -> targets, models/seg/demo-seg.onnx), scored beside the truth labels.
-  if [ "$crop" = litchi ] || [ "$crop" = guava ]; then
+  if [ "$profile" = litchi_branch ] || [ "$profile" = guava_pose ]; then
     echo "--- from predicted labels: --segmenter dnn (models/seg/demo-seg.onnx)"
     "$bin/firmware/app/pickline" --config "$config" --replay "$scene" --profile "$profile" --segmenter dnn \
       --targets-out "$out/$name.dnn.targets.jsonl" --profile-out "$out/$name.dnn.profile.json" \
