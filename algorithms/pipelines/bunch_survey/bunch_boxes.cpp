@@ -32,6 +32,12 @@ Status BunchBoxes::configure(const BunchBoxParams& params, Arena& arena) noexcep
         return PICKLINE_FAIL(ErrorCode::kOutOfRange, "bunch boxes: boxPadding_mm %g must be in [0, 1000)",
                              static_cast<double>(params.boxPadding_mm));
     }
+    if (!(params.touchTolerance_mm >= 0.0f && params.touchTolerance_mm < 1000.0f) ||
+        !(params.maxRadius_mm > 0.0f && params.maxRadius_mm < 1000.0f)) {
+        return PICKLINE_FAIL(ErrorCode::kOutOfRange,
+                             "bunch boxes: touchTolerance_mm %g must be in [0, 1000) and maxRadius_mm %g in (0, 1000)",
+                             static_cast<double>(params.touchTolerance_mm), static_cast<double>(params.maxRadius_mm));
+    }
     if (params.maxFruits == 0 || params.maxBunches == 0) {
         return PICKLINE_FAIL(ErrorCode::kOutOfRange, "bunch boxes: maxFruits %zu and maxBunches %zu must be >= 1",
                              params.maxFruits, params.maxBunches);
@@ -48,7 +54,73 @@ Status BunchBoxes::configure(const BunchBoxParams& params, Arena& arena) noexcep
     auto order = arena.allocate<std::uint32_t>(params.maxFruits, "bunch_boxes.order");
     if (!order) return std::unexpected(order.error());
     byOrder_ = *order;
+    if (params.linkage == BunchLinkage::kTouching) {
+        PICKLINE_TRY(grid_.configure(params.maxFruits, arena));
+        for (std::span<float>* a : {&sx_, &sy_, &sz_, &radius_}) {
+            auto f = arena.allocate<float>(params.maxFruits, "bunch_boxes.spheres");
+            if (!f) return std::unexpected(f.error());
+            *a = *f;
+        }
+        auto core = arena.allocate<std::uint8_t>(params.maxFruits, "bunch_boxes.core");
+        if (!core) return std::unexpected(core.error());
+        core_ = *core;
+        auto queue = arena.allocate<std::uint32_t>(params.maxFruits, "bunch_boxes.queue");
+        if (!queue) return std::unexpected(queue.error());
+        queue_ = *queue;
+    }
     return {};
+}
+
+Expected<clustering::DbscanResult> BunchBoxes::touching(const PointCloud& c, std::span<const float> radius_mm) noexcept {
+    const std::size_t n = c.size();
+    if (radius_mm.size() < n) {
+        return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "bunch boxes: %zu radii for %zu fruit centres",
+                             radius_mm.size(), n);
+    }
+    const float maxR = params_.maxRadius_mm;
+    const float tol = params_.touchTolerance_mm;
+    for (std::size_t i = 0; i < n; ++i) {
+        const float r = radius_mm[i];
+        if (!std::isfinite(r)) {
+            return PICKLINE_FAIL(ErrorCode::kInvalidArgument, "bunch boxes: fruit %zu has radius %g", i,
+                                 static_cast<double>(r));
+        }
+        radius_[i] = std::clamp(r, 0.0f, maxR);
+        float scale = 1.0f;
+        if (params_.surfacePoints) {
+            const float range = std::sqrt(c.x()[i] * c.x()[i] + c.y()[i] * c.y()[i] + c.z()[i] * c.z()[i]);
+            if (range > 0.0f) scale = (range + radius_[i]) / range;
+        }
+        sx_[i] = c.x()[i] * scale;
+        sy_[i] = c.y()[i] * scale;
+        sz_[i] = c.z()[i] * scale;
+    }
+    PICKLINE_TRY(grid_.build(sx_.data(), sy_.data(), sz_.data(), n,
+                             std::max(2.0f * maxR + tol, clustering::GridIndex::kMinCellSize_mm)));
+    // Every neighbour q of p is within r_p + maxR + tol <= the cell size of it.
+    const auto forEachNeighbour = [&](std::uint32_t p, auto&& visit) noexcept {
+        const float rp = radius_[p] + tol;
+        const float reach = rp + maxR;
+        grid_.forEachWithin(sx_[p], sy_[p], sz_[p], reach * reach, [&](std::uint32_t q, float d2) noexcept {
+            const float limit = rp + radius_[q];
+            if (d2 <= limit * limit) visit(q);
+        });
+    };
+    clustering::DbscanResult result;
+    const std::uint32_t count = static_cast<std::uint32_t>(n);
+    for (std::uint32_t i = 0; i < count; ++i) {
+        std::uint32_t withSelf = 0;
+        forEachNeighbour(i, [&withSelf](std::uint32_t) noexcept { ++withSelf; });
+        const bool core = params_.dbscan.core.isCore(withSelf, params_.dbscan.minPts);
+        core_[i] = static_cast<std::uint8_t>(core ? 1 : 0);
+        result.corePoints += core ? 1u : 0u;
+    }
+    result.clusterCount =
+        clustering::detail::expandClusters(count, core_.data(), labels_.data(), queue_.data(), forEachNeighbour);
+    for (std::uint32_t i = 0; i < count; ++i) {
+        if (labels_[i] == clustering::kNoise) ++result.noisePoints;
+    }
+    return result;
 }
 
 void BunchBoxes::boxOf(const PointCloud& c, std::int32_t id, BunchBox& box) const noexcept {
@@ -97,14 +169,16 @@ void BunchBoxes::boxOf(const PointCloud& c, std::int32_t id, BunchBox& box) cons
     box.distance_mm = box.centre_mm().norm();
 }
 
-Expected<BunchBoxStats> BunchBoxes::process(const PointCloud& centres, std::span<BunchBox> out) noexcept {
+Expected<BunchBoxStats> BunchBoxes::process(const PointCloud& centres, std::span<const float> radius_mm,
+                                            std::span<BunchBox> out) noexcept {
     if (centres.size() > params_.maxFruits) {
         return PICKLINE_FAIL(ErrorCode::kCapacity, "bunch boxes: %zu fruit centres, configured for %zu",
                              centres.size(), params_.maxFruits);
     }
     BunchBoxStats stats;
     if (centres.empty()) return stats;
-    auto clusters = dbscan_.process(centres, params_.dbscan, labels_);
+    auto clusters = params_.linkage == BunchLinkage::kTouching ? touching(centres, radius_mm)
+                                                               : dbscan_.process(centres, params_.dbscan, labels_);
     if (!clusters) return std::unexpected(clusters.error());
     stats.noise = clusters->noisePoints;
     const std::uint32_t count = clusters->clusterCount;

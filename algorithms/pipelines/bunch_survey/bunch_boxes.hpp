@@ -15,6 +15,16 @@
 // (litchi are 30-40 mm), below that of 35 mm fruits of two bunches 10 mm apart (45 mm); MinPts 2
 // with the paper's "greater than" makes a fruit with two others within Eps a core.
 //
+// Linkage. kFixedEps is the paper's DBSCAN: neighbours within Eps of each other. kTouching follows
+// the fruit sizes: fruits i and j are neighbours when their sphere centres are at most
+// r_i + r_j + touchTolerance_mm apart, i.e. their surfaces touch within the tolerance, the radii
+// being those the detection boxes give (detection/box_centres.hpp, clamped to maxRadius_mm); the
+// density rule (MinPts, the core definition, the growth from cores in index order) is DBSCAN's
+// (clustering::detail::expandClusters). With surface points (the paper's box-centre depth) the
+// sphere centre is the point moved back along its viewing ray by its radius; the boxes are of the
+// points as given either way. The neighbour queries run on the grid index with cells of
+// 2 maxRadius_mm + touchTolerance_mm, the largest neighbour distance.
+//
 // configure() carves everything; process() never allocates.
 #pragma once
 
@@ -31,8 +41,17 @@
 
 namespace pickline::pipelines {
 
+enum class BunchLinkage : std::uint8_t {
+    kFixedEps,  // DBSCAN with one Eps for all fruits (the paper)
+    kTouching,  // neighbours when the fruit spheres touch within touchTolerance_mm
+};
+
 struct BunchBoxParams {
-    clustering::DbscanParams dbscan{.eps_mm = 40.0f, .minPts = 2};
+    clustering::DbscanParams dbscan{.eps_mm = 40.0f, .minPts = 2};  // kTouching uses minPts and core only
+    BunchLinkage linkage = BunchLinkage::kFixedEps;
+    float touchTolerance_mm = 3.0f;   // kTouching: surface gap still linked. Pipeline choice
+    float maxRadius_mm = 30.0f;       // kTouching: radius estimates clamped here (litchi are 15-20 mm)
+    bool surfacePoints = true;        // kTouching: the points are on the visible fruit surface
     float boxPadding_mm = 0.0f;  // the paper boxes the cluster's points
     std::size_t maxFruits = 256;
     std::size_t maxBunches = 64;
@@ -64,18 +83,29 @@ public:
 
     // centres: fruit centres (mm). Bunches go to out[0 .. stats.bunches), first to pick first.
     // labels(): each centre's cluster id (or clustering::kNoise) afterwards.
-    Expected<BunchBoxStats> process(const PointCloud& centres, std::span<BunchBox> out) noexcept;
+    // radius_mm: each centre's fruit radius (kTouching needs radius_mm.size() >= centres.size()).
+    Expected<BunchBoxStats> process(const PointCloud& centres, std::span<const float> radius_mm,
+                                    std::span<BunchBox> out) noexcept;
+    Expected<BunchBoxStats> process(const PointCloud& centres, std::span<BunchBox> out) noexcept {
+        return process(centres, {}, out);
+    }
 
     std::span<const std::int32_t> labels() const noexcept { return labels_; }
 
 private:
     void boxOf(const PointCloud& centres, std::int32_t id, BunchBox& box) const noexcept;
+    Expected<clustering::DbscanResult> touching(const PointCloud& centres, std::span<const float> radius_mm) noexcept;
 
     BunchBoxParams params_{};
     clustering::Dbscan dbscan_;
     std::span<std::int32_t> labels_;
     std::span<BunchBox> all_;          // one per cluster, before ordering
     std::span<std::uint32_t> byOrder_;
+    // kTouching: sphere centres, clamped radii, core flags, the growth queue and their grid.
+    std::span<float> sx_, sy_, sz_, radius_;
+    std::span<std::uint8_t> core_;
+    std::span<std::uint32_t> queue_;
+    clustering::GridIndex grid_;
 };
 
 }  // namespace pickline::pipelines

@@ -13,7 +13,9 @@ Status BunchSurveyPipeline::configure(const BunchSurveyParams& params, const Cam
     PICKLINE_TRY(registration_.configure(reg, depthCamera, colourCamera, colourFromDepth, arena));
     PICKLINE_TRY(grid_.configure(params.grid, depthCamera, colourCamera, colourFromDepth, arena));
     PICKLINE_TRY(boxCentres_.configure(params.centres, colourCamera, arena));
-    PICKLINE_TRY(boxes_.configure(params.bunches, arena));
+    BunchBoxParams boxParams = params.bunches;
+    boxParams.surfacePoints = params.centres.centre == detection::CentreDepth::kSurface;
+    PICKLINE_TRY(boxes_.configure(boxParams, arena));
     auto centres = PointCloud::create(arena, params.bunches.maxFruits, "bunch_survey.fruit_centres");
     if (!centres) return std::unexpected(centres.error());
     centres_ = *centres;
@@ -53,7 +55,7 @@ Expected<BunchSurveyReport> BunchSurveyPipeline::process(ConstDepthView depth,
     }
     {
         HookedStage stage(hooks, "bunches");
-        auto b = boxes_.process(centres_, boxOut_);
+        auto b = boxes_.process(centres_, radius_, boxOut_);
         if (!b) return std::unexpected(b.error());
         report.bunches = *b;
     }

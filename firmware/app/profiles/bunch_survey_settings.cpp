@@ -11,6 +11,11 @@ constexpr EnumName kCentres[] = {
     {"sphere_centre", static_cast<int>(detection::CentreDepth::kSphereCentre)},
 };
 
+constexpr EnumName kLinkages[] = {
+    {"fixed_eps", static_cast<int>(pipelines::BunchLinkage::kFixedEps)},
+    {"touching", static_cast<int>(pipelines::BunchLinkage::kTouching)},
+};
+
 constexpr KeySpec kKeys[] = {
     pathKey<&S::detectorModel>("detector_model",
                                "the YOLOv5-layout ONNX detector of single fruits; its card NAME.card.toml beside it "
@@ -34,6 +39,13 @@ constexpr KeySpec kKeys[] = {
                         "litchi long/close paper Sec. 2.4 takes the depth of the box centre (surface)"),
     numberKey<&S::eps_mm>("eps_mm", 1, 1000, "mm", "DBSCAN Eps over the fruit points",
                           "the paper sets it from the litchi size without a figure: two touching 40 mm fruits"),
+    enumKey<&S::linkage>("linkage", kLinkages,
+                         "bunch neighbours: fruit points within eps_mm (DBSCAN), or fruit spheres (radii from the "
+                         "boxes) whose surfaces are at most touch_tolerance_mm apart",
+                         "litchi long/close paper Sec. 2.4: DBSCAN with Eps from the fruit size (fixed_eps)"),
+    numberKey<&S::touchTolerance_mm>("touch_tolerance_mm", 0, 999, "mm",
+                                     "linkage = \"touching\": largest surface gap between two fruits of one bunch",
+                                     "pipeline choice"),
     numberKey<&S::minPts>("min_pts", 1, 1000, "points",
                           "DBSCAN MinPts: a core point has more than this many points within Eps, itself included",
                           "pipeline choice (the paper gives no figure): three fruits make a bunch"),
@@ -69,6 +81,8 @@ pipelines::BunchSurveyParams bunchSurveyParams(const Config& config, const Bunch
     p.centres.centre = s.centre;
     p.bunches.dbscan.eps_mm = static_cast<float>(s.eps_mm);
     p.bunches.dbscan.minPts = s.minPts;
+    p.bunches.linkage = s.linkage;
+    p.bunches.touchTolerance_mm = static_cast<float>(s.touchTolerance_mm);
     p.bunches.boxPadding_mm = static_cast<float>(s.boxPadding_mm);
     p.bunches.maxFruits = s.maxDetections;
     p.bunches.maxBunches = config.limits.maxClusters > 0 ? static_cast<std::size_t>(config.limits.maxClusters) : 64;

@@ -113,6 +113,169 @@ TEST(BunchBoxes, TwoBunchesTenMillimetresApartStaySeparate) {
     EXPECT_EQ(t.boxes.process(t.cloud, t.out)->bunches, 1u);
 }
 
+// Fruits as spheres (centre, radius) for the touching linkage; the cloud gets the sphere centres or,
+// with surface points, the point of each sphere nearest the camera.
+struct Fruits {
+    std::vector<Eigen::Vector3f> centre;
+    std::vector<float> radius;
+
+    // A row along x from x0: each fruit `gap` mm from the previous one's surface.
+    float row(float x0, float y, std::initializer_list<float> radii, float gap) {
+        float x = x0;
+        bool first = true;
+        for (float r : radii) {
+            if (!first) x += gap;
+            x += r;
+            centre.emplace_back(x, y, 1000.0f);
+            radius.push_back(r);
+            x += r;
+            first = false;
+        }
+        return x;  // the last fruit's far surface
+    }
+    void into(PointCloud& cloud, bool surface) const {
+        cloud.clear();
+        for (std::size_t i = 0; i < centre.size(); ++i) {
+            const Eigen::Vector3f p = surface ? Eigen::Vector3f(centre[i] * (1.0f - radius[i] / centre[i].norm()))
+                                              : centre[i];
+            cloud.push(p.x(), p.y(), p.z(), static_cast<std::uint32_t>(i));
+        }
+    }
+};
+
+BunchBoxParams touchingParams(bool surface) {
+    BunchBoxParams p;
+    p.linkage = BunchLinkage::kTouching;
+    p.surfacePoints = surface;
+    return p;
+}
+
+TEST(BunchBoxes, TouchingLinkageKeepsBunchesOfMixedSizesApartDownToFiveMillimetres) {
+    for (const bool surface : {false, true}) {
+        for (const float gap : {5.0f, 10.0f, 15.0f}) {
+            SCOPED_TRACE(testing::Message() << "gap " << gap << " mm, surface points " << surface);
+            // Two rows of fruits 24-40 mm across, 1 mm apart within a bunch; the facing fruits are the
+            // small ones (24 and 26 mm), whose centres are 35-45 mm apart across the gap.
+            Fruits f;
+            const float end = f.row(0.0f, 0.0f, {18.0f, 14.0f, 20.0f, 12.0f}, 1.0f);
+            f.row(end + gap, 0.0f, {13.0f, 16.0f, 20.0f, 15.0f}, 1.0f);
+            f.row(0.0f, 38.0f, {20.0f, 20.0f}, 1.0f);  // a second row on the first bunch's first fruit
+            Stage s(touchingParams(surface));
+            f.into(s.cloud, surface);
+            auto stats = s.boxes.process(s.cloud, f.radius, s.out);
+            ASSERT_TRUE(stats.has_value()) << stats.error().message();
+            EXPECT_EQ(stats->bunches, 2u);
+            EXPECT_EQ(stats->noise, 0u);
+            const auto labels = s.boxes.labels();
+            for (std::size_t i = 1; i < 4; ++i) EXPECT_EQ(labels[i], labels[0]);
+            for (std::size_t i = 5; i < 8; ++i) EXPECT_EQ(labels[i], labels[4]);
+            EXPECT_EQ(labels[8], labels[0]);
+            EXPECT_EQ(labels[9], labels[0]);
+            EXPECT_NE(labels[0], labels[4]);
+            // The fixed Eps of 40 mm joins the sphere centres of the two small facing fruits.
+            Stage fixed;
+            f.into(fixed.cloud, false);
+            EXPECT_EQ(fixed.boxes.process(fixed.cloud, fixed.out)->bunches, 1u);
+        }
+    }
+}
+
+TEST(BunchBoxes, TouchingLinkageKeepsOneBunchOfTouchingFruitsWhole) {
+    // A winding chain of 12 fruits 24-40 mm across, each touching the previous one (0-2 mm apart).
+    Fruits f;
+    const float radii[] = {12, 20, 15, 18, 13, 20, 12, 16, 19, 14, 17, 12};
+    const Eigen::Vector3f dirs[] = {{1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0, 0, 1}, {-1, 1, 1}, {1, 0, -1}};
+    Eigen::Vector3f c(0, 0, 1000);
+    for (int i = 0; i < 12; ++i) {
+        if (i > 0) {
+            const float gap = static_cast<float>(i % 3);  // 1, 2, 0 mm
+            c += dirs[i % 6].normalized() * (radii[i - 1] + radii[i] + gap);
+        }
+        f.centre.push_back(c);
+        f.radius.push_back(radii[i]);
+    }
+    for (const bool surface : {false, true}) {
+        Stage s(touchingParams(surface));
+        f.into(s.cloud, surface);
+        auto stats = s.boxes.process(s.cloud, f.radius, s.out);
+        ASSERT_TRUE(stats.has_value()) << stats.error().message();
+        EXPECT_EQ(stats->bunches, 1u);
+        EXPECT_EQ(s.out[0].fruitCount, 12u);
+    }
+    // A fruit 4 mm from the last one (and farther from the others) is no neighbour (tolerance 3 mm):
+    // alone it is noise.
+    f.centre.push_back(c + Eigen::Vector3f(0, -1, 0) * (12.0f + 12.0f + 4.0f));
+    f.radius.push_back(12.0f);
+    for (std::size_t i = 0; i + 1 < f.centre.size(); ++i) {
+        ASSERT_GE((f.centre[i] - f.centre.back()).norm() - f.radius[i] - 12.0f, 3.9f) << i;
+    }
+    Stage s(touchingParams(false));
+    f.into(s.cloud, false);
+    auto stats = s.boxes.process(s.cloud, f.radius, s.out);
+    ASSERT_TRUE(stats.has_value());
+    EXPECT_EQ(stats->bunches, 1u);
+    EXPECT_EQ(stats->noise, 1u);
+    EXPECT_EQ(s.boxes.labels()[12], clustering::kNoise);
+}
+
+TEST(BunchBoxes, TouchingLinkageRejectsMissingOrBadRadiiAndHandlesDegenerateClouds) {
+    Stage s(touchingParams(true));
+    std::vector<float> radius(4, 15.0f);
+    // Nothing in: no bunch, radii not needed.
+    auto empty = s.boxes.process(s.cloud, {}, s.out);
+    ASSERT_TRUE(empty.has_value());
+    EXPECT_EQ(empty->bunches, 0u);
+    s.add(0, 0, 1000);
+    s.add(31, 0, 1000);
+    s.add(62, 0, 1000);
+    EXPECT_FALSE(s.boxes.process(s.cloud, std::span<const float>(radius).first(2), s.out).has_value());
+    EXPECT_FALSE(s.boxes.process(s.cloud, s.out).has_value());
+    radius[1] = std::nanf("");
+    EXPECT_FALSE(s.boxes.process(s.cloud, radius, s.out).has_value());
+    // Zero radii: points link within the tolerance only (none here); huge radii are clamped to
+    // maxRadius_mm (30 mm: 31 mm apart is linked).
+    std::fill(radius.begin(), radius.end(), 0.0f);
+    auto none = s.boxes.process(s.cloud, radius, s.out);
+    ASSERT_TRUE(none.has_value());
+    EXPECT_EQ(none->bunches, 0u);
+    EXPECT_EQ(none->noise, 3u);
+    std::fill(radius.begin(), radius.end(), 1e6f);
+    auto big = s.boxes.process(s.cloud, radius, s.out);
+    ASSERT_TRUE(big.has_value());
+    EXPECT_EQ(big->bunches, 1u);
+    // All fruits at one point: one bunch.
+    Stage same(touchingParams(false));
+    for (int i = 0; i < 5; ++i) same.add(10, 20, 900);
+    std::fill(radius.begin(), radius.end(), 15.0f);
+    radius.push_back(15.0f);
+    auto one = same.boxes.process(same.cloud, radius, same.out);
+    ASSERT_TRUE(one.has_value());
+    EXPECT_EQ(one->bunches, 1u);
+    EXPECT_EQ(same.out[0].fruitCount, 5u);
+    // Bad parameters.
+    Arena arena = std::move(*Arena::create(1 << 20));
+    BunchBoxes b;
+    BunchBoxParams p = touchingParams(true);
+    p.touchTolerance_mm = -1.0f;
+    EXPECT_FALSE(b.configure(p, arena).has_value());
+    p.touchTolerance_mm = 3.0f;
+    p.maxRadius_mm = 0.0f;
+    EXPECT_FALSE(b.configure(p, arena).has_value());
+}
+
+TEST(BunchBoxes, TouchingLinkageAllocatesNothing) {
+    Fruits f;
+    for (int k = 0; k < 8; ++k) {
+        f.row(-800.0f + 200.0f * static_cast<float>(k), 0.0f, {12.0f, 20.0f, 15.0f, 18.0f}, 1.0f);
+    }
+    Stage s(touchingParams(true));
+    f.into(s.cloud, true);
+    ASSERT_EQ(s.boxes.process(s.cloud, f.radius, s.out)->bunches, 8u);
+    test::AllocationGuard guard;
+    for (int i = 0; i < 20; ++i) ASSERT_TRUE(s.boxes.process(s.cloud, f.radius, s.out).has_value());
+    EXPECT_EQ(guard.total(), 0u);
+}
+
 TEST(BunchBoxes, FullOutputKeepsTheFirstToPickAndProcessAllocatesNothing) {
     Stage s;
     for (int k = 0; k < 10; ++k) s.row(3 + (k % 3), {-1000.0f + 200.0f * static_cast<float>(k), 0, 1000}, {35, 0, 0});
