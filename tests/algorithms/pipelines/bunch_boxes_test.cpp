@@ -204,7 +204,7 @@ TEST(BunchBoxes, TouchingLinkageKeepsOneBunchOfTouchingFruitsWhole) {
     }
     // A fruit 4 mm from the last one (and farther from the others) is no neighbour (tolerance 3 mm):
     // alone it is noise.
-    f.centre.push_back(c + Eigen::Vector3f(0, -1, 0) * (12.0f + 12.0f + 4.0f));
+    f.centre.push_back(c + Eigen::Vector3f(1, 0, 0) * (12.0f + 12.0f + 4.0f));
     f.radius.push_back(12.0f);
     for (std::size_t i = 0; i + 1 < f.centre.size(); ++i) {
         ASSERT_GE((f.centre[i] - f.centre.back()).norm() - f.radius[i] - 12.0f, 3.9f) << i;
