@@ -49,7 +49,7 @@ enum class BunchLinkage : std::uint8_t {
 struct BunchBoxParams {
     clustering::DbscanParams dbscan{.eps_mm = 40.0f, .minPts = 2};  // kTouching uses minPts and core only
     BunchLinkage linkage = BunchLinkage::kFixedEps;
-    float touchTolerance_mm = 3.0f;   // kTouching: surface gap still linked. Pipeline choice
+    float touchTolerance_mm = 15.0f;  // kTouching: surface gap still linked; 15 mm measured best on development views (models/det/README.md). Pipeline choice
     float maxRadius_mm = 30.0f;       // kTouching: radius estimates clamped here (litchi are 15-20 mm)
     bool surfacePoints = true;        // kTouching: the points are on the visible fruit surface
     float boxPadding_mm = 0.0f;  // the paper boxes the cluster's points

@@ -23,7 +23,7 @@ struct BunchSurveySettings {
     double eps_mm = 40.0;
     std::uint32_t minPts = 2;
     pipelines::BunchLinkage linkage = pipelines::BunchLinkage::kFixedEps;
-    double touchTolerance_mm = 3.0;
+    double touchTolerance_mm = 15.0;
     double boxPadding_mm = 0.0;
     double standoff_mm = 100.0;
     double minCentreDepth_mm = 100.0;

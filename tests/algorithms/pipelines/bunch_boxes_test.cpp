@@ -147,6 +147,7 @@ BunchBoxParams touchingParams(bool surface) {
     BunchBoxParams p;
     p.linkage = BunchLinkage::kTouching;
     p.surfacePoints = surface;
+    p.touchTolerance_mm = 3.0f;  // synthetic fruits touch exactly: a tolerance below the gaps tested
     return p;
 }
 
