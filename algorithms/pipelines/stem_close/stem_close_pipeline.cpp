@@ -30,6 +30,21 @@ Status StemClosePipeline::configure(const StemCloseParams& params, const CameraM
                              "stem close: minDepthSamples %u must be 1..maxWindowCells (%u)",
                              params.minDepthSamples, params.maxWindowCells);
     }
+    if (!(params.referenceBand_mm > 0.0f) ||
+        !(params.referenceFrontShare >= 0.0f && params.referenceFrontShare <= 1.0f)) {
+        return PICKLINE_FAIL(ErrorCode::kOutOfRange,
+                             "stem close: referenceBand_mm %g must be positive and "
+                             "referenceFrontShare %g in [0, 1]",
+                             static_cast<double>(params.referenceBand_mm),
+                             static_cast<double>(params.referenceFrontShare));
+    }
+    if (!(params.maxLean > 0.0f) || !(params.minTiltSpan_mm >= 0.0f)) {
+        return PICKLINE_FAIL(ErrorCode::kOutOfRange,
+                             "stem close: maxLean %g must be positive, minTiltSpan_mm %g not "
+                             "negative",
+                             static_cast<double>(params.maxLean),
+                             static_cast<double>(params.minTiltSpan_mm));
+    }
     PICKLINE_TRY(colourCamera.validate("stem close: colour camera"));
     registration::RegistrationParams reg = params.registration;
     reg.gatherLabels = false;  // depth only: the instances carry the classes
@@ -93,6 +108,72 @@ float StemClosePipeline::referenceDepth(const segmentation::InstanceMask& fork,
     }
     samples = static_cast<std::uint32_t>(n);
     if (n < params_.minDepthSamples) return 0.0f;
+    // The front surface: the first depth with enough samples within the band behind it.
+    std::sort(window_.begin(), window_.begin() + static_cast<std::ptrdiff_t>(n));
+    const auto share = static_cast<std::size_t>(
+        std::ceil(static_cast<double>(params_.referenceFrontShare) * static_cast<double>(n)));
+    const std::size_t k = std::max<std::size_t>({params_.minDepthSamples, share, 1});
+    std::size_t front = 0;
+    for (std::size_t i = 0; i + k <= n; ++i) {
+        if (window_[i + k - 1] - window_[i] <= params_.referenceBand_mm) {
+            front = i;
+            break;
+        }
+    }
+    std::size_t end = front;
+    while (end < n && window_[end] - window_[front] <= params_.referenceBand_mm) ++end;
+    const std::size_t m = end - front;
+    samples = static_cast<std::uint32_t>(m);
+    if (m < params_.minDepthSamples) return 0.0f;
+    // Sorted: the median of the front samples directly.
+    const float* f = window_.data() + front;
+    return m % 2 == 1 ? f[m / 2] : 0.5f * (f[m / 2 - 1] + f[m / 2]);
+}
+
+float StemClosePipeline::stemLean(float forkRow, float z_mm, std::uint32_t& samples) noexcept {
+    samples = 0;
+    const ConstLabelView stem = stemMask_.mask();
+    const int sx0 = stemMask_.x0();
+    const int sy0 = stemMask_.y0();
+    const int s = grid_.scale();
+    // Millimetres of height per colour row at the reference depth.
+    const double mmPerRow = static_cast<double>(z_mm) / colour_.intrinsics.fy;
+    const int gx0 = std::max(0, sx0 / s);
+    const int gy0 = std::max(0, sy0 / s);
+    const int gx1 = std::min(grid_.width() - 1, (sx0 + stem.width() - 1) / s);
+    const int gy1 = std::min(grid_.height() - 1, (sy0 + stem.height() - 1) / s);
+    const std::size_t cells = gx1 < gx0 || gy1 < gy0
+                                  ? 0
+                                  : static_cast<std::size_t>(gx1 - gx0 + 1) *
+                                        static_cast<std::size_t>(gy1 - gy0 + 1);
+    int step = 1;
+    while (cells / (static_cast<std::size_t>(step) * static_cast<std::size_t>(step)) >
+           window_.size())
+        ++step;
+    std::size_t n = 0;
+    const auto gw = static_cast<std::uint32_t>(grid_.width());
+    for (int gy = gy0; gy <= gy1; gy += step) {
+        const int v = gy * s + s / 2;
+        const double height_mm = (static_cast<double>(forkRow) - v) * mmPerRow;
+        if (std::abs(height_mm) < static_cast<double>(params_.minTiltSpan_mm)) continue;
+        const int my = v - sy0;
+        if (my < 0 || my >= stem.height()) continue;
+        for (int gx = gx0; gx <= gx1 && n < window_.size(); gx += step) {
+            const int mx = gx * s + s / 2 - sx0;
+            if (mx < 0 || mx >= stem.width() || stem.at(mx, my) == 0) continue;
+            const std::uint32_t cell =
+                static_cast<std::uint32_t>(gy) * gw + static_cast<std::uint32_t>(gx);
+            if (grid_.sampleInCell(cell) == registration::ColourGridRegistration::kNoSample)
+                continue;
+            const double lean =
+                (static_cast<double>(grid_.sampleZInCell(cell)) - static_cast<double>(z_mm)) /
+                height_mm;
+            if (std::abs(lean) > static_cast<double>(params_.maxLean)) continue;
+            window_[n++] = static_cast<float>(lean);
+        }
+    }
+    samples = static_cast<std::uint32_t>(n);
+    if (n < params_.minDepthSamples) return 0.0f;
     return detection::medianOf(window_.data(), n);
 }
 
@@ -152,14 +233,20 @@ Expected<StemCloseResult> StemClosePipeline::process(ConstDepthView depth,
             const Eigen::Vector3d c =
                 colour_.backproject(fork.centreX_px, fork.centreY_px, r.referenceZ_mm);
             r.reference_mm = depthFromColour_.apply(c).cast<float>();
+            if (params_.stemTilt && !r.stemMask.empty) {
+                r.lean = stemLean(fork.centreY_px, r.referenceZ_mm, r.leanSamples);
+                if (r.leanSamples < params_.minDepthSamples) r.lean = 0.0f;
+            }
         }
     }
     if (!r.found()) return r;
     {
         HookedStage stage(hooks, "line");
         PickingLine line;
+        // z rises by lean per unit of height, and height grows as the row falls.
+        const float zPerRow = -r.lean * r.referenceZ_mm / static_cast<float>(colour_.intrinsics.fy);
         auto l = line_.process(stemMask_.mask(), stemMask_.x0(), stemMask_.y0(), colour_,
-                               r.referenceZ_mm, line, r.image);
+                               r.referenceZ_mm, zPerRow, fork.centreY_px, line, r.image);
         if (!l) return std::unexpected(l.error());
         r.lineStats = *l;
         if (l->tooLarge) {

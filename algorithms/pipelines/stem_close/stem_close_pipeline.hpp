@@ -67,7 +67,26 @@ struct StemCloseParams {
     // point of the main bifurcate stem"; a median over its middle half is robust to holes and to
     // the background seen past its edges.
     float referenceWindow = 0.5f;
+    // The reference depth is the median of the front surface among those samples: from the nearest
+    // depth d at which at least max(minDepthSamples, referenceFrontShare of them) lie within
+    // referenceBand_mm, the samples up to d + referenceBand_mm. The fork's mask covers the gaps
+    // between its daughters too, so what shows through them (fruits, leaves, the wall behind) can
+    // be most of its samples; nothing in front of the stem is labelled fork. Pipeline choice: a
+    // stem 2.4-5 mm thick plus depth noise.
+    float referenceBand_mm = 10.0f;
+    float referenceFrontShare = 0.1f;
     std::uint32_t minDepthSamples = 3;     // fewer on the fork: no depth. Pipeline choice
+    // The stem's lean towards or away from the camera, from the registered depth on the stem mask
+    // itself: the median over its samples of (z - reference z) / (their height above the fork),
+    // samples at least minTiltSpan_mm above or below the fork and leaning at most maxLean (dz per
+    // unit of height); every path pixel is then lifted at the reference depth plus that lean times
+    // its height, so the line passes through the reference point and tilts with the stem. Fewer
+    // than minDepthSamples such samples, or stemTilt false: the paper's flat line at the
+    // reference depth. Pipeline choice: the paper lifts the line at one depth (Sec. 2.5), which
+    // puts the top of a stem leaning 0.3 over 60 mm 18 mm off it.
+    bool stemTilt = true;
+    float maxLean = 1.0f;
+    float minTiltSpan_mm = 5.0f;
     std::uint32_t maxWindowCells = 16384;  // scratch; larger windows are read with a stride
 };
 
@@ -104,6 +123,10 @@ struct StemCloseResult {
     Eigen::Vector2f reference_px = Eigen::Vector2f::Zero();
     float referenceZ_mm = 0.0f;  // colour-frame z; 0: none
     std::uint32_t depthSamples = 0;
+    // The stem's lean (dz per unit of height above the fork, + away from the camera going up) and
+    // the samples it came from; 0 and 0: the flat line.
+    float lean = 0.0f;
+    std::uint32_t leanSamples = 0;
     Eigen::Vector3f reference_mm = Eigen::Vector3f::Zero();  // depth camera frame
 
     StemMaskStats stemMask;
@@ -134,6 +157,7 @@ public:
 
 private:
     float referenceDepth(const segmentation::InstanceMask& fork, std::uint32_t& samples) noexcept;
+    float stemLean(float forkRow, float z_mm, std::uint32_t& samples) noexcept;
 
     StemCloseParams params_{};
     CameraModel colour_;

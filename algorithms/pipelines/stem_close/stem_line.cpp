@@ -34,7 +34,8 @@ Status StemLine::configure(const StemLineParams& params, int maxWidth, int maxHe
 }
 
 Expected<StemLineStats> StemLine::process(ConstLabelView stem, int x0, int y0,
-                                          const CameraModel& colour, float z_mm, PickingLine& line,
+                                          const CameraModel& colour, float z_mm, float zPerRow_mm,
+                                          float refRow, PickingLine& line,
                                           StemLine2d& image) noexcept {
     if (storage_.empty())
         return PICKLINE_FAIL(ErrorCode::kInternal, "stem line: process before configure");
@@ -56,9 +57,12 @@ Expected<StemLineStats> StemLine::process(ConstLabelView stem, int x0, int y0,
     if (params_.prune) PICKLINE_TRY(pruning_.process(skeleton_, skeleton_));
 
     points_.clear();
-    const double z = z_mm;
     for (int y = 0; y < skeleton_.height(); ++y) {
         const std::uint8_t* row = skeleton_.row(y);
+        const double z = static_cast<double>(z_mm) +
+                         static_cast<double>(zPerRow_mm) *
+                             (static_cast<double>(y0 + y) - static_cast<double>(refRow));
+        if (!(z > 0.0)) continue;
         for (int x = 0; x < skeleton_.width(); ++x) {
             if (row[x] == 0) continue;
             ++stats.skeletonPixels;

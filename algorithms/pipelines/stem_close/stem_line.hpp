@@ -76,7 +76,14 @@ public:
     // reference depth along the colour camera's z. Writes `line` (colour camera frame, see above)
     // and `image` when stats.fitted.
     Expected<StemLineStats> process(ConstLabelView stem, int x0, int y0, const CameraModel& colour,
-                                    float z_mm, PickingLine& line, StemLine2d& image) noexcept;
+                                    float z_mm, PickingLine& line, StemLine2d& image) noexcept {
+        return process(stem, x0, y0, colour, z_mm, 0.0f, 0.0f, line, image);
+    }
+    // A stem leaning towards or away from the camera: the path pixel on colour row v is lifted at
+    // z_mm + zPerRow_mm * (v - refRow) instead (pixels where that is not positive are skipped).
+    Expected<StemLineStats> process(ConstLabelView stem, int x0, int y0, const CameraModel& colour,
+                                    float z_mm, float zPerRow_mm, float refRow, PickingLine& line,
+                                    StemLine2d& image) noexcept;
 
     // The path of the last process(), over the stem mask's box (0/1).
     ConstLabelView skeleton() const noexcept { return skeleton_; }

@@ -1,5 +1,7 @@
 #include "algorithms/pipelines/stem_close/stem_mask.hpp"
 
+#include <cmath>
+
 namespace pickline::pipelines {
 
 namespace {
@@ -67,12 +69,29 @@ Expected<StemMaskStats> StemMask::process(const segmentation::InstanceMask& bunc
     if (!cc) return std::unexpected(cc.error());
     const auto pieces = pieces_.components();
     stats.pieces = cc->components + cc->droppedOverflow;
-    // Largest piece; ties: nearest the fork's top centre (in the box's coordinates).
+    // The piece that meets the fork: on the row just above the fork's top, the piece pixel nearest
+    // the fork's centre column (a bunch instance merged with a touching neighbour holds the
+    // neighbour's stem too, often the larger piece). Without one (a break right above the fork),
+    // the largest piece; ties: nearest the fork's top centre (in the box's coordinates).
     const double fx = static_cast<double>(fork.centreX_px) - x0_;
     const double fy = static_cast<double>(stats.cutRow) - y0_;
+    const ImageView<const std::uint16_t> labels = pieces_.labels();
     int best = -1;
+    if (params_.pieceAtFork && rows > 0) {
+        const std::uint16_t* last = labels.row(rows - 1);
+        double nearest = 0.0;
+        for (int x = 0; x < w; ++x) {
+            if (last[x] == 0 || last[x] > pieces.size()) continue;
+            const double dx = std::abs(static_cast<double>(x) - fx);
+            if (best < 0 || dx < nearest) {
+                best = static_cast<int>(last[x]) - 1;
+                nearest = dx;
+            }
+        }
+        stats.atFork = best >= 0;
+    }
     double bestDistance = 0.0;
-    for (std::size_t k = 0; k < pieces.size(); ++k) {
+    for (std::size_t k = 0; k < pieces.size() && !stats.atFork; ++k) {
         const double dx = pieces[k].centreX() - fx;
         const double dy = pieces[k].centreY() - fy;
         const double d = dx * dx + dy * dy;
@@ -85,7 +104,6 @@ Expected<StemMaskStats> StemMask::process(const segmentation::InstanceMask& bunc
         }
     }
     const auto keep = static_cast<std::uint16_t>(best + 1);
-    const ImageView<const std::uint16_t> labels = pieces_.labels();
     for (int y = 0; y < rows; ++y) {
         const std::uint16_t* in = labels.row(y);
         std::uint8_t* out = mask_.row(y);

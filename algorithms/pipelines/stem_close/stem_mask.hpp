@@ -5,8 +5,12 @@
 // box: the fork itself stays out, and what joins it from above is the stem it hangs from. When the
 // part above breaks into pieces (the paper's "intermittent" case, Sec. 3.3.3: a mask cut by leaves
 // or segmentation gaps, where "the longest section was selected as the reference line"), the
-// largest 8-connected piece is kept (a stem of even width: the longest); ties go to the piece whose
-// centre is nearest the top centre of the fork. Pieces are counted so that the caller can flag it.
+// piece that meets the fork is kept: on the row just above the fork's top row, the piece pixel
+// nearest the fork's centre column decides (a bunch instance merged with a touching neighbour also
+// holds the neighbour's stem, which may be the larger piece; the stem the fork hangs from is the one
+// joining it). When no piece reaches that row (a break right above the fork), the largest
+// 8-connected piece is kept (a stem of even width: the longest); ties go to the piece whose centre
+// is nearest the top centre of the fork. Pieces are counted so that the caller can flag it.
 //
 // Output: a 0/1 mask of the kept piece over its own bounding box, whose (0, 0) is colour pixel
 // (x0(), y0()); the stages after it work on no more than the stem. configure() carves the box
@@ -29,6 +33,8 @@ struct StemMaskParams {
     // at 100-200 mm is 20-40 px wide on a 1280x720 colour image; 50 px is a sliver.
     std::uint32_t minPixels = 50;
     std::uint32_t maxPieces = 256;  // pieces labelled; more are counted as dropped
+    // Keep the piece meeting the fork (above); false: always the largest piece. Pipeline choice.
+    bool pieceAtFork = true;
 };
 
 struct StemMaskStats {
@@ -37,6 +43,7 @@ struct StemMaskStats {
     std::uint32_t keptPixels = 0;   // of the kept piece; 0 when none
     int cutRow = 0;                 // the fork's top row: the part is the rows above it
     bool empty = true;              // no piece of at least minPixels
+    bool atFork = false;            // the kept piece meets the fork's top row
 };
 
 class StemMask {

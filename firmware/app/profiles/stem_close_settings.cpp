@@ -64,6 +64,18 @@ constexpr KeySpec kKeys[] = {
     numberKey<&S::minDepthSamples>("min_depth_samples", 1, 16384, "cells",
                                    "valid depths on the main fork the reference point needs",
                                    "pipeline choice"),
+    numberKey<&S::referenceBand_mm>(
+        "reference_band_mm", 0.1, 1000, "mm",
+        "depth band of the main fork's front surface whose median is the reference depth",
+        "pipeline choice: a 2.4-5 mm stem plus depth noise; what shows between the daughters "
+        "lies behind"),
+    boolKey<&S::stemTilt>("stem_tilt",
+                          "tilt the line with the stem's lean measured on the stem mask's depth "
+                          "(false: the paper's flat line at the reference depth)",
+                          "pipeline choice"),
+    numberKey<&S::maxLean>("max_lean", 0.01, 100, "",
+                           "largest lean (depth change per unit of height) a stem sample may give",
+                           "pipeline choice: the scene generator leans stems up to 0.3"),
 };
 
 constexpr SectionSpec kSection = sectionOf<S>(
@@ -92,6 +104,9 @@ pipelines::StemCloseParams stemCloseParams(const StemCloseSettings& s) {
     p.line.minSupport = s.minLineSupport;
     p.referenceWindow = static_cast<float>(s.referenceWindow);
     p.minDepthSamples = s.minDepthSamples;
+    p.referenceBand_mm = static_cast<float>(s.referenceBand_mm);
+    p.stemTilt = s.stemTilt;
+    p.maxLean = static_cast<float>(s.maxLean);
     return p;
 }
 

@@ -30,6 +30,9 @@ struct StemCloseSettings {
     std::uint32_t minLineSupport = 10;
     double referenceWindow = 0.5;
     std::uint32_t minDepthSamples = 3;
+    double referenceBand_mm = 10.0;
+    bool stemTilt = true;
+    double maxLean = 1.0;
 };
 
 const SectionSpec& stemCloseSection();

@@ -167,6 +167,24 @@ TEST(StemCloseStemMask, BrokenStemOfOneModelMaskKeepsTheLongestSection) {
     EXPECT_EQ(stats->keptPixels, 0u);
 }
 
+TEST(StemCloseStemMask, ANeighboursLongerStemInTheSameInstanceIsNotTaken) {
+    // A touching neighbour merged into the bunch's instance: its stem (columns 150-154, rows
+    // 5-89, 85 rows) is larger than the bunch's own (columns 98-102, rows 50-89, 40 rows); both
+    // reach the row above the fork (90), the bunch's own is the one at the fork's centre column.
+    auto bunch = OwnMask::box(200, 200, 98, 50, 102, 89);
+    bunch->add(150, 5, 154, 89);
+    bunch->add(80, 90, 160, 180);
+    auto fork = OwnMask::box(200, 200, 90, 90, 110, 105);
+    auto s = maskStage(200, 200);
+    auto stats = s->stage.process(bunch->instance(), fork->instance());
+    ASSERT_TRUE(stats.has_value());
+    EXPECT_EQ(stats->pieces, 2u);
+    EXPECT_TRUE(stats->atFork);
+    EXPECT_EQ(stats->keptPixels, 5u * 40u);
+    EXPECT_EQ(s->stage.x0(), 98);
+    EXPECT_EQ(s->stage.y0(), 50);
+}
+
 // ---- stem line (stem_line.hpp) ----
 
 struct LineStage {

@@ -63,6 +63,9 @@ TEST(StemCloseProfile, IsRegisteredNeedsLabelsAndHasTheSectionsDefaults) {
     EXPECT_EQ(fromSection.line.minSupport, defaults.line.minSupport);
     EXPECT_EQ(fromSection.referenceWindow, defaults.referenceWindow);
     EXPECT_EQ(fromSection.minDepthSamples, defaults.minDepthSamples);
+    EXPECT_EQ(fromSection.referenceBand_mm, defaults.referenceBand_mm);
+    EXPECT_EQ(fromSection.stemTilt, defaults.stemTilt);
+    EXPECT_EQ(fromSection.maxLean, defaults.maxLean);
     const segmentation::LabelInstancesParams inst = stemCloseInstanceParams(StemCloseSettings{});
     const segmentation::LabelInstancesParams instDefaults;
     EXPECT_EQ(inst.minBunchArea, instDefaults.minBunchArea);
