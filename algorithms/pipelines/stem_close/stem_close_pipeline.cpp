@@ -260,7 +260,7 @@ Expected<StemCloseResult> StemClosePipeline::process(ConstDepthView depth,
         r.line = line;
         r.line.p0_mm = depthFromColour_.apply(line.p0_mm.cast<double>()).cast<float>();
         r.line.p1_mm = depthFromColour_.apply(line.p1_mm.cast<double>()).cast<float>();
-        r.line.pickingPoint_mm = r.line.p0_mm;
+        r.line.pickingPoint_mm = r.line.p1_mm;  // the top end
         r.line.direction =
             depthFromColour_.rotate(line.direction.cast<double>()).normalized().cast<float>();
     }

@@ -15,8 +15,8 @@
 //   line         Zhang-Suen, burrs, pruning, the path lifted at the reference depth, PCA; the
 //                picking point at the line's top end (stem_line.hpp; steps 5-6)
 //
-// Output, depth camera frame (REPLAY-FORMAT.md): the line (p0 = top = picking point, p1 = lower
-// end, direction p0 -> p1) and the reference point, in a fixed result. What was not found is a
+// Output, depth camera frame (REPLAY-FORMAT.md): the line (p0 = lower end, p1 = top = picking
+// point, direction p0 -> p1, up) and the reference point, in a fixed result. What was not found is a
 // flag of the result (no bunch, no fork inside it, empty stem mask, no depth at the fork, a stem
 // larger than the configured box, no line from the skeleton), never an error: errors are kept for
 // input of the wrong shape.

@@ -81,18 +81,19 @@ Expected<StemLineStats> StemLine::process(ConstLabelView stem, int x0, int y0,
     auto pca = pca_.process(points_, zeros_.first(n), 1, std::span<PickingLine>(&fitted, 1));
     if (!pca) return std::unexpected(pca.error());
     if (pca->fitted == 0) return stats;
-    // PCA gives p0 = lower end, p1 = upper end (direction up); the stem line runs top -> bottom.
+    // As every picking line (algorithms/core/targets.hpp, the LINE message): p0 the lower end, p1
+    // the upper, direction p0 -> p1 (up); the picking point is the top end.
     line = PickingLine{};
     line.clusterId = 0;
-    line.p0_mm = fitted.p1_mm;
-    line.p1_mm = fitted.p0_mm;
-    line.pickingPoint_mm = line.p0_mm;
-    line.direction = -fitted.direction;
+    line.p0_mm = fitted.p0_mm;
+    line.p1_mm = fitted.p1_mm;
+    line.pickingPoint_mm = line.p1_mm;
+    line.direction = fitted.direction;
     line.confidence = fitted.confidence;
     line.support = fitted.support;
     Eigen::Vector2d top, bottom;
-    colour.project(line.p0_mm.cast<double>(), top);
-    colour.project(line.p1_mm.cast<double>(), bottom);
+    colour.project(line.p1_mm.cast<double>(), top);
+    colour.project(line.p0_mm.cast<double>(), bottom);
     image.top_px = top.cast<float>();
     image.bottom_px = bottom.cast<float>();
     stats.fitted = true;

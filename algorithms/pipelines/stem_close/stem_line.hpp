@@ -13,9 +13,10 @@
 // colour camera: its image position is exact, its tilt toward the camera is not measured (the
 // paper's "too long or too short" cases, harmless for the cut since the depth is the fork's).
 //
-// Output, colour camera frame: p0 = the top end of the line (smallest image y) = the picking point
-// (Sec. 3.3.3: "the top point of the positioning line was chosen as the actual picking point", so
-// the cutter stays clear of the fork), p1 = the lower end, direction p0 -> p1, confidence = the
+// Output, colour camera frame, as every picking line: p0 = the lower end, p1 = the top end of the
+// line (smallest image y) = the picking point (Sec. 3.3.3: "the top point of the positioning line
+// was chosen as the actual picking point", so the cutter stays clear of the fork), direction
+// p0 -> p1 (up), confidence = the
 // first component's contribution ratio, support = path pixels; and the two ends in image pixels.
 // configure() carves every buffer; process() never allocates.
 #pragma once

@@ -5,8 +5,8 @@
 // fruit-bearing stem's positioning line, its picking point at the top end and the depth
 // reference point at the main bifurcate stem.
 //
-// The frame's one line goes out as its picking line (frame_targets.hpp PickingLine: p0 = top =
-// picking point, p1 = lower end, direction p0 -> p1, confidence, support), depth camera frame. A
+// The frame's one line goes out as its picking line (frame_targets.hpp PickingLine: p0 = lower end,
+// p1 = top = picking point, direction p0 -> p1 (up), confidence, support), depth camera frame. A
 // frame where the stem is not found has no line and says why in its summary ("no bunch", ...);
 // the frame itself is not an error. A user's instance-segmentation model plugs in through
 // segmentation::InstanceSource (the pipeline takes any source's instances).

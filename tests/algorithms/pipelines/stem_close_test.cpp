@@ -230,11 +230,11 @@ TEST(StemCloseStemLine, ASlantedStemGivesItsLineAtTheReferenceDepthWithTheTopFir
     EXPECT_NEAR(image.top_px.y(), 60.0, 4.0);
     EXPECT_NEAR(image.bottom_px.y(), 160.0, 4.0);
     EXPECT_LT(image.top_px.y(), image.bottom_px.y());
-    // 3D: every point at the reference depth; direction top -> bottom.
+    // 3D: every point at the reference depth; direction bottom -> top.
     EXPECT_FLOAT_EQ(line.p0_mm.z(), 180.0f);
     EXPECT_FLOAT_EQ(line.p1_mm.z(), 180.0f);
-    EXPECT_EQ(line.pickingPoint_mm, line.p0_mm);
-    const Eigen::Vector3f expected = Eigen::Vector3f(0.3f, 1.0f, 0.0f).normalized();
+    EXPECT_EQ(line.pickingPoint_mm, line.p1_mm);
+    const Eigen::Vector3f expected = -Eigen::Vector3f(0.3f, 1.0f, 0.0f).normalized();
     EXPECT_GT(line.direction.dot(expected), 0.9995f);
     EXPECT_GT(line.confidence, 0.99f);
     EXPECT_EQ(line.support, stats->skeletonPixels);
@@ -323,8 +323,8 @@ TEST(StemClosePipeline, FindsTheCentreBunchsStemLinePickingPointAndReference) {
     // 3D, depth camera frame: the picking point is the top end at the fork's depth.
     const Eigen::Vector3d top = scene.pointAt(160.0, 10.0, 150.0);
     EXPECT_LT((r->line.pickingPoint_mm.cast<double>() - top).norm(), 3.0 * 150.0 / 300.0 + 0.3);
-    EXPECT_EQ(r->line.pickingPoint_mm, r->line.p0_mm);
-    EXPECT_GT(r->line.direction.y(), 0.9999f);  // top -> bottom: +y
+    EXPECT_EQ(r->line.pickingPoint_mm, r->line.p1_mm);
+    EXPECT_LT(r->line.direction.y(), -0.9999f);  // bottom -> top: up is -y
     EXPECT_GT(r->line.confidence, 0.99f);
     const Eigen::Vector3d ref = scene.pointAt(160.0, 100.0, 150.0);
     EXPECT_LT((r->reference_mm.cast<double>() - ref).norm(), 0.6);

@@ -109,8 +109,8 @@ TEST(StemCloseProfile, GivesTheStemLineOfASyntheticFrameAndSaysWhyWhenThereIsNon
     const PickingLine& line = run->targets.lines[0];
     const Eigen::Vector3d top = scene.pointAt(160.0, 10.0, 150.0);
     EXPECT_LT((line.pickingPoint_mm.cast<double>() - top).norm(), 1.8);
-    EXPECT_EQ(line.p0_mm, line.pickingPoint_mm);
-    EXPECT_GT(line.direction.y(), 0.999f);
+    EXPECT_EQ(line.p1_mm, line.pickingPoint_mm);
+    EXPECT_LT(line.direction.y(), -0.999f);  // p0 -> p1 upwards
     EXPECT_THAT(std::string(run->targets.summary), HasSubstr("stem line"));
 
     // Zero allocations per frame after the first.
