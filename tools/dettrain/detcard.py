@@ -1,7 +1,10 @@
 """The model card of the demo detector (kind = "detection", docs/models.md): written beside the
 ONNX file, read back as a dict with its sha256 checked."""
-import hashlib
 import os
+import sys
+
+sys.path.insert(1, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "segtrain"))
+from card import _floats, _string, card_path, sha256_of, write_card_sections  # noqa: E402
 
 try:
     import tomllib
@@ -18,18 +21,6 @@ CONFIDENCE = 0.25          # YOLOv5 detect.py conf_thres (the operating point); 
 IOU = 0.45                 # YOLOv5 detect.py iou_thres
 
 
-def sha256_of(path):
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
-
-
-def card_path(model_path):
-    return os.path.splitext(model_path)[0] + ".card.toml"
-
-
 def card_dict(rows, confidence=CONFIDENCE, iou=IOU, width=WIDTH, height=HEIGHT):
     """The card's contents as read_card returns them (for training, before a file exists)."""
     return {"card": 1, "kind": "detection",
@@ -39,47 +30,28 @@ def card_dict(rows, confidence=CONFIDENCE, iou=IOU, width=WIDTH, height=HEIGHT):
                        "confidence": confidence, "iou": iou}}
 
 
-def _string(s):
-    return '"%s"' % s.replace("\\", "\\\\").replace('"', '\\"')
-
-
 def write_card(model_path, card, provenance):
     """NAME.card.toml beside NAME.onnx; provenance: dict of trained_on, command, seed."""
     inp, out = card["input"], card["output"]
-    floats = lambda v: "[" + ", ".join(repr(float(x)) for x in v) + "]"
-    lines = [
-        "card = 1",
-        'kind = "detection"',
-        "model = %s" % _string(os.path.basename(model_path)),
-        "sha256 = %s" % _string(sha256_of(model_path)),
-        "",
-        "[input]",
+    inputs = [
         "width = %d" % inp["width"],
         "height = %d" % inp["height"],
         'channel_order = "rgb"',
         "scale = %r" % inp["scale"],
-        "mean = %s" % floats(inp["mean"]),
-        "std = %s" % floats(inp["std"]),
+        "mean = %s" % _floats(inp["mean"]),
+        "std = %s" % _floats(inp["std"]),
         "resize = %s" % _string(inp["resize"]),
         'layout = "nchw"',
-        "",
-        "[output]",
+    ]
+    outputs = [
         'layout = "yolov5"',
         "classes = [%s]" % ", ".join(_string(c) for c in out["classes"]),
         "rows = %d" % out["rows"],
         "letterbox = %s" % ("true" if out["letterbox"] else "false"),
         "confidence = %r" % out["confidence"],
         "iou = %r" % out["iou"],
-        "",
-        "[provenance]",
-        "trained_on = %s" % _string(provenance["trained_on"]),
-        "command = %s" % _string(provenance["command"]),
-        "seed = %d" % provenance["seed"],
     ]
-    path = card_path(model_path)
-    with open(path, "w") as f:
-        f.write("\n".join(lines) + "\n")
-    return path
+    return write_card_sections(model_path, "detection", inputs, outputs, provenance)
 
 
 def read_card(model_path):

@@ -35,15 +35,27 @@ def _floats(values):
     return "[" + ", ".join(repr(float(v)) for v in values) + "]"
 
 
+def write_card_sections(model_path, kind, input_lines, output_lines, provenance):
+    """Writes NAME.card.toml beside NAME.onnx (card format 1, docs/models.md): the header with the
+    model's sha256, then [input] and [output] as the given "key = value" lines, then
+    [provenance] from a dict of trained_on, command, seed. Returns the card's path."""
+    lines = ["card = 1", "kind = %s" % _string(kind),
+             "model = %s" % _string(os.path.basename(model_path)),
+             "sha256 = %s" % _string(sha256_of(model_path)), "", "[input]"]
+    lines += list(input_lines) + ["", "[output]"] + list(output_lines)
+    lines += ["", "[provenance]",
+              "trained_on = %s" % _string(provenance["trained_on"]),
+              "command = %s" % _string(provenance["command"]),
+              "seed = %d" % provenance["seed"]]
+    path = card_path(model_path)
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    return path
+
+
 def write_card(model_path, width, height, out_width, out_height, provenance):
     """Writes NAME.card.toml beside NAME.onnx; provenance: dict of trained_on, command, seed."""
-    lines = [
-        "card = 1",
-        'kind = "segmentation"',
-        "model = %s" % _string(os.path.basename(model_path)),
-        "sha256 = %s" % _string(sha256_of(model_path)),
-        "",
-        "[input]",
+    inputs = [
         "width = %d" % width,
         "height = %d" % height,
         'channel_order = "rgb"',
@@ -52,23 +64,15 @@ def write_card(model_path, width, height, out_width, out_height, provenance):
         "std = %s" % _floats(STD),
         'resize = "area"',
         'layout = "nchw"',
-        "",
-        "[output]",
+    ]
+    outputs = [
         'layout = "nchw"',
         "width = %d" % out_width,
         "height = %d" % out_height,
         "classes = [%s]" % ", ".join(_string(c) for c in CLASSES),
         'decision = "argmax"',
-        "",
-        "[provenance]",
-        "trained_on = %s" % _string(provenance["trained_on"]),
-        "command = %s" % _string(provenance["command"]),
-        "seed = %d" % provenance["seed"],
     ]
-    path = card_path(model_path)
-    with open(path, "w") as f:
-        f.write("\n".join(lines) + "\n")
-    return path
+    return write_card_sections(model_path, "segmentation", inputs, outputs, provenance)
 
 
 def read_card(model_path):
