@@ -7,6 +7,18 @@
 
 namespace pickline::pipelines {
 
+namespace {
+
+// The grid step (in both directions) at which a box of `cells` cells gives at most `capacity`
+// samples.
+int sampleStep(std::size_t cells, std::size_t capacity) noexcept {
+    int step = 1;
+    while (cells / (static_cast<std::size_t>(step) * static_cast<std::size_t>(step)) > capacity) ++step;
+    return step;
+}
+
+}  // namespace
+
 const char* stemCloseFailure(std::uint16_t flags) noexcept {
     if (flags & kStemCloseNoBunch) return "no bunch";
     if (flags & kStemCloseNoFork) return "no bifurcate stem inside the bunch";
@@ -89,10 +101,7 @@ float StemClosePipeline::referenceDepth(const segmentation::InstanceMask& fork,
     if (gx1 < gx0 || gy1 < gy0) return 0.0f;
     const std::size_t cells =
         static_cast<std::size_t>(gx1 - gx0 + 1) * static_cast<std::size_t>(gy1 - gy0 + 1);
-    int step = 1;
-    while (cells / (static_cast<std::size_t>(step) * static_cast<std::size_t>(step)) >
-           window_.size())
-        ++step;
+    const int step = sampleStep(cells, window_.size());
     std::size_t n = 0;
     const auto gw = static_cast<std::uint32_t>(grid_.width());
     for (int gy = gy0; gy <= gy1; gy += step) {
@@ -146,10 +155,7 @@ float StemClosePipeline::stemLean(float forkRow, float z_mm, std::uint32_t& samp
                                   ? 0
                                   : static_cast<std::size_t>(gx1 - gx0 + 1) *
                                         static_cast<std::size_t>(gy1 - gy0 + 1);
-    int step = 1;
-    while (cells / (static_cast<std::size_t>(step) * static_cast<std::size_t>(step)) >
-           window_.size())
-        ++step;
+    const int step = sampleStep(cells, window_.size());
     std::size_t n = 0;
     const auto gw = static_cast<std::uint32_t>(grid_.width());
     for (int gy = gy0; gy <= gy1; gy += step) {
